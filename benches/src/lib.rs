@@ -1,0 +1,1 @@
+//! Bench crate: see benches/cpu.rs.

@@ -1,0 +1,159 @@
+//! GPU benchmark: each technique is rendered `warmup + frames` times with frames in flight and
+//! no readback; per pass the GPU time from timestamps (median, p95) and pipeline statistics,
+//! the CPU recording time, whole-frame wall time and frames/s.
+use crate::error::{Error, Result};
+use crate::frames::{FrameLoop, FrameResult};
+use crate::technique::{Params, TechniqueInfo};
+use crate::vk::{Context, FileFormat, PipelineStats};
+use ash::vk;
+use std::time::Instant;
+
+#[derive(Clone, Debug)]
+pub struct BenchOptions {
+    pub extent: vk::Extent2D,
+    pub frames: u32,
+    pub warmup: u32,
+}
+
+impl Default for BenchOptions {
+    fn default() -> Self {
+        Self {
+            extent: vk::Extent2D {
+                width: 1920,
+                height: 1080,
+            },
+            frames: 60,
+            warmup: 5,
+        }
+    }
+}
+
+/// Median and 95th percentile.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Summary {
+    pub median: f64,
+    pub p95: f64,
+}
+
+impl Summary {
+    pub fn of(values: &[f64]) -> Summary {
+        if values.is_empty() {
+            return Summary::default();
+        }
+        let mut v = values.to_vec();
+        v.sort_by(f64::total_cmp);
+        let at = |q: f64| v[((v.len() - 1) as f64 * q).round() as usize];
+        Summary {
+            median: at(0.5),
+            p95: at(0.95),
+        }
+    }
+}
+
+#[derive(Clone, Debug)]
+pub struct PassReport {
+    pub name: String,
+    pub gpu_ms: Summary,
+    pub stats: Option<PipelineStats>,
+}
+
+#[derive(Clone, Debug)]
+pub struct BenchReport {
+    pub name: &'static str,
+    pub section: &'static str,
+    pub extent: vk::Extent2D,
+    pub frames: u32,
+    pub passes: Vec<PassReport>,
+    pub gpu_ms: Summary,
+    pub cpu_record_ms: Summary,
+    pub wall_ms_per_frame: f64,
+    pub fps: f64,
+}
+
+pub fn bench(
+    ctx: &Context,
+    info: &TechniqueInfo,
+    params: &Params,
+    opts: &BenchOptions,
+) -> Result<BenchReport> {
+    if opts.frames == 0 {
+        return Err(Error::Parameter("--frames must be at least 1".into()));
+    }
+    let mut fl = FrameLoop::new(
+        ctx,
+        info,
+        params,
+        opts.extent,
+        FileFormat::Png.color_format(),
+        false,
+    )?;
+    let time_of = |i: u32| i as f32 / 60.0;
+    for i in 0..opts.warmup {
+        fl.submit(time_of(i))?;
+    }
+    fl.finish()?;
+    let mut results: Vec<FrameResult> = Vec::new();
+    let start = Instant::now();
+    for i in 0..opts.frames {
+        if let Some(r) = fl.submit(time_of(opts.warmup + i))? {
+            results.push(r);
+        }
+    }
+    results.extend(fl.finish()?);
+    let wall = start.elapsed().as_secs_f64();
+    drop(fl);
+    ctx.save_pipeline_cache();
+    let names: Vec<String> = results
+        .first()
+        .map(|r| r.passes.iter().map(|p| p.name.clone()).collect())
+        .unwrap_or_default();
+    let passes = names
+        .iter()
+        .enumerate()
+        .map(|(i, n)| PassReport {
+            name: n.clone(),
+            gpu_ms: Summary::of(
+                &results
+                    .iter()
+                    .filter_map(|r| r.passes.get(i))
+                    .map(|p| p.gpu_ns / 1e6)
+                    .collect::<Vec<_>>(),
+            ),
+            stats: results
+                .last()
+                .and_then(|r| r.passes.get(i))
+                .and_then(|p| p.stats),
+        })
+        .collect();
+    let frame_gpu: Vec<f64> = results
+        .iter()
+        .map(|r| r.passes.iter().map(|p| p.gpu_ns).sum::<f64>() / 1e6)
+        .collect();
+    let record: Vec<f64> = results.iter().map(|r| r.record_ns as f64 / 1e6).collect();
+    Ok(BenchReport {
+        name: info.name,
+        section: info.section,
+        extent: opts.extent,
+        frames: opts.frames,
+        passes,
+        gpu_ms: Summary::of(&frame_gpu),
+        cpu_record_ms: Summary::of(&record),
+        wall_ms_per_frame: wall * 1e3 / opts.frames as f64,
+        fps: opts.frames as f64 / wall,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Summary;
+    #[test]
+    fn percentiles() {
+        let v: Vec<f64> = (1..=100).map(f64::from).collect();
+        let s = Summary::of(&v);
+        assert!(
+            (s.median - 50.0).abs() <= 1.0 && (s.p95 - 95.0).abs() <= 1.0,
+            "{s:?}"
+        );
+        assert_eq!(Summary::of(&[]), Summary::default());
+    }
+}

@@ -1,0 +1,310 @@
+//! Headless capture: any technique, any size, any time, to PNG or EXR, with no window system.
+//! Read-back and file encoding run on worker threads while the GPU renders the next frame.
+use crate::error::{Error, Result};
+use crate::frames::FrameLoop;
+use crate::technique::{find, registry, Params, TechniqueInfo};
+use crate::vk::{readback, Context, FileFormat, Pixels};
+use ash::vk;
+use std::path::{Path, PathBuf};
+use std::sync::{mpsc, Mutex};
+use std::time::Instant;
+
+/// Where files go.
+#[derive(Clone, Debug)]
+pub enum Output {
+    /// One file (a single technique); with several frames, `stem-0001.ext`, ...
+    File(PathBuf),
+    /// A directory: `name.ext`, or `name-0001.ext` for sequences.
+    Dir(PathBuf),
+}
+
+#[derive(Clone, Debug)]
+pub struct CaptureOptions {
+    pub extent: vk::Extent2D,
+    /// Time of the first frame, seconds.
+    pub time: f32,
+    pub frames: u32,
+    pub fps: f32,
+    pub sets: Vec<(String, String)>,
+    pub format: FileFormat,
+    pub output: Output,
+    /// Write `index.html` (a contact sheet) into the output directory.
+    pub contact_sheet: bool,
+}
+
+impl Default for CaptureOptions {
+    fn default() -> Self {
+        Self {
+            extent: vk::Extent2D {
+                width: 512,
+                height: 512,
+            },
+            time: 0.0,
+            frames: 1,
+            fps: 60.0,
+            sets: Vec::new(),
+            format: FileFormat::Png,
+            output: Output::Dir(PathBuf::from("captures")),
+            contact_sheet: false,
+        }
+    }
+}
+
+/// What was captured of one technique.
+#[derive(Clone, Debug)]
+pub struct CaptureRecord {
+    pub name: &'static str,
+    pub section: &'static str,
+    pub description: &'static str,
+    pub files: Vec<PathBuf>,
+    pub extent: vk::Extent2D,
+    /// Median GPU time of a frame (all passes), ms.
+    pub gpu_ms: f64,
+    /// Wall time of the whole capture (set-up excluded), ms.
+    pub wall_ms: f64,
+    pub frames: u32,
+}
+
+/// Resolves technique names (`all` for every technique).
+pub fn resolve(names: &[String], all: bool) -> Result<Vec<&'static TechniqueInfo>> {
+    if all {
+        return Ok(registry().iter().collect());
+    }
+    if names.is_empty() {
+        return Err(Error::Parameter(
+            "name at least one technique, or --all".into(),
+        ));
+    }
+    names.iter().map(|n| find(n)).collect()
+}
+
+/// The `--set`s that apply to `info`. With one technique every key must be known to it; with
+/// several, each key must be known to at least one of them and applies to those.
+pub fn params_for(
+    info: &TechniqueInfo,
+    sets: &[(String, String)],
+    techniques: &[&TechniqueInfo],
+) -> Result<Params> {
+    if techniques.len() > 1 {
+        for (k, _) in sets {
+            if !techniques
+                .iter()
+                .any(|t| t.params.iter().any(|p| p.name == k))
+            {
+                return Err(Error::Parameter(format!(
+                    "no technique named here has a parameter '{k}'"
+                )));
+            }
+        }
+        let mine: Vec<(String, String)> = sets
+            .iter()
+            .filter(|(k, _)| info.params.iter().any(|p| p.name == k))
+            .cloned()
+            .collect();
+        Params::new(info, &mine)
+    } else {
+        Params::new(info, sets)
+    }
+}
+
+fn frame_path(opts: &CaptureOptions, name: &str, frame: u32) -> PathBuf {
+    let ext = opts.format.extension();
+    let seq = opts.frames > 1;
+    match &opts.output {
+        Output::File(p) if !seq => p.clone(),
+        Output::File(p) => {
+            let stem = p
+                .file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_else(|| name.into());
+            let e = p
+                .extension()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_else(|| ext.into());
+            p.with_file_name(format!("{stem}-{frame:04}.{e}"))
+        }
+        Output::Dir(d) if !seq => d.join(format!("{name}.{ext}")),
+        Output::Dir(d) => d.join(format!("{name}-{frame:04}.{ext}")),
+    }
+}
+
+/// Captures each technique; `progress(done, total, label)` is called after every frame.
+pub fn capture(
+    ctx: &Context,
+    techniques: &[&'static TechniqueInfo],
+    opts: &CaptureOptions,
+    progress: &mut dyn FnMut(u64, u64, &str),
+) -> Result<Vec<CaptureRecord>> {
+    if opts.frames == 0 {
+        return Err(Error::Parameter("--frames must be at least 1".into()));
+    }
+    if !(opts.fps.is_finite() && opts.fps > 0.0) {
+        return Err(Error::Parameter(format!(
+            "--fps must be positive, got {}",
+            opts.fps
+        )));
+    }
+    if !opts.time.is_finite() {
+        return Err(Error::Parameter("--time must be a finite number".into()));
+    }
+    if let Output::File(_) = opts.output {
+        if techniques.len() > 1 {
+            return Err(Error::Parameter(
+                "-o names one file; use --out DIR for several techniques".into(),
+            ));
+        }
+    }
+    // Validate every parameter before rendering anything.
+    let params: Vec<Params> = techniques
+        .iter()
+        .map(|t| params_for(t, &opts.sets, techniques))
+        .collect::<Result<_>>()?;
+    let dir = match &opts.output {
+        Output::Dir(d) => d.clone(),
+        Output::File(p) => p.parent().map(Path::to_path_buf).unwrap_or_default(),
+    };
+    if !dir.as_os_str().is_empty() {
+        std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
+    }
+    let total = techniques.len() as u64 * opts.frames as u64;
+    let mut done = 0u64;
+    let errors: Mutex<Vec<Error>> = Mutex::new(Vec::new());
+    let workers = std::thread::available_parallelism()
+        .map(|n| n.get())
+        .unwrap_or(2)
+        .clamp(1, 4);
+    let mut records = Vec::new();
+    // Bounded: rendering may run at most a few frames ahead of encoding.
+    let (tx, rx) = mpsc::sync_channel::<(Pixels, PathBuf)>(workers * 2);
+    let rx = Mutex::new(rx);
+    std::thread::scope(|scope| -> Result<()> {
+        for _ in 0..workers {
+            let rx = &rx;
+            let errors = &errors;
+            scope.spawn(move || loop {
+                let job = crate::vk::context::lock(rx).recv();
+                let Ok((pixels, path)) = job else { break };
+                if let Err(e) = readback::save(&pixels, &path) {
+                    crate::vk::context::lock(errors).push(e);
+                }
+            });
+        }
+        let result = (|| {
+            for (info, params) in techniques.iter().zip(&params) {
+                let mut fl = FrameLoop::new(
+                    ctx,
+                    info,
+                    params,
+                    opts.extent,
+                    opts.format.color_format(),
+                    true,
+                )?;
+                let start = Instant::now();
+                let mut gpu = Vec::new();
+                let mut files = Vec::new();
+                let mut handle = |r: crate::frames::FrameResult| -> Result<()> {
+                    gpu.push(r.passes.iter().map(|p| p.gpu_ns).sum::<f64>() / 1e6);
+                    let path = frame_path(opts, info.name, r.index as u32 + 1);
+                    files.push(path.clone());
+                    if let Some(px) = r.pixels {
+                        tx.send((px, path))
+                            .map_err(|_| Error::Pipeline("encoder threads stopped".into()))?;
+                    }
+                    done += 1;
+                    progress(done, total, info.name);
+                    Ok(())
+                };
+                for f in 0..opts.frames {
+                    let t = opts.time + f as f32 / opts.fps;
+                    if let Some(r) = fl.submit(t)? {
+                        handle(r)?;
+                    }
+                }
+                for r in fl.finish()? {
+                    handle(r)?;
+                }
+                drop(fl);
+                gpu.sort_by(f64::total_cmp);
+                records.push(CaptureRecord {
+                    name: info.name,
+                    section: info.section,
+                    description: info.description,
+                    files,
+                    extent: opts.extent,
+                    gpu_ms: gpu.get(gpu.len() / 2).copied().unwrap_or(0.0),
+                    wall_ms: start.elapsed().as_secs_f64() * 1e3,
+                    frames: opts.frames,
+                });
+                ctx.check_validation_if_enabled()?;
+            }
+            Ok(())
+        })();
+        drop(tx);
+        result
+    })?;
+    if let Some(e) = crate::vk::context::lock(&errors).drain(..).next() {
+        return Err(e);
+    }
+    if opts.contact_sheet {
+        write_contact_sheet(&dir, &records, ctx)?;
+    }
+    ctx.save_pipeline_cache();
+    Ok(records)
+}
+
+fn html_escape(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+/// `index.html`: every capture with its name, book section, size and render time.
+pub fn write_contact_sheet(dir: &Path, records: &[CaptureRecord], ctx: &Context) -> Result<()> {
+    let mut html = String::from(
+        "<!doctype html>\n<html><head><meta charset=\"utf-8\"><title>ashlar gallery</title>\n<style>\
+body{font-family:sans-serif;background:#222;color:#eee}figure{display:inline-block;margin:8px;vertical-align:top;width:272px}\
+img{width:256px;height:auto;border:1px solid #555;background:#000}figcaption{font-size:13px}.s{color:#9cf}.d{color:#aaa}\
+</style></head><body>\n",
+    );
+    html.push_str(&format!(
+        "<h1>ashlar gallery</h1>\n<p>{} technique(s) on {}</p>\n",
+        records.len(),
+        html_escape(&ctx.device_name())
+    ));
+    for r in records {
+        let file = r
+            .files
+            .first()
+            .and_then(|f| f.strip_prefix(dir).ok().or(f.file_name().map(Path::new)))
+            .map(|p| p.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        let img = if file.ends_with(".png") {
+            format!(
+                "<img src=\"{}\" alt=\"{}\">",
+                html_escape(&file),
+                html_escape(r.name)
+            )
+        } else {
+            format!(
+                "<a href=\"{}\">{}</a>",
+                html_escape(&file),
+                html_escape(&file)
+            )
+        };
+        html.push_str(&format!(
+            "<figure>{img}<figcaption><b>{}</b> <span class=\"s\">§{}</span><br>{}×{} · GPU {:.2} ms/frame · {} frame(s) in {:.0} ms<br><span class=\"d\">{}</span></figcaption></figure>\n",
+            html_escape(r.name),
+            html_escape(r.section),
+            r.extent.width,
+            r.extent.height,
+            r.gpu_ms,
+            r.frames,
+            r.wall_ms,
+            html_escape(r.description)
+        ));
+    }
+    html.push_str("</body></html>\n");
+    let path = dir.join("index.html");
+    std::fs::write(&path, html).map_err(|e| Error::io(&path, e))
+}

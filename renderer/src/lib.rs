@@ -1,0 +1,21 @@
+//! ashlar's renderer: an explicit Vulkan renderer (on `ash`) implementing the techniques of
+//! Boreskov & Shikin, *Computer Graphics: From Pixels to Programmable Graphics Hardware*.
+//!
+//! Layers point down only: `techniques` → `vk`, `mesh`, `texture`, `scene`; `vk` knows nothing
+//! of techniques. `capture` and `bench` are the two drivers users run.
+
+// Links the system's glslang/SPIRV-Tools static libraries (see renderer/glslang-link).
+extern crate glslang_link;
+
+pub mod bench;
+pub mod capture;
+pub mod error;
+pub mod frames;
+pub mod mesh;
+pub mod scene;
+pub mod technique;
+pub mod techniques;
+pub mod texture;
+pub mod vk;
+
+pub use error::{Error, Result};

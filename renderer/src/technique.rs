@@ -1,0 +1,328 @@
+//! The `Technique` trait, typed parameters (`--set key=value`, like glmark2's scene options) and
+//! the registry of every technique.
+use crate::error::{Error, Result};
+use crate::vk::{Access, Attachment, Context, GpuTimer, Image};
+use ash::vk;
+use std::collections::BTreeMap;
+
+/// The kind and valid range of a parameter.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ParamKind {
+    Float {
+        min: f64,
+        max: f64,
+    },
+    Int {
+        min: i64,
+        max: i64,
+    },
+    Bool,
+    Choice(&'static [&'static str]),
+    /// A file path; empty means "the built-in default".
+    Path,
+}
+
+/// One parameter a technique accepts.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ParamSpec {
+    pub name: &'static str,
+    pub kind: ParamKind,
+    pub default: &'static str,
+    pub help: &'static str,
+}
+
+impl ParamSpec {
+    /// The range or choices, for help texts and error messages.
+    pub fn domain(&self) -> String {
+        match self.kind {
+            ParamKind::Float { min, max } => format!("a number in {min}..={max}"),
+            ParamKind::Int { min, max } => format!("an integer in {min}..={max}"),
+            ParamKind::Bool => "true or false".into(),
+            ParamKind::Choice(c) => format!("one of {}", c.join(", ")),
+            ParamKind::Path => "a file path".into(),
+        }
+    }
+
+    fn parse(&self, technique: &str, text: &str) -> Result<Value> {
+        let bad = || {
+            Error::Parameter(format!(
+                "bad value '{text}' for parameter '{}' of '{technique}': expected {}",
+                self.name,
+                self.domain()
+            ))
+        };
+        Ok(match self.kind {
+            ParamKind::Float { min, max } => {
+                let v: f64 = text.trim().parse().map_err(|_| bad())?;
+                if !v.is_finite() || v < min || v > max {
+                    return Err(bad());
+                }
+                Value::Float(v)
+            }
+            ParamKind::Int { min, max } => {
+                let v: i64 = text.trim().parse().map_err(|_| bad())?;
+                if v < min || v > max {
+                    return Err(bad());
+                }
+                Value::Int(v)
+            }
+            ParamKind::Bool => match text.trim() {
+                "true" | "1" | "yes" | "on" => Value::Bool(true),
+                "false" | "0" | "no" | "off" => Value::Bool(false),
+                _ => return Err(bad()),
+            },
+            ParamKind::Choice(c) => {
+                if !c.contains(&text) {
+                    return Err(bad());
+                }
+                Value::Text(text.to_string())
+            }
+            ParamKind::Path => Value::Text(text.to_string()),
+        })
+    }
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum Value {
+    Float(f64),
+    Int(i64),
+    Bool(bool),
+    Text(String),
+}
+
+/// Parameter values of one technique instance: defaults overridden by `--set`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Params {
+    values: BTreeMap<&'static str, Value>,
+}
+
+impl Params {
+    /// Validates `sets` (key, value) against the technique's specs.
+    pub fn new(info: &TechniqueInfo, sets: &[(String, String)]) -> Result<Params> {
+        let mut values = BTreeMap::new();
+        for s in info.params {
+            values.insert(s.name, s.parse(info.name, s.default)?);
+        }
+        for (k, v) in sets {
+            let spec = info.params.iter().find(|s| s.name == k).ok_or_else(|| {
+                let valid: Vec<&str> = info.params.iter().map(|s| s.name).collect();
+                Error::Parameter(format!(
+                    "unknown parameter '{k}' for technique '{}'; valid: {}",
+                    info.name,
+                    if valid.is_empty() {
+                        "none".to_string()
+                    } else {
+                        valid.join(", ")
+                    }
+                ))
+            })?;
+            values.insert(spec.name, spec.parse(info.name, v)?);
+        }
+        Ok(Params { values })
+    }
+
+    pub fn f32(&self, name: &str) -> f32 {
+        match self.values.get(name) {
+            Some(Value::Float(v)) => *v as f32,
+            Some(Value::Int(v)) => *v as f32,
+            _ => 0.0,
+        }
+    }
+    pub fn int(&self, name: &str) -> i64 {
+        match self.values.get(name) {
+            Some(Value::Int(v)) => *v,
+            Some(Value::Float(v)) => *v as i64,
+            _ => 0,
+        }
+    }
+    pub fn bool(&self, name: &str) -> bool {
+        matches!(self.values.get(name), Some(Value::Bool(true)))
+    }
+    pub fn text(&self, name: &str) -> &str {
+        match self.values.get(name) {
+            Some(Value::Text(t)) => t,
+            _ => "",
+        }
+    }
+}
+
+/// Parses "key=value".
+pub fn parse_set(s: &str) -> Result<(String, String)> {
+    match s.split_once('=') {
+        Some((k, v)) if !k.trim().is_empty() => Ok((k.trim().to_string(), v.to_string())),
+        _ => Err(Error::Parameter(format!(
+            "bad --set '{s}': expected key=value"
+        ))),
+    }
+}
+
+/// What a technique gets when it is created.
+pub struct Setup<'a> {
+    pub ctx: &'a Context,
+    pub extent: vk::Extent2D,
+    /// Format of the output images (R8G8B8A8_SRGB for PNG, R32G32B32A32_SFLOAT for EXR).
+    pub color_format: vk::Format,
+    /// One output image per frame slot; frame `slot` renders into `outputs[slot]`.
+    pub outputs: &'a [&'a Image],
+    pub params: &'a Params,
+}
+
+impl Setup<'_> {
+    pub fn aspect(&self) -> f32 {
+        self.extent.width as f32 / self.extent.height as f32
+    }
+}
+
+/// The state a technique's last pass leaves the output in: ready for the readback copy. It is
+/// also the state the output is in when the next frame of the same slot begins.
+pub const OUTPUT_STATE: Access = Access::TransferRead;
+
+/// The output color attachment, cleared to `rgba`, with the before/after states of the contract.
+pub fn output_attachment(format: vk::Format, rgba: [f32; 4]) -> Attachment {
+    Attachment::color("output", format, rgba)
+        .before(OUTPUT_STATE)
+        .after(OUTPUT_STATE)
+}
+
+/// What a technique records into for one frame.
+pub struct Frame<'a> {
+    pub ctx: &'a Context,
+    pub cmd: vk::CommandBuffer,
+    pub slot: usize,
+    /// Seconds; drives animation deterministically.
+    pub time: f32,
+    pub extent: vk::Extent2D,
+    pub(crate) timer: &'a mut GpuTimer,
+}
+
+impl Frame<'_> {
+    /// Opens a named pass: a debug label region, two timestamps and a statistics query.
+    pub fn begin_pass(&mut self, name: &str) -> Result<()> {
+        self.timer.begin(self.cmd, name)
+    }
+    pub fn end_pass(&mut self) {
+        self.timer.end(self.cmd);
+    }
+}
+
+/// A technique instance: GPU objects created once, commands recorded per frame.
+pub trait Technique {
+    /// Records one frame into `frame.cmd`, writing `outputs[frame.slot]` and leaving it in
+    /// [`OUTPUT_STATE`].
+    fn record(&mut self, frame: &mut Frame) -> Result<()>;
+}
+
+/// A registered technique.
+#[derive(Clone, Copy)]
+pub struct TechniqueInfo {
+    /// Stable kebab-case name.
+    pub name: &'static str,
+    /// Book section, e.g. "9.6".
+    pub section: &'static str,
+    pub description: &'static str,
+    pub params: &'static [ParamSpec],
+    pub create: fn(&Setup) -> Result<Box<dyn Technique>>,
+}
+
+/// Every technique, in book order.
+pub fn registry() -> &'static [TechniqueInfo] {
+    crate::techniques::ALL
+}
+
+fn edit_distance(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut prev: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut cur = vec![i + 1; b.len() + 1];
+        for (j, cb) in b.iter().enumerate() {
+            cur[j + 1] = (prev[j] + usize::from(ca != *cb))
+                .min(prev[j + 1] + 1)
+                .min(cur[j] + 1);
+        }
+        prev = cur;
+    }
+    prev[b.len()]
+}
+
+/// Looks a technique up by name; an unknown name suggests the nearest ones.
+pub fn find(name: &str) -> Result<&'static TechniqueInfo> {
+    if let Some(t) = registry().iter().find(|t| t.name == name) {
+        return Ok(t);
+    }
+    let mut near: Vec<(usize, &str)> = registry()
+        .iter()
+        .map(|t| (edit_distance(name, t.name), t.name))
+        .filter(|(d, n)| *d <= 3 || n.contains(name))
+        .collect();
+    near.sort();
+    let hint = if near.is_empty() {
+        "; run `ashlar list` for the techniques".to_string()
+    } else {
+        format!(
+            "; did you mean {}?",
+            near.iter()
+                .take(3)
+                .map(|(_, n)| *n)
+                .collect::<Vec<_>>()
+                .join(", ")
+        )
+    };
+    Err(Error::UnknownTechnique {
+        name: name.to_string(),
+        hint,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_are_unique_kebab_case() {
+        let mut seen = std::collections::HashSet::new();
+        for t in registry() {
+            assert!(seen.insert(t.name), "duplicate {}", t.name);
+            assert!(t
+                .name
+                .chars()
+                .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '-'));
+            assert!(!t.section.is_empty() && !t.description.is_empty());
+            // Defaults must satisfy their own domain.
+            Params::new(t, &[]).unwrap_or_else(|e| panic!("{}: {e}", t.name));
+        }
+    }
+
+    #[test]
+    fn unknown_names_suggest_neighbours() {
+        let e = find("trianlge")
+            .err()
+            .map(|e| e.to_string())
+            .unwrap_or_default();
+        assert!(e.contains("did you mean triangle"), "{e}");
+    }
+
+    #[test]
+    fn bad_parameters_name_the_valid_ones() {
+        let t = find("knot-textured").unwrap();
+        let e = Params::new(t, &[("nope".into(), "1".into())])
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("valid:") && e.contains("repeat-v"), "{e}");
+        let e = Params::new(t, &[("repeat-v".into(), "abc".into())])
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("expected a number"), "{e}");
+        let e = Params::new(t, &[("repeat-v".into(), "1e9".into())])
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("expected a number in"), "{e}");
+        assert_eq!(
+            Params::new(t, &[("repeat-v".into(), "2".into())])
+                .unwrap()
+                .f32("repeat-v"),
+            2.0
+        );
+        assert!(parse_set("novalue").is_err());
+        assert_eq!(parse_set("a=b=c").unwrap(), ("a".into(), "b=c".into()));
+    }
+}

@@ -1,0 +1,173 @@
+//! Textures: loading with `image`, upload, mipmap generation on the GPU (a chain of
+//! `vkCmdBlitImage`s with a barrier between levels), and the procedural fieldstone texture.
+pub mod procedural;
+
+use crate::error::{Error, Result};
+use crate::vk::{Access, Buffer, BufferDesc, Context, Image, ImageDesc, MemoryLocation};
+use ash::vk;
+use std::path::Path;
+
+/// A sampled 2D texture with its full mip chain, left in `FragmentShaderRead`.
+pub struct Texture {
+    pub image: Image,
+}
+
+impl Texture {
+    /// Loads an image file (PNG, EXR, ...).
+    pub fn load(ctx: &Context, path: &Path, srgb: bool) -> Result<Texture> {
+        if !path.is_file() {
+            return Err(Error::Image {
+                path: path.to_path_buf(),
+                message: "texture file not found".into(),
+            });
+        }
+        let img = image::open(path).map_err(|e| Error::Image {
+            path: path.to_path_buf(),
+            message: e.to_string(),
+        })?;
+        let name = path
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        Self::from_rgba8(ctx, &img.to_rgba8(), srgb, &name)
+    }
+
+    /// Uploads RGBA8 pixels and generates the mip chain on the GPU.
+    pub fn from_rgba8(
+        ctx: &Context,
+        img: &image::RgbaImage,
+        srgb: bool,
+        name: &str,
+    ) -> Result<Texture> {
+        let (w, h) = img.dimensions();
+        let format = if srgb {
+            vk::Format::R8G8B8A8_SRGB
+        } else {
+            vk::Format::R8G8B8A8_UNORM
+        };
+        let desc = ImageDesc::new_2d(
+            w,
+            h,
+            format,
+            vk::ImageUsageFlags::SAMPLED
+                | vk::ImageUsageFlags::TRANSFER_DST
+                | vk::ImageUsageFlags::TRANSFER_SRC,
+        )
+        .full_mip_chain();
+        let image = Image::new(ctx, desc, name)?;
+        // Optimal-tiling images are always filled from a buffer; on unified memory this is the
+        // only copy made.
+        let staging = Buffer::new(
+            ctx,
+            BufferDesc::new(
+                img.as_raw().len() as u64,
+                vk::BufferUsageFlags::TRANSFER_SRC,
+            )
+            .location(MemoryLocation::CpuToGpu),
+            &format!("{name}.staging"),
+        )?;
+        staging.write(0, img.as_raw())?;
+        let levels = desc.mip_levels;
+        ctx.one_shot(&format!("upload+mips {name}"), |cmd| {
+            let d = ctx.device();
+            let range = |level: u32, count: u32| vk::ImageSubresourceRange {
+                aspect_mask: vk::ImageAspectFlags::COLOR,
+                base_mip_level: level,
+                level_count: count,
+                base_array_layer: 0,
+                layer_count: 1,
+            };
+            crate::vk::sync::image_barrier(
+                ctx,
+                cmd,
+                image.raw(),
+                range(0, levels),
+                Access::Nothing,
+                Access::TransferWrite,
+            );
+            let copy = [vk::BufferImageCopy::default()
+                .image_subresource(vk::ImageSubresourceLayers {
+                    aspect_mask: vk::ImageAspectFlags::COLOR,
+                    mip_level: 0,
+                    base_array_layer: 0,
+                    layer_count: 1,
+                })
+                .image_extent(vk::Extent3D {
+                    width: w,
+                    height: h,
+                    depth: 1,
+                })];
+            // SAFETY: image in TRANSFER_DST, staging alive until one_shot returns.
+            unsafe {
+                d.cmd_copy_buffer_to_image(
+                    cmd,
+                    staging.raw(),
+                    image.raw(),
+                    vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+                    &copy,
+                )
+            };
+            let (mut mw, mut mh) = (w as i32, h as i32);
+            for level in 1..levels {
+                // Level-1 becomes a blit source once written.
+                crate::vk::sync::image_barrier(
+                    ctx,
+                    cmd,
+                    image.raw(),
+                    range(level - 1, 1),
+                    Access::TransferWrite,
+                    Access::TransferRead,
+                );
+                let (nw, nh) = ((mw / 2).max(1), (mh / 2).max(1));
+                let blit = [vk::ImageBlit::default()
+                    .src_subresource(vk::ImageSubresourceLayers {
+                        aspect_mask: vk::ImageAspectFlags::COLOR,
+                        mip_level: level - 1,
+                        base_array_layer: 0,
+                        layer_count: 1,
+                    })
+                    .src_offsets([vk::Offset3D::default(), vk::Offset3D { x: mw, y: mh, z: 1 }])
+                    .dst_subresource(vk::ImageSubresourceLayers {
+                        aspect_mask: vk::ImageAspectFlags::COLOR,
+                        mip_level: level,
+                        base_array_layer: 0,
+                        layer_count: 1,
+                    })
+                    .dst_offsets([vk::Offset3D::default(), vk::Offset3D { x: nw, y: nh, z: 1 }])];
+                unsafe {
+                    d.cmd_blit_image(
+                        cmd,
+                        image.raw(),
+                        vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+                        image.raw(),
+                        vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+                        &blit,
+                        vk::Filter::LINEAR,
+                    )
+                };
+                (mw, mh) = (nw, nh);
+            }
+            // All levels but the last are TRANSFER_SRC now; the last is TRANSFER_DST.
+            if levels > 1 {
+                crate::vk::sync::image_barrier(
+                    ctx,
+                    cmd,
+                    image.raw(),
+                    range(0, levels - 1),
+                    Access::TransferRead,
+                    Access::FragmentShaderRead,
+                );
+            }
+            crate::vk::sync::image_barrier(
+                ctx,
+                cmd,
+                image.raw(),
+                range(levels - 1, 1),
+                Access::TransferWrite,
+                Access::FragmentShaderRead,
+            );
+            Ok(())
+        })?;
+        Ok(Texture { image })
+    }
+}

@@ -1,0 +1,963 @@
+//! Instance, physical-device choice, logical device and queue: everything headless, no surface.
+//!
+//! The [`Context`] is a cheap handle (`Arc`) to the device. Every resource keeps one, so the
+//! device outlives all of its objects; dropped objects wait in a deferred-destruction list until
+//! the submission that may still use them has finished (see [`Context::defer`]).
+use super::memory::{AllocatorBackend, AllocatorKind};
+use crate::error::{Error, Result, VkCall};
+use ash::vk;
+use std::ffi::{c_char, c_void, CStr, CString};
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::{Arc, Mutex, MutexGuard};
+
+const VALIDATION_LAYER: &CStr = c"VK_LAYER_KHRONOS_validation";
+
+/// How to choose the device and what to turn on.
+#[derive(Clone, Debug, Default)]
+pub struct ContextOptions {
+    /// Khronos validation with synchronization validation; messages are collected.
+    pub validation: bool,
+    /// Device index or a case-insensitive substring of its name; falls back to `ASHLAR_DEVICE`.
+    pub device: Option<String>,
+    pub allocator: AllocatorKind,
+    /// Directory of GLSL sources compiled at run time instead of the embedded SPIR-V.
+    pub shader_dir: Option<PathBuf>,
+    /// Keep the pipeline cache in memory only (tests use this so runs are independent).
+    pub no_pipeline_cache_file: bool,
+}
+
+/// Optional device features the book's techniques need, enabled when the device has them.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Features {
+    pub geometry_shader: bool,
+    pub tessellation_shader: bool,
+    pub fill_mode_non_solid: bool,
+    pub sampler_anisotropy: bool,
+    pub pipeline_statistics_query: bool,
+    pub multi_draw_indirect: bool,
+    pub wide_lines: bool,
+    pub transform_feedback: bool,
+}
+
+impl Features {
+    pub fn list(&self) -> [(&'static str, bool); 8] {
+        [
+            ("geometryShader", self.geometry_shader),
+            ("tessellationShader", self.tessellation_shader),
+            ("fillModeNonSolid", self.fill_mode_non_solid),
+            ("samplerAnisotropy", self.sampler_anisotropy),
+            ("pipelineStatisticsQuery", self.pipeline_statistics_query),
+            ("multiDrawIndirect", self.multi_draw_indirect),
+            ("wideLines", self.wide_lines),
+            ("VK_EXT_transform_feedback", self.transform_feedback),
+        ]
+    }
+}
+
+/// What `ashlar info` reports of one physical device.
+#[derive(Clone, Debug)]
+pub struct DeviceReport {
+    pub index: usize,
+    pub name: String,
+    pub device_type: String,
+    pub api_version: String,
+    pub driver_name: String,
+    pub driver_info: String,
+    pub vendor_id: u32,
+    pub device_id: u32,
+    pub features: Features,
+    pub limits: Vec<(&'static str, String)>,
+    pub selected: bool,
+}
+
+struct ValidationSink {
+    messages: Mutex<Vec<String>>,
+}
+
+/// Objects whose destruction waits for the GPU.
+pub(crate) enum Deferred {
+    Buffer(vk::Buffer, super::memory::Allocation),
+    Image(vk::Image, super::memory::Allocation),
+    ImageView(vk::ImageView),
+    Sampler(vk::Sampler),
+    Pipeline(vk::Pipeline),
+    PipelineLayout(vk::PipelineLayout),
+    SetLayout(vk::DescriptorSetLayout),
+    DescriptorPool(vk::DescriptorPool),
+    RenderPass(vk::RenderPass),
+    Framebuffer(vk::Framebuffer),
+    QueryPool(vk::QueryPool),
+}
+
+pub(crate) struct Shared {
+    _entry: ash::Entry,
+    pub(crate) instance: ash::Instance,
+    debug_instance: Option<ash::ext::debug_utils::Instance>,
+    messenger: vk::DebugUtilsMessengerEXT,
+    validation: Option<Box<ValidationSink>>,
+    pub(crate) physical: vk::PhysicalDevice,
+    pub(crate) properties: vk::PhysicalDeviceProperties,
+    pub(crate) memory_properties: vk::PhysicalDeviceMemoryProperties,
+    pub(crate) features: Features,
+    pub(crate) device: ash::Device,
+    pub(crate) debug_device: Option<ash::ext::debug_utils::Device>,
+    pub(crate) queue: Mutex<vk::Queue>,
+    pub(crate) queue_family: u32,
+    pub(crate) allocator: std::mem::ManuallyDrop<AllocatorBackend>,
+    timeline: vk::Semaphore,
+    submitted: AtomicU64,
+    deferred: Mutex<Vec<(u64, Deferred)>>,
+    pub(crate) pipeline_cache: vk::PipelineCache,
+    pipeline_cache_path: Option<PathBuf>,
+    pub(crate) shader_dir: Option<PathBuf>,
+    one_shot_pool: Mutex<vk::CommandPool>,
+    pub(crate) unified_host_memory: bool,
+}
+
+/// Handle to the Vulkan device and everything that lives as long as it.
+#[derive(Clone)]
+pub struct Context {
+    pub(crate) shared: Arc<Shared>,
+}
+
+unsafe extern "system" fn debug_callback(
+    severity: vk::DebugUtilsMessageSeverityFlagsEXT,
+    kind: vk::DebugUtilsMessageTypeFlagsEXT,
+    data: *const vk::DebugUtilsMessengerCallbackDataEXT<'_>,
+    user: *mut c_void,
+) -> vk::Bool32 {
+    // SAFETY: the layer passes valid callback data; `user` is the boxed sink owned by `Shared`,
+    // which outlives the messenger.
+    let message = unsafe {
+        data.as_ref()
+            .and_then(|d| d.message_as_c_str())
+            .map(|m| m.to_string_lossy().into_owned())
+            .unwrap_or_default()
+    };
+    let text = format!("[{severity:?} {kind:?}] {message}");
+    // Performance hints (e.g. a vertex output one fragment shader of several ignores) are
+    // logged, not counted: only validation and general warnings/errors fail a run.
+    if kind == vk::DebugUtilsMessageTypeFlagsEXT::PERFORMANCE {
+        log::info!("{text}");
+        return vk::FALSE;
+    }
+    if severity.contains(vk::DebugUtilsMessageSeverityFlagsEXT::ERROR) {
+        log::error!("{text}");
+    } else {
+        log::warn!("{text}");
+    }
+    if let Some(sink) = unsafe { (user as *const ValidationSink).as_ref() } {
+        if let Ok(mut m) = sink.messages.lock() {
+            m.push(text);
+        }
+    }
+    vk::FALSE
+}
+
+fn device_type_name(t: vk::PhysicalDeviceType) -> &'static str {
+    match t {
+        vk::PhysicalDeviceType::DISCRETE_GPU => "discrete",
+        vk::PhysicalDeviceType::INTEGRATED_GPU => "integrated",
+        vk::PhysicalDeviceType::VIRTUAL_GPU => "virtual",
+        vk::PhysicalDeviceType::CPU => "cpu",
+        _ => "other",
+    }
+}
+
+fn type_rank(t: vk::PhysicalDeviceType) -> u32 {
+    match t {
+        vk::PhysicalDeviceType::DISCRETE_GPU => 0,
+        vk::PhysicalDeviceType::INTEGRATED_GPU => 1,
+        vk::PhysicalDeviceType::VIRTUAL_GPU => 2,
+        vk::PhysicalDeviceType::CPU => 3,
+        _ => 4,
+    }
+}
+
+fn version_string(v: u32) -> String {
+    format!(
+        "{}.{}.{}",
+        vk::api_version_major(v),
+        vk::api_version_minor(v),
+        vk::api_version_patch(v)
+    )
+}
+
+fn c_name(raw: &[c_char]) -> String {
+    // SAFETY-free: the array is NUL-terminated by the spec; fall back to lossy bytes.
+    let bytes: Vec<u8> = raw
+        .iter()
+        .take_while(|&&c| c != 0)
+        .map(|&c| c as u8)
+        .collect();
+    String::from_utf8_lossy(&bytes).into_owned()
+}
+
+fn load_entry() -> Result<ash::Entry> {
+    // SAFETY: loading the system's Vulkan loader; no other thread is initialising it.
+    unsafe { ash::Entry::load() }.map_err(|e| Error::Loader(e.to_string()))
+}
+
+struct Candidate {
+    physical: vk::PhysicalDevice,
+    properties: vk::PhysicalDeviceProperties,
+    name: String,
+    queue_family: u32,
+}
+
+fn candidates(instance: &ash::Instance) -> Result<Vec<Candidate>> {
+    // SAFETY: valid instance.
+    let physicals =
+        unsafe { instance.enumerate_physical_devices() }.call("vkEnumeratePhysicalDevices")?;
+    let mut out = Vec::new();
+    for physical in physicals {
+        // SAFETY: handles come from the instance above.
+        let properties = unsafe { instance.get_physical_device_properties(physical) };
+        if properties.api_version < vk::API_VERSION_1_2 {
+            continue;
+        }
+        let families = unsafe { instance.get_physical_device_queue_family_properties(physical) };
+        let want = vk::QueueFlags::GRAPHICS | vk::QueueFlags::COMPUTE;
+        let Some(queue_family) = families
+            .iter()
+            .position(|f| f.queue_flags.contains(want) && f.timestamp_valid_bits > 0)
+            .or_else(|| families.iter().position(|f| f.queue_flags.contains(want)))
+        else {
+            continue;
+        };
+        out.push(Candidate {
+            physical,
+            name: c_name(&properties.device_name),
+            properties,
+            queue_family: queue_family as u32,
+        });
+    }
+    Ok(out)
+}
+
+fn choose(cands: &[Candidate], selector: Option<&str>) -> Result<usize> {
+    if cands.is_empty() {
+        return Err(Error::NoDevice);
+    }
+    match selector {
+        Some(sel) => {
+            let found = match sel.parse::<usize>() {
+                Ok(i) if i < cands.len() => Some(i),
+                Ok(_) => None,
+                Err(_) => {
+                    let s = sel.to_lowercase();
+                    cands
+                        .iter()
+                        .position(|c| c.name.to_lowercase().contains(&s))
+                }
+            };
+            found.ok_or_else(|| Error::DeviceNotFound {
+                selector: sel.to_string(),
+                available: cands
+                    .iter()
+                    .enumerate()
+                    .map(|(i, c)| format!("{i}: {}", c.name))
+                    .collect::<Vec<_>>()
+                    .join(", "),
+            })
+        }
+        None => Ok((0..cands.len())
+            .min_by_key(|&i| (type_rank(cands[i].properties.device_type), i))
+            .unwrap_or(0)),
+    }
+}
+
+fn query_features(instance: &ash::Instance, physical: vk::PhysicalDevice) -> (Features, bool) {
+    // SAFETY: valid handles; chained structs live on this stack frame.
+    let base = unsafe { instance.get_physical_device_features(physical) };
+    let exts =
+        unsafe { instance.enumerate_device_extension_properties(physical) }.unwrap_or_default();
+    let has_xfb = exts
+        .iter()
+        .any(|e| e.extension_name_as_c_str() == Ok(ash::ext::transform_feedback::NAME));
+    let mut xfb = vk::PhysicalDeviceTransformFeedbackFeaturesEXT::default();
+    if has_xfb {
+        let mut f2 = vk::PhysicalDeviceFeatures2::default().push_next(&mut xfb);
+        unsafe { instance.get_physical_device_features2(physical, &mut f2) };
+    }
+    let mut v12 = vk::PhysicalDeviceVulkan12Features::default();
+    let mut f2 = vk::PhysicalDeviceFeatures2::default().push_next(&mut v12);
+    unsafe { instance.get_physical_device_features2(physical, &mut f2) };
+    (
+        Features {
+            geometry_shader: base.geometry_shader == vk::TRUE,
+            tessellation_shader: base.tessellation_shader == vk::TRUE,
+            fill_mode_non_solid: base.fill_mode_non_solid == vk::TRUE,
+            sampler_anisotropy: base.sampler_anisotropy == vk::TRUE,
+            pipeline_statistics_query: base.pipeline_statistics_query == vk::TRUE,
+            multi_draw_indirect: base.multi_draw_indirect == vk::TRUE,
+            wide_lines: base.wide_lines == vk::TRUE,
+            transform_feedback: has_xfb && xfb.transform_feedback == vk::TRUE,
+        },
+        v12.timeline_semaphore == vk::TRUE,
+    )
+}
+
+fn driver_strings(instance: &ash::Instance, physical: vk::PhysicalDevice) -> (String, String) {
+    let mut driver = vk::PhysicalDeviceDriverProperties::default();
+    let mut p2 = vk::PhysicalDeviceProperties2::default().push_next(&mut driver);
+    // SAFETY: valid handles, chain on the stack.
+    unsafe { instance.get_physical_device_properties2(physical, &mut p2) };
+    (c_name(&driver.driver_name), c_name(&driver.driver_info))
+}
+
+fn limits_of(p: &vk::PhysicalDeviceProperties) -> Vec<(&'static str, String)> {
+    let l = &p.limits;
+    vec![
+        ("maxImageDimension2D", l.max_image_dimension2_d.to_string()),
+        ("maxFramebufferWidth", l.max_framebuffer_width.to_string()),
+        ("maxFramebufferHeight", l.max_framebuffer_height.to_string()),
+        (
+            "maxPushConstantsSize",
+            l.max_push_constants_size.to_string(),
+        ),
+        ("maxColorAttachments", l.max_color_attachments.to_string()),
+        (
+            "maxBoundDescriptorSets",
+            l.max_bound_descriptor_sets.to_string(),
+        ),
+        ("maxSamplerAnisotropy", l.max_sampler_anisotropy.to_string()),
+        (
+            "maxTessellationGenerationLevel",
+            l.max_tessellation_generation_level.to_string(),
+        ),
+        (
+            "maxGeometryOutputVertices",
+            l.max_geometry_output_vertices.to_string(),
+        ),
+        (
+            "maxComputeWorkGroupInvocations",
+            l.max_compute_work_group_invocations.to_string(),
+        ),
+        ("timestampPeriod", format!("{} ns", l.timestamp_period)),
+        (
+            "timestampComputeAndGraphics",
+            (l.timestamp_compute_and_graphics == vk::TRUE).to_string(),
+        ),
+        ("lineWidthRange", format!("{:?}", l.line_width_range)),
+    ]
+}
+
+/// Lists the Vulkan devices without creating one (for `ashlar info`).
+pub fn enumerate_devices(selector: Option<&str>) -> Result<(String, Vec<DeviceReport>)> {
+    let entry = load_entry()?;
+    let app = vk::ApplicationInfo::default().api_version(vk::API_VERSION_1_2);
+    let info = vk::InstanceCreateInfo::default().application_info(&app);
+    // SAFETY: plain instance, destroyed below.
+    let instance = unsafe { entry.create_instance(&info, None) }.call("vkCreateInstance")?;
+    let loader_version = unsafe { entry.try_enumerate_instance_version() }
+        .ok()
+        .flatten()
+        .map(version_string)
+        .unwrap_or_else(|| "1.0".into());
+    let result = (|| {
+        let cands = candidates(&instance)?;
+        let env = std::env::var("ASHLAR_DEVICE").ok();
+        let chosen = choose(&cands, selector.or(env.as_deref()))?;
+        Ok(cands
+            .iter()
+            .enumerate()
+            .map(|(i, c)| {
+                let (features, _) = query_features(&instance, c.physical);
+                let (driver_name, driver_info) = driver_strings(&instance, c.physical);
+                DeviceReport {
+                    index: i,
+                    name: c.name.clone(),
+                    device_type: device_type_name(c.properties.device_type).into(),
+                    api_version: version_string(c.properties.api_version),
+                    driver_name,
+                    driver_info,
+                    vendor_id: c.properties.vendor_id,
+                    device_id: c.properties.device_id,
+                    features,
+                    limits: limits_of(&c.properties),
+                    selected: i == chosen,
+                }
+            })
+            .collect())
+    })();
+    // SAFETY: no child objects remain.
+    unsafe { instance.destroy_instance(None) };
+    result.map(|r| (loader_version, r))
+}
+
+fn pipeline_cache_path(props: &vk::PhysicalDeviceProperties) -> Option<PathBuf> {
+    let base = std::env::var_os("XDG_CACHE_HOME")
+        .map(PathBuf::from)
+        .or_else(|| std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".cache")))?;
+    let uuid: String = props
+        .pipeline_cache_uuid
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect();
+    Some(base.join("ashlar").join(format!(
+        "pipelines-{uuid}-{:08x}-{:08x}.bin",
+        props.device_id, props.driver_version
+    )))
+}
+
+impl Context {
+    pub fn new(options: &ContextOptions) -> Result<Context> {
+        let entry = load_entry()?;
+        let layers = unsafe { entry.enumerate_instance_layer_properties() }
+            .call("vkEnumerateInstanceLayerProperties")?;
+        let has_layer = layers
+            .iter()
+            .any(|l| l.layer_name_as_c_str() == Ok(VALIDATION_LAYER));
+        if options.validation && !has_layer {
+            return Err(Error::NoValidationLayer);
+        }
+        let available = unsafe { entry.enumerate_instance_extension_properties(None) }
+            .call("vkEnumerateInstanceExtensionProperties")?;
+        let mut has_debug_utils = available
+            .iter()
+            .any(|e| e.extension_name_as_c_str() == Ok(ash::ext::debug_utils::NAME));
+        let mut has_validation_features = false;
+        if options.validation {
+            let layer_exts =
+                unsafe { entry.enumerate_instance_extension_properties(Some(VALIDATION_LAYER)) }
+                    .call("vkEnumerateInstanceExtensionProperties")?;
+            has_debug_utils |= layer_exts
+                .iter()
+                .any(|e| e.extension_name_as_c_str() == Ok(ash::ext::debug_utils::NAME));
+            has_validation_features = layer_exts
+                .iter()
+                .any(|e| e.extension_name_as_c_str() == Ok(ash::ext::validation_features::NAME));
+        }
+        let mut extensions: Vec<*const c_char> = Vec::new();
+        if has_debug_utils {
+            extensions.push(ash::ext::debug_utils::NAME.as_ptr());
+        }
+        if has_validation_features {
+            extensions.push(ash::ext::validation_features::NAME.as_ptr());
+        }
+        let layer_names = [VALIDATION_LAYER.as_ptr()];
+        let app_name = CString::new("ashlar").unwrap_or_default();
+        let app = vk::ApplicationInfo::default()
+            .application_name(&app_name)
+            .engine_name(&app_name)
+            .api_version(vk::API_VERSION_1_2);
+        let enables = [vk::ValidationFeatureEnableEXT::SYNCHRONIZATION_VALIDATION];
+        let mut vfeatures =
+            vk::ValidationFeaturesEXT::default().enabled_validation_features(&enables);
+        let sink = options.validation.then(|| {
+            Box::new(ValidationSink {
+                messages: Mutex::new(Vec::new()),
+            })
+        });
+        let severity = vk::DebugUtilsMessageSeverityFlagsEXT::WARNING
+            | vk::DebugUtilsMessageSeverityFlagsEXT::ERROR;
+        let types = vk::DebugUtilsMessageTypeFlagsEXT::VALIDATION
+            | vk::DebugUtilsMessageTypeFlagsEXT::GENERAL
+            | vk::DebugUtilsMessageTypeFlagsEXT::PERFORMANCE;
+        let user_ptr = sink
+            .as_ref()
+            .map(|s| s.as_ref() as *const ValidationSink as *mut c_void)
+            .unwrap_or(std::ptr::null_mut());
+        let mut messenger_info = vk::DebugUtilsMessengerCreateInfoEXT::default()
+            .message_severity(severity)
+            .message_type(types)
+            .pfn_user_callback(Some(debug_callback))
+            .user_data(user_ptr);
+        let mut info = vk::InstanceCreateInfo::default()
+            .application_info(&app)
+            .enabled_extension_names(&extensions);
+        if options.validation {
+            info = info.enabled_layer_names(&layer_names);
+            if has_validation_features {
+                info = info.push_next(&mut vfeatures);
+            }
+            if has_debug_utils {
+                // Also catches messages from vkCreateInstance/vkDestroyInstance themselves.
+                info = info.push_next(&mut messenger_info);
+            }
+        }
+        // SAFETY: all pointers in `info` point at locals that outlive the call.
+        let instance = unsafe { entry.create_instance(&info, None) }.call("vkCreateInstance")?;
+        let debug_instance =
+            has_debug_utils.then(|| ash::ext::debug_utils::Instance::new(&entry, &instance));
+        let messenger = match (&debug_instance, options.validation) {
+            (Some(di), true) => {
+                let mi = vk::DebugUtilsMessengerCreateInfoEXT::default()
+                    .message_severity(severity)
+                    .message_type(types)
+                    .pfn_user_callback(Some(debug_callback))
+                    .user_data(user_ptr);
+                // SAFETY: the sink outlives the messenger (both owned by Shared, messenger destroyed first).
+                unsafe { di.create_debug_utils_messenger(&mi, None) }
+                    .call("vkCreateDebugUtilsMessengerEXT")?
+            }
+            _ => vk::DebugUtilsMessengerEXT::null(),
+        };
+        let destroy_instance = |instance: &ash::Instance| unsafe {
+            if let Some(di) = &debug_instance {
+                if messenger != vk::DebugUtilsMessengerEXT::null() {
+                    di.destroy_debug_utils_messenger(messenger, None);
+                }
+            }
+            instance.destroy_instance(None);
+        };
+        let cands = match candidates(&instance) {
+            Ok(c) => c,
+            Err(e) => {
+                destroy_instance(&instance);
+                return Err(e);
+            }
+        };
+        let env = std::env::var("ASHLAR_DEVICE").ok();
+        let selector = options.device.as_deref().or(env.as_deref());
+        let chosen = match choose(&cands, selector) {
+            Ok(c) => c,
+            Err(e) => {
+                destroy_instance(&instance);
+                return Err(e);
+            }
+        };
+        let cand = &cands[chosen];
+        let physical = cand.physical;
+        let (features, timeline_ok) = query_features(&instance, physical);
+        if !timeline_ok {
+            destroy_instance(&instance);
+            return Err(Error::Unsupported(format!(
+                "device '{}' lacks timeline semaphores (Vulkan 1.2)",
+                cand.name
+            )));
+        }
+        let base = vk::PhysicalDeviceFeatures::default()
+            .geometry_shader(features.geometry_shader)
+            .tessellation_shader(features.tessellation_shader)
+            .fill_mode_non_solid(features.fill_mode_non_solid)
+            .sampler_anisotropy(features.sampler_anisotropy)
+            .pipeline_statistics_query(features.pipeline_statistics_query)
+            .multi_draw_indirect(features.multi_draw_indirect)
+            .wide_lines(features.wide_lines);
+        let mut v12 = vk::PhysicalDeviceVulkan12Features::default().timeline_semaphore(true);
+        let mut xfb = vk::PhysicalDeviceTransformFeedbackFeaturesEXT::default()
+            .transform_feedback(features.transform_feedback);
+        let mut device_exts: Vec<*const c_char> = Vec::new();
+        if features.transform_feedback {
+            device_exts.push(ash::ext::transform_feedback::NAME.as_ptr());
+        }
+        let priorities = [1.0f32];
+        let queue_info = [vk::DeviceQueueCreateInfo::default()
+            .queue_family_index(cand.queue_family)
+            .queue_priorities(&priorities)];
+        let mut dinfo = vk::DeviceCreateInfo::default()
+            .queue_create_infos(&queue_info)
+            .enabled_extension_names(&device_exts)
+            .enabled_features(&base)
+            .push_next(&mut v12);
+        if features.transform_feedback {
+            dinfo = dinfo.push_next(&mut xfb);
+        }
+        // SAFETY: pointers in dinfo reference locals.
+        let device = match unsafe { instance.create_device(physical, &dinfo, None) } {
+            Ok(d) => d,
+            Err(result) => {
+                destroy_instance(&instance);
+                return Err(Error::Vulkan {
+                    call: "vkCreateDevice",
+                    result,
+                });
+            }
+        };
+        // From here on, Shared's Drop tears everything down.
+        let queue = unsafe { device.get_device_queue(cand.queue_family, 0) };
+        let memory_properties = unsafe { instance.get_physical_device_memory_properties(physical) };
+        let unified_host_memory = super::memory::is_unified(&memory_properties);
+        let allocator = AllocatorBackend::new(options.allocator, &instance, &device, physical);
+        let allocator = match allocator {
+            Ok(a) => a,
+            Err(e) => {
+                unsafe { device.destroy_device(None) };
+                destroy_instance(&instance);
+                return Err(e);
+            }
+        };
+        let debug_device = debug_instance
+            .as_ref()
+            .map(|_| ash::ext::debug_utils::Device::new(&instance, &device));
+        let mut type_info = vk::SemaphoreTypeCreateInfo::default()
+            .semaphore_type(vk::SemaphoreType::TIMELINE)
+            .initial_value(0);
+        let sinfo = vk::SemaphoreCreateInfo::default().push_next(&mut type_info);
+        let timeline = unsafe { device.create_semaphore(&sinfo, None) };
+        let pool_info = vk::CommandPoolCreateInfo::default()
+            .queue_family_index(cand.queue_family)
+            .flags(
+                vk::CommandPoolCreateFlags::TRANSIENT
+                    | vk::CommandPoolCreateFlags::RESET_COMMAND_BUFFER,
+            );
+        let one_shot_pool = unsafe { device.create_command_pool(&pool_info, None) };
+        let cache_path = if options.no_pipeline_cache_file {
+            None
+        } else {
+            pipeline_cache_path(&cand.properties)
+        };
+        let cache_data = cache_path
+            .as_ref()
+            .and_then(|p| std::fs::read(p).ok())
+            .unwrap_or_default();
+        let cache_info = vk::PipelineCacheCreateInfo::default().initial_data(&cache_data);
+        let pipeline_cache =
+            unsafe { device.create_pipeline_cache(&cache_info, None) }.or_else(|_| {
+                // A stale or corrupt cache file: start empty.
+                unsafe {
+                    device.create_pipeline_cache(&vk::PipelineCacheCreateInfo::default(), None)
+                }
+            });
+        let shared = Shared {
+            _entry: entry,
+            instance,
+            debug_instance,
+            messenger,
+            validation: sink,
+            physical,
+            properties: cand.properties,
+            memory_properties,
+            features,
+            device,
+            debug_device,
+            queue: Mutex::new(queue),
+            queue_family: cand.queue_family,
+            allocator: std::mem::ManuallyDrop::new(allocator),
+            timeline: timeline.unwrap_or_default(),
+            submitted: AtomicU64::new(0),
+            deferred: Mutex::new(Vec::new()),
+            pipeline_cache: pipeline_cache.unwrap_or_default(),
+            pipeline_cache_path: cache_path,
+            shader_dir: options.shader_dir.clone(),
+            one_shot_pool: Mutex::new(one_shot_pool.unwrap_or_default()),
+            unified_host_memory,
+        };
+        // Errors of the last three creations are reported only now, so Shared cleans up.
+        timeline.call("vkCreateSemaphore")?;
+        one_shot_pool.call("vkCreateCommandPool")?;
+        pipeline_cache.call("vkCreatePipelineCache")?;
+        let ctx = Context {
+            shared: Arc::new(shared),
+        };
+        ctx.set_name(ctx.shared.timeline, "ashlar.timeline");
+        ctx.set_name(*lock(&ctx.shared.one_shot_pool), "ashlar.one-shot-pool");
+        ctx.set_name(ctx.shared.pipeline_cache, "ashlar.pipeline-cache");
+        ctx.set_name(ctx.shared.device.handle(), "ashlar.device");
+        ctx.set_name(queue, "ashlar.queue");
+        log::info!(
+            "device: {} ({}), allocator: {:?}",
+            cand.name,
+            device_type_name(cand.properties.device_type),
+            options.allocator
+        );
+        Ok(ctx)
+    }
+
+    pub fn device(&self) -> &ash::Device {
+        &self.shared.device
+    }
+    pub fn instance(&self) -> &ash::Instance {
+        &self.shared.instance
+    }
+    pub fn physical_device(&self) -> vk::PhysicalDevice {
+        self.shared.physical
+    }
+    pub fn properties(&self) -> &vk::PhysicalDeviceProperties {
+        &self.shared.properties
+    }
+    pub fn limits(&self) -> &vk::PhysicalDeviceLimits {
+        &self.shared.properties.limits
+    }
+    pub fn device_name(&self) -> String {
+        c_name(&self.shared.properties.device_name)
+    }
+    pub fn memory_properties(&self) -> &vk::PhysicalDeviceMemoryProperties {
+        &self.shared.memory_properties
+    }
+    pub fn features(&self) -> Features {
+        self.shared.features
+    }
+    pub fn allocator_kind(&self) -> AllocatorKind {
+        self.shared.allocator.kind()
+    }
+    pub fn queue_family(&self) -> u32 {
+        self.shared.queue_family
+    }
+    /// True when all device memory is host-visible (lavapipe, most integrated GPUs): uploads
+    /// and readbacks map the resource directly instead of going through a staging buffer.
+    pub fn unified_host_memory(&self) -> bool {
+        self.shared.unified_host_memory
+    }
+    pub fn validation_enabled(&self) -> bool {
+        self.shared.validation.is_some()
+    }
+
+    /// Validation messages collected since the last call.
+    pub fn take_validation_messages(&self) -> Vec<String> {
+        self.shared
+            .validation
+            .as_ref()
+            .map(|s| std::mem::take(&mut *lock(&s.messages)))
+            .unwrap_or_default()
+    }
+
+    /// Turns collected validation messages into an error.
+    pub fn check_validation(&self) -> Result<()> {
+        let m = self.take_validation_messages();
+        if m.is_empty() {
+            Ok(())
+        } else {
+            Err(Error::Validation {
+                count: m.len(),
+                messages: m.join("\n"),
+            })
+        }
+    }
+
+    /// Like [`Context::check_validation`], a no-op when validation is off.
+    pub fn check_validation_if_enabled(&self) -> Result<()> {
+        if self.validation_enabled() {
+            self.check_validation()
+        } else {
+            Ok(())
+        }
+    }
+
+    /// Gives a Vulkan object a debug-utils name (shown by validation messages and RenderDoc).
+    pub fn set_name<H: vk::Handle>(&self, handle: H, name: &str) {
+        let Some(dd) = &self.shared.debug_device else {
+            return;
+        };
+        let Ok(cname) = CString::new(name) else {
+            return;
+        };
+        let info = vk::DebugUtilsObjectNameInfoEXT::default()
+            .object_handle(handle)
+            .object_name(&cname);
+        // SAFETY: handle belongs to this device; naming failure is harmless.
+        let _ = unsafe { dd.set_debug_utils_object_name(&info) };
+    }
+
+    pub(crate) fn begin_label(&self, cmd: vk::CommandBuffer, name: &str) {
+        if let (Some(dd), Ok(c)) = (&self.shared.debug_device, CString::new(name)) {
+            let label = vk::DebugUtilsLabelEXT::default().label_name(&c);
+            // SAFETY: cmd is recording.
+            unsafe { dd.cmd_begin_debug_utils_label(cmd, &label) };
+        }
+    }
+    pub(crate) fn end_label(&self, cmd: vk::CommandBuffer) {
+        if let Some(dd) = &self.shared.debug_device {
+            // SAFETY: paired with begin_label.
+            unsafe { dd.cmd_end_debug_utils_label(cmd) };
+        }
+    }
+
+    /// Submits recorded command buffers; returns the timeline value that signals completion.
+    pub fn submit(&self, cmds: &[vk::CommandBuffer]) -> Result<u64> {
+        let queue = lock(&self.shared.queue);
+        let value = self.shared.submitted.load(Ordering::SeqCst) + 1;
+        let values = [value];
+        let mut tl = vk::TimelineSemaphoreSubmitInfo::default().signal_semaphore_values(&values);
+        let sems = [self.shared.timeline];
+        let info = [vk::SubmitInfo::default()
+            .command_buffers(cmds)
+            .signal_semaphores(&sems)
+            .push_next(&mut tl)];
+        // SAFETY: externally synchronised by the queue mutex.
+        unsafe {
+            self.shared
+                .device
+                .queue_submit(*queue, &info, vk::Fence::null())
+        }
+        .map_err(|r| match r {
+            vk::Result::ERROR_DEVICE_LOST => Error::DeviceLost {
+                pass: "submit".into(),
+            },
+            result => Error::Vulkan {
+                call: "vkQueueSubmit",
+                result,
+            },
+        })?;
+        self.shared.submitted.store(value, Ordering::SeqCst);
+        drop(queue);
+        self.collect_garbage();
+        Ok(value)
+    }
+
+    /// The timeline value the GPU has finished.
+    pub fn completed(&self) -> u64 {
+        // SAFETY: valid semaphore.
+        unsafe {
+            self.shared
+                .device
+                .get_semaphore_counter_value(self.shared.timeline)
+        }
+        .unwrap_or(0)
+    }
+
+    /// Waits until submission `value` has completed.
+    pub fn wait(&self, value: u64) -> Result<()> {
+        let sems = [self.shared.timeline];
+        let values = [value];
+        let info = vk::SemaphoreWaitInfo::default()
+            .semaphores(&sems)
+            .values(&values);
+        // SAFETY: valid semaphore.
+        unsafe { self.shared.device.wait_semaphores(&info, u64::MAX) }.map_err(|r| match r {
+            vk::Result::ERROR_DEVICE_LOST => Error::DeviceLost {
+                pass: format!("submission {value}"),
+            },
+            result => Error::Vulkan {
+                call: "vkWaitSemaphores",
+                result,
+            },
+        })?;
+        self.collect_garbage();
+        Ok(())
+    }
+
+    /// Waits for all submitted work.
+    pub fn wait_idle(&self) -> Result<()> {
+        self.wait(self.shared.submitted.load(Ordering::SeqCst))
+    }
+
+    /// Records, submits and waits for a one-off command buffer (uploads, mip generation).
+    pub fn one_shot<F>(&self, name: &str, record: F) -> Result<()>
+    where
+        F: FnOnce(vk::CommandBuffer) -> Result<()>,
+    {
+        let pool = lock(&self.shared.one_shot_pool);
+        let info = vk::CommandBufferAllocateInfo::default()
+            .command_pool(*pool)
+            .level(vk::CommandBufferLevel::PRIMARY)
+            .command_buffer_count(1);
+        let dev = &self.shared.device;
+        // SAFETY: pool is externally synchronised by its mutex, held until the work is done.
+        let cmd =
+            unsafe { dev.allocate_command_buffers(&info) }.call("vkAllocateCommandBuffers")?[0];
+        self.set_name(cmd, name);
+        let result = (|| {
+            unsafe {
+                dev.begin_command_buffer(
+                    cmd,
+                    &vk::CommandBufferBeginInfo::default()
+                        .flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT),
+                )
+            }
+            .call("vkBeginCommandBuffer")?;
+            self.begin_label(cmd, name);
+            record(cmd)?;
+            self.end_label(cmd);
+            unsafe { dev.end_command_buffer(cmd) }.call("vkEndCommandBuffer")?;
+            let v = self.submit(&[cmd])?;
+            self.wait(v)
+        })();
+        // On error the buffer may still be pending: wait before freeing.
+        if result.is_err() {
+            let _ = unsafe { dev.device_wait_idle() };
+        }
+        unsafe { dev.free_command_buffers(*pool, &[cmd]) };
+        result
+    }
+
+    /// Queues an object for destruction once all work submitted so far (and the next
+    /// submission, which may already be recorded) has completed.
+    pub(crate) fn defer(&self, object: Deferred) {
+        let after = self.shared.submitted.load(Ordering::SeqCst) + 1;
+        lock(&self.shared.deferred).push((after, object));
+    }
+
+    fn collect_garbage(&self) {
+        let done = self.completed();
+        let ready: Vec<Deferred> = {
+            let mut list = lock(&self.shared.deferred);
+            let (ready, keep): (Vec<_>, Vec<_>) = list.drain(..).partition(|(v, _)| *v <= done);
+            *list = keep;
+            ready.into_iter().map(|(_, o)| o).collect()
+        };
+        for o in ready {
+            self.shared.destroy(o);
+        }
+    }
+
+    /// Writes the pipeline cache to the user's cache directory.
+    pub fn save_pipeline_cache(&self) {
+        let Some(path) = &self.shared.pipeline_cache_path else {
+            return;
+        };
+        // SAFETY: valid cache.
+        let Ok(data) = (unsafe {
+            self.shared
+                .device
+                .get_pipeline_cache_data(self.shared.pipeline_cache)
+        }) else {
+            return;
+        };
+        if let Some(dir) = path.parent() {
+            let _ = std::fs::create_dir_all(dir);
+        }
+        // Write-then-rename so a concurrent reader never sees half a file.
+        let tmp = path.with_extension(format!("tmp{}", std::process::id()));
+        if std::fs::write(&tmp, &data).is_ok() {
+            let _ = std::fs::rename(&tmp, path);
+        }
+    }
+}
+
+pub(crate) fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
+    m.lock().unwrap_or_else(|p| p.into_inner())
+}
+
+impl Shared {
+    fn destroy(&self, o: Deferred) {
+        let d = &self.device;
+        // SAFETY: the GPU has finished with every object handed here.
+        unsafe {
+            match o {
+                Deferred::Buffer(b, a) => self.allocator.free_buffer(d, b, a),
+                Deferred::Image(i, a) => self.allocator.free_image(d, i, a),
+                Deferred::ImageView(v) => d.destroy_image_view(v, None),
+                Deferred::Sampler(s) => d.destroy_sampler(s, None),
+                Deferred::Pipeline(p) => d.destroy_pipeline(p, None),
+                Deferred::PipelineLayout(l) => d.destroy_pipeline_layout(l, None),
+                Deferred::SetLayout(l) => d.destroy_descriptor_set_layout(l, None),
+                Deferred::DescriptorPool(p) => d.destroy_descriptor_pool(p, None),
+                Deferred::RenderPass(r) => d.destroy_render_pass(r, None),
+                Deferred::Framebuffer(f) => d.destroy_framebuffer(f, None),
+                Deferred::QueryPool(q) => d.destroy_query_pool(q, None),
+            }
+        }
+    }
+}
+
+impl Drop for Shared {
+    fn drop(&mut self) {
+        // SAFETY: last reference: nothing else can use the device.
+        unsafe {
+            let _ = self.device.device_wait_idle();
+            let all: Vec<Deferred> = lock(&self.deferred).drain(..).map(|(_, o)| o).collect();
+            for o in all {
+                self.destroy(o);
+            }
+            self.device
+                .destroy_pipeline_cache(self.pipeline_cache, None);
+            self.device
+                .destroy_command_pool(*lock(&self.one_shot_pool), None);
+            self.device.destroy_semaphore(self.timeline, None);
+            std::mem::ManuallyDrop::drop(&mut self.allocator);
+            self.device.destroy_device(None);
+            if let Some(di) = &self.debug_instance {
+                if self.messenger != vk::DebugUtilsMessengerEXT::null() {
+                    di.destroy_debug_utils_messenger(self.messenger, None);
+                }
+            }
+            self.instance.destroy_instance(None);
+        }
+        // The sink is dropped after the messenger is gone.
+        let _ = self.validation.take();
+    }
+}

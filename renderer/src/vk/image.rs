@@ -1,0 +1,264 @@
+//! Images, their views and samplers, described by plain data (`ImageDesc`, `SamplerDesc`).
+use super::context::{Context, Deferred};
+use super::memory::{Allocation, MemoryLocation};
+use crate::error::{Error, Result, VkCall};
+use ash::vk;
+
+/// What a 2D image is; `Copy + Hash + Eq`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct ImageDesc {
+    pub width: u32,
+    pub height: u32,
+    pub mip_levels: u32,
+    pub format: vk::Format,
+    pub usage: vk::ImageUsageFlags,
+    pub location: MemoryLocation,
+}
+
+impl ImageDesc {
+    pub fn new_2d(width: u32, height: u32, format: vk::Format, usage: vk::ImageUsageFlags) -> Self {
+        Self {
+            width,
+            height,
+            mip_levels: 1,
+            format,
+            usage,
+            location: MemoryLocation::GpuOnly,
+        }
+    }
+    pub fn mip_levels(mut self, n: u32) -> Self {
+        self.mip_levels = n.max(1);
+        self
+    }
+    /// The full mip chain down to 1×1.
+    pub fn full_mip_chain(self) -> Self {
+        let n = 32 - self.width.max(self.height).max(1).leading_zeros();
+        self.mip_levels(n)
+    }
+    pub fn usage(mut self, u: vk::ImageUsageFlags) -> Self {
+        self.usage |= u;
+        self
+    }
+    pub fn extent(&self) -> vk::Extent2D {
+        vk::Extent2D {
+            width: self.width,
+            height: self.height,
+        }
+    }
+    pub fn aspect(&self) -> vk::ImageAspectFlags {
+        format_aspect(self.format)
+    }
+    pub fn full_range(&self) -> vk::ImageSubresourceRange {
+        vk::ImageSubresourceRange {
+            aspect_mask: self.aspect(),
+            base_mip_level: 0,
+            level_count: self.mip_levels,
+            base_array_layer: 0,
+            layer_count: 1,
+        }
+    }
+}
+
+pub fn format_aspect(f: vk::Format) -> vk::ImageAspectFlags {
+    match f {
+        vk::Format::D16_UNORM | vk::Format::D32_SFLOAT | vk::Format::X8_D24_UNORM_PACK32 => {
+            vk::ImageAspectFlags::DEPTH
+        }
+        vk::Format::D24_UNORM_S8_UINT
+        | vk::Format::D32_SFLOAT_S8_UINT
+        | vk::Format::D16_UNORM_S8_UINT => {
+            vk::ImageAspectFlags::DEPTH | vk::ImageAspectFlags::STENCIL
+        }
+        _ => vk::ImageAspectFlags::COLOR,
+    }
+}
+
+/// Bytes per texel of the formats ashlar reads back or uploads.
+pub fn format_texel_size(f: vk::Format) -> Option<u32> {
+    Some(match f {
+        vk::Format::R8G8B8A8_UNORM
+        | vk::Format::R8G8B8A8_SRGB
+        | vk::Format::B8G8R8A8_UNORM
+        | vk::Format::B8G8R8A8_SRGB
+        | vk::Format::D32_SFLOAT
+        | vk::Format::R32_SFLOAT => 4,
+        vk::Format::R16G16B16A16_SFLOAT => 8,
+        vk::Format::R32G32B32A32_SFLOAT => 16,
+        vk::Format::R8_UNORM => 1,
+        _ => return None,
+    })
+}
+
+pub struct Image {
+    ctx: Context,
+    raw: vk::Image,
+    view: vk::ImageView,
+    allocation: Option<Allocation>,
+    desc: ImageDesc,
+}
+
+impl Image {
+    pub fn new(ctx: &Context, desc: ImageDesc, name: &str) -> Result<Image> {
+        let max = ctx.limits().max_image_dimension2_d;
+        if desc.width == 0 || desc.height == 0 || desc.width > max || desc.height > max {
+            return Err(Error::Size(format!(
+                "{}x{} for image '{name}': each side must be 1..={max} on this device",
+                desc.width, desc.height
+            )));
+        }
+        let info = vk::ImageCreateInfo::default()
+            .image_type(vk::ImageType::TYPE_2D)
+            .format(desc.format)
+            .extent(vk::Extent3D {
+                width: desc.width,
+                height: desc.height,
+                depth: 1,
+            })
+            .mip_levels(desc.mip_levels)
+            .array_layers(1)
+            .samples(vk::SampleCountFlags::TYPE_1)
+            .tiling(vk::ImageTiling::OPTIMAL)
+            .usage(desc.usage)
+            .sharing_mode(vk::SharingMode::EXCLUSIVE)
+            .initial_layout(vk::ImageLayout::UNDEFINED);
+        let (raw, allocation) =
+            ctx.shared
+                .allocator
+                .create_image(ctx.device(), &info, desc.location, name)?;
+        ctx.set_name(raw, name);
+        let mut image = Image {
+            ctx: ctx.clone(),
+            raw,
+            view: vk::ImageView::null(),
+            allocation: Some(allocation),
+            desc,
+        };
+        let vinfo = vk::ImageViewCreateInfo::default()
+            .image(raw)
+            .view_type(vk::ImageViewType::TYPE_2D)
+            .format(desc.format)
+            .subresource_range(desc.full_range());
+        // SAFETY: valid image; on error `image` drops and defers the image.
+        image.view =
+            unsafe { ctx.device().create_image_view(&vinfo, None) }.call("vkCreateImageView")?;
+        ctx.set_name(image.view, &format!("{name}.view"));
+        Ok(image)
+    }
+
+    pub fn raw(&self) -> vk::Image {
+        self.raw
+    }
+    /// A view of all mip levels.
+    pub fn view(&self) -> vk::ImageView {
+        self.view
+    }
+    pub fn desc(&self) -> &ImageDesc {
+        &self.desc
+    }
+    pub fn extent(&self) -> vk::Extent2D {
+        self.desc.extent()
+    }
+    pub fn format(&self) -> vk::Format {
+        self.desc.format
+    }
+
+    /// Records a barrier moving the whole image from one access state to another.
+    pub fn barrier(
+        &self,
+        cmd: vk::CommandBuffer,
+        from: super::sync::Access,
+        to: super::sync::Access,
+    ) {
+        super::sync::image_barrier(&self.ctx, cmd, self.raw, self.desc.full_range(), from, to);
+    }
+}
+
+impl Drop for Image {
+    fn drop(&mut self) {
+        if self.view != vk::ImageView::null() {
+            self.ctx.defer(Deferred::ImageView(self.view));
+        }
+        if let Some(a) = self.allocation.take() {
+            self.ctx.defer(Deferred::Image(self.raw, a));
+        }
+    }
+}
+
+/// How a texture is sampled; `Copy + Hash + Eq`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct SamplerDesc {
+    pub filter: vk::Filter,
+    pub mipmap: vk::SamplerMipmapMode,
+    pub address: vk::SamplerAddressMode,
+    /// 0 or 1 turns anisotropic filtering off.
+    pub max_anisotropy: u32,
+}
+
+impl Default for SamplerDesc {
+    fn default() -> Self {
+        Self {
+            filter: vk::Filter::LINEAR,
+            mipmap: vk::SamplerMipmapMode::LINEAR,
+            address: vk::SamplerAddressMode::REPEAT,
+            max_anisotropy: 1,
+        }
+    }
+}
+
+impl SamplerDesc {
+    pub fn address(mut self, a: vk::SamplerAddressMode) -> Self {
+        self.address = a;
+        self
+    }
+    pub fn filter(mut self, f: vk::Filter) -> Self {
+        self.filter = f;
+        self
+    }
+    pub fn anisotropy(mut self, n: u32) -> Self {
+        self.max_anisotropy = n;
+        self
+    }
+}
+
+pub struct Sampler {
+    ctx: Context,
+    raw: vk::Sampler,
+    desc: SamplerDesc,
+}
+
+impl Sampler {
+    pub fn new(ctx: &Context, desc: SamplerDesc, name: &str) -> Result<Sampler> {
+        let aniso = desc.max_anisotropy > 1 && ctx.features().sampler_anisotropy;
+        let info = vk::SamplerCreateInfo::default()
+            .mag_filter(desc.filter)
+            .min_filter(desc.filter)
+            .mipmap_mode(desc.mipmap)
+            .address_mode_u(desc.address)
+            .address_mode_v(desc.address)
+            .address_mode_w(desc.address)
+            .anisotropy_enable(aniso)
+            .max_anisotropy((desc.max_anisotropy as f32).min(ctx.limits().max_sampler_anisotropy))
+            .min_lod(0.0)
+            .max_lod(vk::LOD_CLAMP_NONE);
+        // SAFETY: valid create info.
+        let raw = unsafe { ctx.device().create_sampler(&info, None) }.call("vkCreateSampler")?;
+        ctx.set_name(raw, name);
+        Ok(Sampler {
+            ctx: ctx.clone(),
+            raw,
+            desc,
+        })
+    }
+    pub fn raw(&self) -> vk::Sampler {
+        self.raw
+    }
+    pub fn desc(&self) -> &SamplerDesc {
+        &self.desc
+    }
+}
+
+impl Drop for Sampler {
+    fn drop(&mut self) {
+        self.ctx.defer(Deferred::Sampler(self.raw));
+    }
+}

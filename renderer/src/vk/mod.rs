@@ -1,0 +1,26 @@
+//! The explicit Vulkan layer: one module per Vulkan concept. It knows nothing of techniques.
+pub mod buffer;
+pub mod context;
+pub mod glsl;
+pub mod image;
+pub mod memory;
+pub mod pipeline;
+pub mod query;
+pub mod readback;
+pub mod reflect;
+pub mod render_pass;
+pub mod shader;
+pub mod sync;
+
+pub use ash::vk;
+pub use buffer::{Buffer, BufferDesc};
+pub use context::{enumerate_devices, Context, ContextOptions, DeviceReport, Features};
+pub use image::{Image, ImageDesc, Sampler, SamplerDesc};
+pub use memory::{AllocatorKind, MemoryLocation};
+pub use pipeline::{Blend, GraphicsPipelineDesc, Pipeline, PipelineLayout, VertexLayout};
+pub use query::{GpuTimer, PassTiming, PipelineStats};
+pub use readback::{FileFormat, Pixels, Readback};
+pub use render_pass::{
+    Attachment, Framebuffer, RenderPass, RenderPassDesc, Subpass, SubpassDependency,
+};
+pub use sync::Access;

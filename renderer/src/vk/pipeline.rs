@@ -1,0 +1,561 @@
+//! Pipeline layouts (from reflection), descriptor sets, and graphics/compute pipeline builders.
+//! Pipelines go through the context's `VkPipelineCache`, which persists on disk: on lavapipe
+//! every pipeline is an LLVM compile.
+use super::context::{Context, Deferred};
+use super::reflect::{self, Interface};
+use super::shader::{self, Module, Spirv};
+use crate::error::{Error, Result, VkCall};
+use ash::vk;
+
+/// A pipeline layout built from the shaders' reflected interface.
+pub struct PipelineLayout {
+    ctx: Context,
+    pub raw: vk::PipelineLayout,
+    pub set_layouts: Vec<vk::DescriptorSetLayout>,
+    pub interface: Interface,
+}
+
+impl PipelineLayout {
+    pub fn from_interface(ctx: &Context, interface: Interface, name: &str) -> Result<Self> {
+        let mut layout = PipelineLayout {
+            ctx: ctx.clone(),
+            raw: vk::PipelineLayout::null(),
+            set_layouts: Vec::new(),
+            interface,
+        };
+        let max_set = layout.interface.sets.keys().next_back().copied();
+        if let Some(max_set) = max_set {
+            for set in 0..=max_set {
+                let bindings: Vec<vk::DescriptorSetLayoutBinding> = layout
+                    .interface
+                    .sets
+                    .get(&set)
+                    .map(|b| {
+                        b.iter()
+                            .map(|b| {
+                                vk::DescriptorSetLayoutBinding::default()
+                                    .binding(b.binding)
+                                    .descriptor_type(b.ty)
+                                    .descriptor_count(b.count)
+                                    .stage_flags(b.stages)
+                            })
+                            .collect()
+                    })
+                    .unwrap_or_default();
+                let info = vk::DescriptorSetLayoutCreateInfo::default().bindings(&bindings);
+                // SAFETY: valid create info; created layouts are freed by Drop on error.
+                let sl = unsafe { ctx.device().create_descriptor_set_layout(&info, None) }
+                    .call("vkCreateDescriptorSetLayout")?;
+                ctx.set_name(sl, &format!("{name}.set{set}"));
+                layout.set_layouts.push(sl);
+            }
+        }
+        let ranges: Vec<vk::PushConstantRange> =
+            layout.interface.push_constants.into_iter().collect();
+        let info = vk::PipelineLayoutCreateInfo::default()
+            .set_layouts(&layout.set_layouts)
+            .push_constant_ranges(&ranges);
+        layout.raw = unsafe { ctx.device().create_pipeline_layout(&info, None) }
+            .call("vkCreatePipelineLayout")?;
+        ctx.set_name(layout.raw, &format!("{name}.layout"));
+        Ok(layout)
+    }
+
+    /// Allocates `count` descriptor sets of layout `set` from a pool sized for exactly them.
+    pub fn allocate_sets(&self, set: u32, count: u32, name: &str) -> Result<DescriptorSets> {
+        let bindings = self.interface.sets.get(&set).ok_or_else(|| {
+            Error::Pipeline(format!(
+                "{name}: the shaders declare no descriptor set {set}"
+            ))
+        })?;
+        let mut sizes: Vec<vk::DescriptorPoolSize> = Vec::new();
+        for b in bindings {
+            match sizes.iter_mut().find(|s| s.ty == b.ty) {
+                Some(s) => s.descriptor_count += b.count * count,
+                None => sizes.push(vk::DescriptorPoolSize {
+                    ty: b.ty,
+                    descriptor_count: b.count * count,
+                }),
+            }
+        }
+        let ctx = &self.ctx;
+        let info = vk::DescriptorPoolCreateInfo::default()
+            .max_sets(count)
+            .pool_sizes(&sizes);
+        // SAFETY: valid create info.
+        let pool = unsafe { ctx.device().create_descriptor_pool(&info, None) }
+            .call("vkCreateDescriptorPool")?;
+        ctx.set_name(pool, &format!("{name}.pool"));
+        let mut sets = DescriptorSets {
+            ctx: ctx.clone(),
+            pool,
+            sets: Vec::new(),
+        };
+        let layouts = vec![self.set_layouts[set as usize]; count as usize];
+        let ainfo = vk::DescriptorSetAllocateInfo::default()
+            .descriptor_pool(pool)
+            .set_layouts(&layouts);
+        let raw = unsafe { ctx.device().allocate_descriptor_sets(&ainfo) }
+            .call("vkAllocateDescriptorSets")?;
+        for (i, s) in raw.iter().enumerate() {
+            ctx.set_name(*s, &format!("{name}[{i}]"));
+        }
+        sets.sets = raw;
+        Ok(sets)
+    }
+
+    /// Binding info for `set`/`binding`, for writes that check against the shader's declaration.
+    fn binding(&self, set: u32, binding: u32) -> Option<&reflect::BindingInfo> {
+        self.interface
+            .sets
+            .get(&set)?
+            .iter()
+            .find(|b| b.binding == binding)
+    }
+
+    /// Writes a uniform/storage buffer to a descriptor set, typed by the reflected declaration.
+    pub fn write_buffer(
+        &self,
+        ds: vk::DescriptorSet,
+        set: u32,
+        binding: u32,
+        buffer: &super::buffer::Buffer,
+    ) -> Result<()> {
+        let b = self
+            .binding(set, binding)
+            .ok_or_else(|| Error::Pipeline(format!("no binding {binding} in set {set}")))?;
+        let info = [vk::DescriptorBufferInfo::default()
+            .buffer(buffer.raw())
+            .offset(0)
+            .range(vk::WHOLE_SIZE)];
+        let write = [vk::WriteDescriptorSet::default()
+            .dst_set(ds)
+            .dst_binding(binding)
+            .descriptor_type(b.ty)
+            .buffer_info(&info)];
+        // SAFETY: set and buffer are alive.
+        unsafe { self.ctx.device().update_descriptor_sets(&write, &[]) };
+        Ok(())
+    }
+
+    /// Writes a sampled image (combined with `sampler`) or input attachment.
+    pub fn write_image(
+        &self,
+        ds: vk::DescriptorSet,
+        set: u32,
+        binding: u32,
+        view: vk::ImageView,
+        sampler: Option<&super::image::Sampler>,
+        layout: vk::ImageLayout,
+    ) -> Result<()> {
+        let b = self
+            .binding(set, binding)
+            .ok_or_else(|| Error::Pipeline(format!("no binding {binding} in set {set}")))?;
+        let info = [vk::DescriptorImageInfo::default()
+            .image_view(view)
+            .image_layout(layout)
+            .sampler(sampler.map(|s| s.raw()).unwrap_or_default())];
+        let write = [vk::WriteDescriptorSet::default()
+            .dst_set(ds)
+            .dst_binding(binding)
+            .descriptor_type(b.ty)
+            .image_info(&info)];
+        // SAFETY: set, view and sampler are alive.
+        unsafe { self.ctx.device().update_descriptor_sets(&write, &[]) };
+        Ok(())
+    }
+}
+
+impl Drop for PipelineLayout {
+    fn drop(&mut self) {
+        if self.raw != vk::PipelineLayout::null() {
+            self.ctx.defer(Deferred::PipelineLayout(self.raw));
+        }
+        for l in self.set_layouts.drain(..) {
+            self.ctx.defer(Deferred::SetLayout(l));
+        }
+    }
+}
+
+/// Descriptor sets and the pool they came from.
+pub struct DescriptorSets {
+    ctx: Context,
+    pool: vk::DescriptorPool,
+    pub sets: Vec<vk::DescriptorSet>,
+}
+
+impl DescriptorSets {
+    /// The first set (most techniques allocate exactly one).
+    pub fn first(&self) -> Result<vk::DescriptorSet> {
+        self.sets
+            .first()
+            .copied()
+            .ok_or_else(|| Error::Pipeline("no descriptor set allocated".into()))
+    }
+}
+
+impl Drop for DescriptorSets {
+    fn drop(&mut self) {
+        self.ctx.defer(Deferred::DescriptorPool(self.pool));
+    }
+}
+
+/// Vertex input: one interleaved binding.
+#[derive(Clone, Debug, PartialEq, Eq, Hash, Default)]
+pub struct VertexLayout {
+    pub stride: u32,
+    /// (location, format, offset)
+    pub attributes: Vec<(u32, vk::Format, u32)>,
+}
+
+impl VertexLayout {
+    /// The book's vertex (9.9): position, texcoord, normal, tangent, binormal at locations 0..4.
+    pub fn mesh() -> Self {
+        let fmt = |n: u32| match n {
+            2 => vk::Format::R32G32_SFLOAT,
+            3 => vk::Format::R32G32B32_SFLOAT,
+            _ => vk::Format::R32G32B32A32_SFLOAT,
+        };
+        VertexLayout {
+            stride: crate::mesh::Vertex::STRIDE,
+            attributes: crate::mesh::Vertex::ATTRIBUTES
+                .iter()
+                .map(|&(loc, off, n)| (loc, fmt(n), off))
+                .collect(),
+        }
+    }
+}
+
+/// Blending of one color attachment.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub enum Blend {
+    #[default]
+    Opaque,
+    /// src·α + dst·(1−α)
+    Alpha,
+    Additive,
+}
+
+/// Everything a graphics pipeline is made of, as plain data.
+#[derive(Clone, Debug)]
+pub struct GraphicsPipelineDesc {
+    pub name: String,
+    /// Shader files under `shaders-glsl/`, one per stage.
+    pub shaders: Vec<String>,
+    pub vertex: VertexLayout,
+    pub topology: vk::PrimitiveTopology,
+    pub polygon_mode: vk::PolygonMode,
+    pub cull_mode: vk::CullModeFlags,
+    pub front_face: vk::FrontFace,
+    pub line_width: f32,
+    pub depth_test: bool,
+    pub depth_write: bool,
+    pub depth_compare: vk::CompareOp,
+    pub blend: Vec<Blend>,
+    pub patch_control_points: u32,
+}
+
+impl GraphicsPipelineDesc {
+    pub fn new(name: &str, shaders: &[&str]) -> Self {
+        Self {
+            name: name.to_string(),
+            shaders: shaders.iter().map(|s| s.to_string()).collect(),
+            vertex: VertexLayout::default(),
+            topology: vk::PrimitiveTopology::TRIANGLE_LIST,
+            polygon_mode: vk::PolygonMode::FILL,
+            cull_mode: vk::CullModeFlags::NONE,
+            front_face: vk::FrontFace::COUNTER_CLOCKWISE,
+            line_width: 1.0,
+            depth_test: false,
+            depth_write: false,
+            depth_compare: vk::CompareOp::LESS,
+            blend: vec![Blend::Opaque],
+            patch_control_points: 0,
+        }
+    }
+    pub fn vertex(mut self, v: VertexLayout) -> Self {
+        self.vertex = v;
+        self
+    }
+    pub fn topology(mut self, t: vk::PrimitiveTopology) -> Self {
+        self.topology = t;
+        self
+    }
+    pub fn cull(mut self, c: vk::CullModeFlags) -> Self {
+        self.cull_mode = c;
+        self
+    }
+    pub fn polygon_mode(mut self, m: vk::PolygonMode) -> Self {
+        self.polygon_mode = m;
+        self
+    }
+    /// Depth test with LESS and depth writes (the book's z-buffer rule).
+    pub fn depth(mut self) -> Self {
+        self.depth_test = true;
+        self.depth_write = true;
+        self
+    }
+    pub fn blend(mut self, b: Vec<Blend>) -> Self {
+        self.blend = b;
+        self
+    }
+    pub fn patches(mut self, control_points: u32) -> Self {
+        self.topology = vk::PrimitiveTopology::PATCH_LIST;
+        self.patch_control_points = control_points;
+        self
+    }
+}
+
+/// A pipeline with the layout reflected from its shaders.
+pub struct Pipeline {
+    ctx: Context,
+    pub raw: vk::Pipeline,
+    pub layout: PipelineLayout,
+    pub bind_point: vk::PipelineBindPoint,
+}
+
+impl Drop for Pipeline {
+    fn drop(&mut self) {
+        self.ctx.defer(Deferred::Pipeline(self.raw));
+    }
+}
+
+fn blend_state(b: Blend) -> vk::PipelineColorBlendAttachmentState {
+    let s = vk::PipelineColorBlendAttachmentState::default()
+        .color_write_mask(vk::ColorComponentFlags::RGBA);
+    match b {
+        Blend::Opaque => s,
+        Blend::Alpha => s
+            .blend_enable(true)
+            .src_color_blend_factor(vk::BlendFactor::SRC_ALPHA)
+            .dst_color_blend_factor(vk::BlendFactor::ONE_MINUS_SRC_ALPHA)
+            .color_blend_op(vk::BlendOp::ADD)
+            .src_alpha_blend_factor(vk::BlendFactor::ONE)
+            .dst_alpha_blend_factor(vk::BlendFactor::ONE_MINUS_SRC_ALPHA)
+            .alpha_blend_op(vk::BlendOp::ADD),
+        Blend::Additive => s
+            .blend_enable(true)
+            .src_color_blend_factor(vk::BlendFactor::ONE)
+            .dst_color_blend_factor(vk::BlendFactor::ONE)
+            .color_blend_op(vk::BlendOp::ADD)
+            .src_alpha_blend_factor(vk::BlendFactor::ONE)
+            .dst_alpha_blend_factor(vk::BlendFactor::ONE)
+            .alpha_blend_op(vk::BlendOp::ADD),
+    }
+}
+
+impl Pipeline {
+    /// Builds a graphics pipeline for `subpass` of `render_pass`. Viewport and scissor are dynamic.
+    pub fn graphics(
+        ctx: &Context,
+        desc: &GraphicsPipelineDesc,
+        render_pass: vk::RenderPass,
+        subpass: u32,
+    ) -> Result<Pipeline> {
+        let spirv: Vec<Spirv> = desc
+            .shaders
+            .iter()
+            .map(|s| shader::load(ctx, s))
+            .collect::<Result<_>>()?;
+        let stages_present = spirv
+            .iter()
+            .fold(vk::ShaderStageFlags::empty(), |a, s| a | s.stage);
+        if stages_present.contains(vk::ShaderStageFlags::GEOMETRY)
+            && !ctx.features().geometry_shader
+        {
+            return Err(Error::Unsupported(format!(
+                "{}: the device has no geometry shaders",
+                desc.name
+            )));
+        }
+        if stages_present.intersects(
+            vk::ShaderStageFlags::TESSELLATION_CONTROL
+                | vk::ShaderStageFlags::TESSELLATION_EVALUATION,
+        ) && !ctx.features().tessellation_shader
+        {
+            return Err(Error::Unsupported(format!(
+                "{}: the device has no tessellation shaders",
+                desc.name
+            )));
+        }
+        let layout = PipelineLayout::from_interface(ctx, reflect::reflect(&spirv)?, &desc.name)?;
+        let modules: Vec<Module> = spirv
+            .iter()
+            .map(|s| Module::new(ctx, s))
+            .collect::<Result<_>>()?;
+        let stages: Vec<vk::PipelineShaderStageCreateInfo> = spirv
+            .iter()
+            .zip(&modules)
+            .map(|(s, m)| {
+                vk::PipelineShaderStageCreateInfo::default()
+                    .stage(s.stage)
+                    .module(m.raw)
+                    .name(c"main")
+            })
+            .collect();
+        let bindings = [vk::VertexInputBindingDescription {
+            binding: 0,
+            stride: desc.vertex.stride,
+            input_rate: vk::VertexInputRate::VERTEX,
+        }];
+        // Only the attributes the vertex shader declares (a mesh carries more than most use).
+        let consumed = spirv
+            .iter()
+            .find(|s| s.stage == vk::ShaderStageFlags::VERTEX)
+            .map(reflect::input_locations)
+            .unwrap_or_default();
+        let attrs: Vec<vk::VertexInputAttributeDescription> = desc
+            .vertex
+            .attributes
+            .iter()
+            .filter(|(location, _, _)| consumed.contains(location))
+            .map(
+                |&(location, format, offset)| vk::VertexInputAttributeDescription {
+                    location,
+                    binding: 0,
+                    format,
+                    offset,
+                },
+            )
+            .collect();
+        let mut vertex_input = vk::PipelineVertexInputStateCreateInfo::default();
+        if desc.vertex.stride > 0 {
+            vertex_input = vertex_input
+                .vertex_binding_descriptions(&bindings)
+                .vertex_attribute_descriptions(&attrs);
+        }
+        let input_assembly =
+            vk::PipelineInputAssemblyStateCreateInfo::default().topology(desc.topology);
+        let tess = vk::PipelineTessellationStateCreateInfo::default()
+            .patch_control_points(desc.patch_control_points);
+        let viewport = vk::PipelineViewportStateCreateInfo::default()
+            .viewport_count(1)
+            .scissor_count(1);
+        let line_width = if ctx.features().wide_lines {
+            desc.line_width
+        } else {
+            1.0
+        };
+        let raster = vk::PipelineRasterizationStateCreateInfo::default()
+            .polygon_mode(desc.polygon_mode)
+            .cull_mode(desc.cull_mode)
+            .front_face(desc.front_face)
+            .line_width(line_width);
+        let multisample = vk::PipelineMultisampleStateCreateInfo::default()
+            .rasterization_samples(vk::SampleCountFlags::TYPE_1);
+        let depth = vk::PipelineDepthStencilStateCreateInfo::default()
+            .depth_test_enable(desc.depth_test)
+            .depth_write_enable(desc.depth_write)
+            .depth_compare_op(desc.depth_compare);
+        let attachments: Vec<_> = desc.blend.iter().map(|&b| blend_state(b)).collect();
+        let blend = vk::PipelineColorBlendStateCreateInfo::default().attachments(&attachments);
+        let dynamic_states = [vk::DynamicState::VIEWPORT, vk::DynamicState::SCISSOR];
+        let dynamic = vk::PipelineDynamicStateCreateInfo::default().dynamic_states(&dynamic_states);
+        let mut info = vk::GraphicsPipelineCreateInfo::default()
+            .stages(&stages)
+            .vertex_input_state(&vertex_input)
+            .input_assembly_state(&input_assembly)
+            .viewport_state(&viewport)
+            .rasterization_state(&raster)
+            .multisample_state(&multisample)
+            .depth_stencil_state(&depth)
+            .color_blend_state(&blend)
+            .dynamic_state(&dynamic)
+            .layout(layout.raw)
+            .render_pass(render_pass)
+            .subpass(subpass);
+        if desc.patch_control_points > 0 {
+            info = info.tessellation_state(&tess);
+        }
+        // SAFETY: every pointer in `info` references locals alive for the call.
+        let raw = unsafe {
+            ctx.device()
+                .create_graphics_pipelines(ctx.shared.pipeline_cache, &[info], None)
+        }
+        .call("vkCreateGraphicsPipelines")?[0];
+        ctx.set_name(raw, &desc.name);
+        Ok(Pipeline {
+            ctx: ctx.clone(),
+            raw,
+            layout,
+            bind_point: vk::PipelineBindPoint::GRAPHICS,
+        })
+    }
+
+    /// Builds a compute pipeline from one `.comp` shader.
+    pub fn compute(ctx: &Context, name: &str, shader_name: &str) -> Result<Pipeline> {
+        let spirv = shader::load(ctx, shader_name)?;
+        if spirv.stage != vk::ShaderStageFlags::COMPUTE {
+            return Err(Error::Pipeline(format!(
+                "{shader_name} is not a compute shader"
+            )));
+        }
+        let layout = PipelineLayout::from_interface(
+            ctx,
+            reflect::reflect(std::slice::from_ref(&spirv))?,
+            name,
+        )?;
+        let module = Module::new(ctx, &spirv)?;
+        let stage = vk::PipelineShaderStageCreateInfo::default()
+            .stage(vk::ShaderStageFlags::COMPUTE)
+            .module(module.raw)
+            .name(c"main");
+        let info = vk::ComputePipelineCreateInfo::default()
+            .stage(stage)
+            .layout(layout.raw);
+        // SAFETY: as above.
+        let raw = unsafe {
+            ctx.device()
+                .create_compute_pipelines(ctx.shared.pipeline_cache, &[info], None)
+        }
+        .call("vkCreateComputePipelines")?[0];
+        ctx.set_name(raw, name);
+        Ok(Pipeline {
+            ctx: ctx.clone(),
+            raw,
+            layout,
+            bind_point: vk::PipelineBindPoint::COMPUTE,
+        })
+    }
+
+    /// Binds the pipeline and its descriptor sets starting at set 0.
+    pub fn bind(&self, cmd: vk::CommandBuffer, sets: &[vk::DescriptorSet]) {
+        let d = self.ctx.device();
+        // SAFETY: cmd is recording; sets match the layout.
+        unsafe {
+            d.cmd_bind_pipeline(cmd, self.bind_point, self.raw);
+            if !sets.is_empty() {
+                d.cmd_bind_descriptor_sets(cmd, self.bind_point, self.layout.raw, 0, sets, &[]);
+            }
+        }
+    }
+
+    /// Pushes constants covering the reflected push-constant range.
+    pub fn push<T: bytemuck::Pod>(&self, cmd: vk::CommandBuffer, value: &T) -> Result<()> {
+        let range = self
+            .layout
+            .interface
+            .push_constants
+            .ok_or_else(|| Error::Pipeline("the shaders declare no push constants".into()))?;
+        let bytes = bytemuck::bytes_of(value);
+        if bytes.len() as u32 > range.offset + range.size {
+            return Err(Error::Pipeline(format!(
+                "{} bytes of push constants exceed the shaders' {} bytes",
+                bytes.len(),
+                range.offset + range.size
+            )));
+        }
+        let start = range.offset as usize;
+        // SAFETY: range validated against the layout.
+        unsafe {
+            self.ctx.device().cmd_push_constants(
+                cmd,
+                self.layout.raw,
+                range.stage_flags,
+                range.offset,
+                &bytes[start..],
+            )
+        };
+        Ok(())
+    }
+}

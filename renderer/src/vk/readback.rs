@@ -1,0 +1,322 @@
+//! Reading images back to the host and writing them out: 8-bit color → PNG (sRGB formats are
+//! already encoded by the hardware on store; UNORM targets are taken as display-referred),
+//! float color → EXR, depth → EXR.
+use super::buffer::{Buffer, BufferDesc};
+use super::context::Context;
+use super::image::{format_aspect, format_texel_size, Image};
+use super::memory::MemoryLocation;
+use super::sync::{global_barrier, Access};
+use crate::error::{Error, Result};
+use ash::vk;
+use std::path::Path;
+
+/// Host pixels of a read-back image.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Pixels {
+    /// 8-bit RGBA as stored (sRGB-encoded for `*_SRGB` formats).
+    Rgba8(image::RgbaImage),
+    /// Linear float RGBA.
+    Rgba32F(image::Rgba32FImage),
+    /// Depth values in 0..1.
+    Depth {
+        width: u32,
+        height: u32,
+        values: Vec<f32>,
+    },
+}
+
+impl Pixels {
+    pub fn dimensions(&self) -> (u32, u32) {
+        match self {
+            Pixels::Rgba8(i) => i.dimensions(),
+            Pixels::Rgba32F(i) => i.dimensions(),
+            Pixels::Depth { width, height, .. } => (*width, *height),
+        }
+    }
+}
+
+/// A host-visible buffer an image is copied into.
+pub struct Readback {
+    buffer: Buffer,
+    width: u32,
+    height: u32,
+    format: vk::Format,
+}
+
+fn half_to_f32(h: u16) -> f32 {
+    let sign = if h & 0x8000 != 0 { -1.0 } else { 1.0 };
+    let exp = ((h >> 10) & 0x1f) as i32;
+    let frac = (h & 0x3ff) as f32;
+    match exp {
+        0 => sign * frac * 2f32.powi(-24),
+        31 => {
+            if frac == 0.0 {
+                sign * f32::INFINITY
+            } else {
+                f32::NAN
+            }
+        }
+        e => sign * (1.0 + frac / 1024.0) * 2f32.powi(e - 15),
+    }
+}
+
+impl Readback {
+    pub fn new(
+        ctx: &Context,
+        width: u32,
+        height: u32,
+        format: vk::Format,
+        name: &str,
+    ) -> Result<Self> {
+        let texel = format_texel_size(format)
+            .ok_or_else(|| Error::Unsupported(format!("readback of {format:?}")))?;
+        let buffer = Buffer::new(
+            ctx,
+            BufferDesc::new(
+                width as u64 * height as u64 * texel as u64,
+                vk::BufferUsageFlags::TRANSFER_DST,
+            )
+            .location(MemoryLocation::GpuToCpu),
+            name,
+        )?;
+        Ok(Self {
+            buffer,
+            width,
+            height,
+            format,
+        })
+    }
+
+    /// Records the copy of mip 0 of `image` (which must be in `TransferRead`) into the buffer and
+    /// the dependency that makes it visible to the host.
+    pub fn record(&self, ctx: &Context, cmd: vk::CommandBuffer, image: &Image) {
+        let region = [vk::BufferImageCopy::default()
+            .image_subresource(vk::ImageSubresourceLayers {
+                aspect_mask: format_aspect(self.format),
+                mip_level: 0,
+                base_array_layer: 0,
+                layer_count: 1,
+            })
+            .image_extent(vk::Extent3D {
+                width: self.width,
+                height: self.height,
+                depth: 1,
+            })];
+        // SAFETY: image in TRANSFER_SRC_OPTIMAL; buffer large enough.
+        unsafe {
+            ctx.device().cmd_copy_image_to_buffer(
+                cmd,
+                image.raw(),
+                vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
+                self.buffer.raw(),
+                &region,
+            )
+        };
+        global_barrier(ctx, cmd, Access::TransferWrite, Access::HostRead);
+    }
+
+    /// Converts the buffer's contents; call once the copy's submission has completed.
+    pub fn pixels(&self) -> Result<Pixels> {
+        let bytes = self
+            .buffer
+            .mapped()
+            .ok_or_else(|| Error::Allocation("readback buffer is not mapped".into()))?;
+        let (w, h) = (self.width, self.height);
+        let bad = || Error::Unsupported("readback buffer size mismatch".into());
+        Ok(match self.format {
+            vk::Format::R8G8B8A8_SRGB | vk::Format::R8G8B8A8_UNORM => {
+                Pixels::Rgba8(image::RgbaImage::from_raw(w, h, bytes.to_vec()).ok_or_else(bad)?)
+            }
+            vk::Format::B8G8R8A8_SRGB | vk::Format::B8G8R8A8_UNORM => {
+                let mut v = bytes.to_vec();
+                v.chunks_exact_mut(4).for_each(|p| p.swap(0, 2));
+                Pixels::Rgba8(image::RgbaImage::from_raw(w, h, v).ok_or_else(bad)?)
+            }
+            vk::Format::R32G32B32A32_SFLOAT => {
+                let f: Vec<f32> = bytes
+                    .chunks_exact(4)
+                    .map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]]))
+                    .collect();
+                Pixels::Rgba32F(image::Rgba32FImage::from_raw(w, h, f).ok_or_else(bad)?)
+            }
+            vk::Format::R16G16B16A16_SFLOAT => {
+                let f: Vec<f32> = bytes
+                    .chunks_exact(2)
+                    .map(|c| half_to_f32(u16::from_le_bytes([c[0], c[1]])))
+                    .collect();
+                Pixels::Rgba32F(image::Rgba32FImage::from_raw(w, h, f).ok_or_else(bad)?)
+            }
+            vk::Format::D32_SFLOAT | vk::Format::R32_SFLOAT => Pixels::Depth {
+                width: w,
+                height: h,
+                values: bytes
+                    .chunks_exact(4)
+                    .map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]]))
+                    .collect(),
+            },
+            f => return Err(Error::Unsupported(format!("readback of {f:?}"))),
+        })
+    }
+}
+
+/// Output file formats.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub enum FileFormat {
+    #[default]
+    Png,
+    Exr,
+}
+
+impl FileFormat {
+    pub fn extension(self) -> &'static str {
+        match self {
+            FileFormat::Png => "png",
+            FileFormat::Exr => "exr",
+        }
+    }
+    /// The color target format a technique renders into for this file format.
+    pub fn color_format(self) -> vk::Format {
+        match self {
+            FileFormat::Png => vk::Format::R8G8B8A8_SRGB,
+            FileFormat::Exr => vk::Format::R32G32B32A32_SFLOAT,
+        }
+    }
+}
+
+/// Writes pixels to `path` atomically (temporary file, then rename): no half-written file
+/// is left behind on error. PNG uses fast compression (capture speed matters more than size).
+pub fn save(pixels: &Pixels, path: &Path) -> Result<()> {
+    use image::ImageEncoder;
+    let tmp = path.with_extension(format!(
+        "{}.part",
+        path.extension().and_then(|e| e.to_str()).unwrap_or("out")
+    ));
+    let img_err = |e: image::ImageError| Error::Image {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    };
+    let result = (|| {
+        let file = std::fs::File::create(&tmp).map_err(|e| Error::io(&tmp, e))?;
+        let w = std::io::BufWriter::new(file);
+        let is_exr = path
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("exr"));
+        match (pixels, is_exr) {
+            (Pixels::Rgba8(img), false) => image::codecs::png::PngEncoder::new_with_quality(
+                w,
+                image::codecs::png::CompressionType::Fast,
+                image::codecs::png::FilterType::Sub,
+            )
+            .write_image(
+                img.as_raw(),
+                img.width(),
+                img.height(),
+                image::ExtendedColorType::Rgba8,
+            )
+            .map_err(img_err),
+            (Pixels::Rgba32F(img), true) => image::codecs::openexr::OpenExrEncoder::new(w)
+                .write_image(
+                    bytemuck::cast_slice(img.as_raw()),
+                    img.width(),
+                    img.height(),
+                    image::ExtendedColorType::Rgba32F,
+                )
+                .map_err(img_err),
+            (
+                Pixels::Depth {
+                    width,
+                    height,
+                    values,
+                },
+                true,
+            ) => {
+                // Depth replicated into RGB (the encoder writes RGB/RGBA float layers).
+                let rgb: Vec<f32> = values.iter().flat_map(|&z| [z, z, z]).collect();
+                image::codecs::openexr::OpenExrEncoder::new(w)
+                    .write_image(
+                        bytemuck::cast_slice(&rgb),
+                        *width,
+                        *height,
+                        image::ExtendedColorType::Rgb32F,
+                    )
+                    .map_err(img_err)
+            }
+            (Pixels::Rgba32F(img), false) => {
+                // Float target to PNG: encode linear to sRGB.
+                let enc = image::RgbaImage::from_fn(img.width(), img.height(), |x, y| {
+                    let p = img.get_pixel(x, y).0;
+                    let e = |v: f32| (srgb_encode(v.clamp(0.0, 1.0)) * 255.0 + 0.5) as u8;
+                    image::Rgba([
+                        e(p[0]),
+                        e(p[1]),
+                        e(p[2]),
+                        (p[3].clamp(0.0, 1.0) * 255.0 + 0.5) as u8,
+                    ])
+                });
+                image::codecs::png::PngEncoder::new_with_quality(
+                    w,
+                    image::codecs::png::CompressionType::Fast,
+                    image::codecs::png::FilterType::Sub,
+                )
+                .write_image(
+                    enc.as_raw(),
+                    enc.width(),
+                    enc.height(),
+                    image::ExtendedColorType::Rgba8,
+                )
+                .map_err(img_err)
+            }
+            (p, _) => Err(Error::Unsupported(format!(
+                "cannot write {:?} pixels to {}",
+                std::mem::discriminant(p),
+                path.display()
+            ))),
+        }
+    })();
+    match result {
+        Ok(()) => std::fs::rename(&tmp, path).map_err(|e| Error::io(path, e)),
+        Err(e) => {
+            let _ = std::fs::remove_file(&tmp);
+            Err(e)
+        }
+    }
+}
+
+/// The sRGB transfer function (IEC 61966-2-1), linear → encoded.
+pub fn srgb_encode(v: f32) -> f32 {
+    if v <= 0.003_130_8 {
+        12.92 * v
+    } else {
+        1.055 * v.powf(1.0 / 2.4) - 0.055
+    }
+}
+
+/// sRGB encoded → linear.
+pub fn srgb_decode(v: f32) -> f32 {
+    if v <= 0.040_45 {
+        v / 12.92
+    } else {
+        ((v + 0.055) / 1.055).powf(2.4)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    #[test]
+    fn half_floats() {
+        assert_eq!(half_to_f32(0x3c00), 1.0);
+        assert_eq!(half_to_f32(0xc000), -2.0);
+        assert_eq!(half_to_f32(0x3800), 0.5);
+        assert_eq!(half_to_f32(0x0000), 0.0);
+        assert!(half_to_f32(0x7c00).is_infinite());
+    }
+    #[test]
+    fn srgb_round_trip() {
+        for i in 0..=100 {
+            let v = i as f32 / 100.0;
+            assert!((srgb_decode(srgb_encode(v)) - v).abs() < 1e-6);
+        }
+        assert!((srgb_encode(0.5) - 0.735_356_7).abs() < 1e-5);
+    }
+}

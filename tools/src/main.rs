@@ -1,0 +1,446 @@
+//! `ashlar`: list, inspect, capture and benchmark the techniques. This crate only parses
+//! arguments and calls `renderer`.
+use clap::{Parser, Subcommand};
+use renderer::capture::{self, CaptureOptions, Output};
+use renderer::technique::{parse_set, registry, ParamKind};
+use renderer::vk::{vk, AllocatorKind, Context, ContextOptions, FileFormat};
+use renderer::Error;
+use serde_json::json;
+use std::io::{IsTerminal, Write};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(
+    name = "ashlar",
+    version,
+    about = "Explicit Vulkan renderer of Boreskov & Shikin's Computer Graphics: headless capture and GPU benchmarks"
+)]
+struct Cli {
+    /// Device index or name substring (else ASHLAR_DEVICE, else discrete > integrated > virtual > CPU).
+    #[arg(long, global = true)]
+    device: Option<String>,
+    /// Memory allocator: gpu (gpu-allocator) or vma (vk-mem).
+    #[arg(long, global = true, default_value = "gpu")]
+    allocator: String,
+    /// Compile shaders from this directory of GLSL sources instead of the built-in SPIR-V.
+    #[arg(long, global = true)]
+    shader_dir: Option<PathBuf>,
+    /// Enable the Khronos validation layer (with synchronization validation); any message fails.
+    #[arg(long, global = true)]
+    validation: bool,
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// The techniques, their book sections, descriptions and parameters.
+    List {
+        #[arg(long)]
+        json: bool,
+    },
+    /// Vulkan devices, the chosen one, its driver, features and limits.
+    Info {
+        #[arg(long)]
+        json: bool,
+    },
+    /// Render techniques headless to PNG/EXR.
+    Capture {
+        names: Vec<String>,
+        #[arg(long)]
+        all: bool,
+        /// WIDTHxHEIGHT
+        #[arg(long, default_value = "512x512")]
+        size: String,
+        /// Seconds; drives animation.
+        #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+        time: f32,
+        /// Number of frames (a numbered sequence when > 1).
+        #[arg(long, default_value_t = 1)]
+        frames: u32,
+        #[arg(long, default_value_t = 60.0)]
+        fps: f32,
+        /// key=value technique parameter (repeatable).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        sets: Vec<String>,
+        #[arg(long, default_value = "png")]
+        format: String,
+        /// Output file (one technique).
+        #[arg(short = 'o', conflicts_with = "out")]
+        output: Option<PathBuf>,
+        /// Output directory.
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// GPU benchmark: per-pass GPU time (median, p95), CPU recording time, frame time, frames/s.
+    Bench {
+        names: Vec<String>,
+        #[arg(long)]
+        all: bool,
+        #[arg(long, default_value = "1920x1080")]
+        size: String,
+        #[arg(long, default_value_t = 60)]
+        frames: u32,
+        #[arg(long, default_value_t = 5)]
+        warmup: u32,
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        sets: Vec<String>,
+        /// Also write the results as JSON to this file.
+        #[arg(long)]
+        json: Option<PathBuf>,
+    },
+}
+
+/// Errors the user caused (exit 2) versus errors while running (exit 1).
+enum Failure {
+    Usage(String),
+    Runtime(String),
+}
+
+impl From<Error> for Failure {
+    fn from(e: Error) -> Self {
+        match e {
+            Error::UnknownTechnique { .. }
+            | Error::Parameter(_)
+            | Error::Size(_)
+            | Error::DeviceNotFound { .. } => Failure::Usage(e.to_string()),
+            other => Failure::Runtime(other.to_string()),
+        }
+    }
+}
+
+fn parse_size(s: &str) -> Result<vk::Extent2D, Failure> {
+    let bad = || {
+        Failure::Usage(format!(
+            "bad size '{s}': expected WIDTHxHEIGHT, e.g. 256x256"
+        ))
+    };
+    let (w, h) = s.split_once(['x', 'X']).ok_or_else(bad)?;
+    let (w, h): (u32, u32) = (
+        w.trim().parse().map_err(|_| bad())?,
+        h.trim().parse().map_err(|_| bad())?,
+    );
+    if w == 0 || h == 0 {
+        return Err(Failure::Usage(format!(
+            "bad size '{s}': width and height must be at least 1"
+        )));
+    }
+    Ok(vk::Extent2D {
+        width: w,
+        height: h,
+    })
+}
+
+fn context(cli: &Cli) -> Result<Context, Failure> {
+    let allocator: AllocatorKind = cli
+        .allocator
+        .parse()
+        .map_err(|e: Error| Failure::Usage(e.to_string()))?;
+    Ok(Context::new(&ContextOptions {
+        validation: cli.validation,
+        device: cli.device.clone(),
+        allocator,
+        shader_dir: cli.shader_dir.clone(),
+        no_pipeline_cache_file: false,
+    })?)
+}
+
+fn sets(raw: &[String]) -> Result<Vec<(String, String)>, Failure> {
+    raw.iter()
+        .map(|s| parse_set(s).map_err(Failure::from))
+        .collect()
+}
+
+fn kind_json(k: ParamKind) -> serde_json::Value {
+    match k {
+        ParamKind::Float { min, max } => json!({"type": "float", "min": min, "max": max}),
+        ParamKind::Int { min, max } => json!({"type": "int", "min": min, "max": max}),
+        ParamKind::Bool => json!({"type": "bool"}),
+        ParamKind::Choice(c) => json!({"type": "choice", "choices": c}),
+        ParamKind::Path => json!({"type": "path"}),
+    }
+}
+
+fn list(as_json: bool) {
+    if as_json {
+        let v: Vec<_> = registry()
+            .iter()
+            .map(|t| {
+                json!({
+                    "name": t.name, "section": t.section, "description": t.description,
+                    "params": t.params.iter().map(|p| json!({"name": p.name, "default": p.default, "help": p.help, "kind": kind_json(p.kind)})).collect::<Vec<_>>(),
+                })
+            })
+            .collect();
+        println!("{}", serde_json::to_string_pretty(&v).unwrap_or_default());
+        return;
+    }
+    for t in registry() {
+        println!("{:<16} §{:<12} {}", t.name, t.section, t.description);
+        for p in t.params {
+            let d = if p.default.is_empty() {
+                "(built-in)"
+            } else {
+                p.default
+            };
+            println!(
+                "    --set {}=<{}>  default {}  — {}",
+                p.name,
+                p.domain(),
+                d,
+                p.help
+            );
+        }
+    }
+}
+
+fn info(cli: &Cli, as_json: bool) -> Result<(), Failure> {
+    let (loader, devices) = renderer::vk::enumerate_devices(cli.device.as_deref())?;
+    if as_json {
+        let v = json!({
+            "loader": loader,
+            "devices": devices.iter().map(|d| json!({
+                "index": d.index, "name": d.name, "type": d.device_type, "api": d.api_version,
+                "driver": d.driver_name, "driver_info": d.driver_info, "vendor_id": d.vendor_id, "device_id": d.device_id,
+                "selected": d.selected,
+                "features": d.features.list().iter().map(|(n, on)| (n.to_string(), json!(on))).collect::<serde_json::Map<_, _>>(),
+                "limits": d.limits.iter().map(|(n, v)| (n.to_string(), json!(v))).collect::<serde_json::Map<_, _>>(),
+            })).collect::<Vec<_>>(),
+        });
+        println!("{}", serde_json::to_string_pretty(&v).unwrap_or_default());
+        return Ok(());
+    }
+    println!("Vulkan loader {loader}");
+    for d in &devices {
+        println!(
+            "{} [{}] {} ({}, Vulkan {}, {} {})",
+            if d.selected { "*" } else { " " },
+            d.index,
+            d.name,
+            d.device_type,
+            d.api_version,
+            d.driver_name,
+            d.driver_info
+        );
+        let f: Vec<String> = d
+            .features
+            .list()
+            .iter()
+            .map(|(n, on)| format!("{n}{}", if *on { "" } else { " (no)" }))
+            .collect();
+        println!("    features: {}", f.join(", "));
+        for (n, v) in &d.limits {
+            println!("    {n}: {v}");
+        }
+    }
+    Ok(())
+}
+
+struct Progress {
+    on: bool,
+}
+
+impl Progress {
+    fn show(&self, done: u64, total: u64, label: &str) {
+        if !self.on {
+            return;
+        }
+        let width = 30;
+        let filled = (done * width / total.max(1)) as usize;
+        eprint!(
+            "\r[{}{}] {done}/{total} {label:<20}",
+            "#".repeat(filled),
+            "-".repeat(width as usize - filled)
+        );
+        if done == total {
+            eprintln!();
+        }
+        let _ = std::io::stderr().flush();
+    }
+}
+
+fn run(cli: &Cli) -> Result<(), Failure> {
+    match &cli.command {
+        Command::List { json } => {
+            list(*json);
+            Ok(())
+        }
+        Command::Info { json } => info(cli, *json),
+        Command::Capture {
+            names,
+            all,
+            size,
+            time,
+            frames,
+            fps,
+            sets: raw,
+            format,
+            output,
+            out,
+        } => {
+            let techniques = capture::resolve(names, *all)?;
+            let format = match format.as_str() {
+                "png" => FileFormat::Png,
+                "exr" => FileFormat::Exr,
+                f => {
+                    return Err(Failure::Usage(format!(
+                        "unknown format '{f}'; valid: png, exr"
+                    )))
+                }
+            };
+            let output = match (output, out) {
+                (Some(o), _) => Output::File(o.clone()),
+                (None, Some(d)) => Output::Dir(d.clone()),
+                (None, None) => Output::Dir(PathBuf::from("captures")),
+            };
+            let opts = CaptureOptions {
+                extent: parse_size(size)?,
+                time: *time,
+                frames: *frames,
+                fps: *fps,
+                sets: sets(raw)?,
+                format,
+                output,
+                contact_sheet: *all,
+            };
+            // Parameters are checked before any device work.
+            for t in &techniques {
+                capture::params_for(t, &opts.sets, &techniques)?;
+            }
+            let ctx = context(cli)?;
+            let progress = Progress {
+                on: std::io::stderr().is_terminal(),
+            };
+            let records = capture::capture(&ctx, &techniques, &opts, &mut |d, t, l| {
+                progress.show(d, t, l)
+            })?;
+            for r in &records {
+                let first = r
+                    .files
+                    .first()
+                    .map(|f| f.display().to_string())
+                    .unwrap_or_default();
+                println!(
+                    "{:<16} §{:<12} {}x{}  {} frame(s)  GPU {:.2} ms/frame  {:.0} ms  {}{}",
+                    r.name,
+                    r.section,
+                    r.extent.width,
+                    r.extent.height,
+                    r.frames,
+                    r.gpu_ms,
+                    r.wall_ms,
+                    first,
+                    if r.files.len() > 1 { " ..." } else { "" }
+                );
+            }
+            if opts.contact_sheet {
+                if let Output::Dir(d) = &opts.output {
+                    println!("contact sheet: {}", d.join("index.html").display());
+                }
+            }
+            ctx.check_validation_if_enabled()?;
+            Ok(())
+        }
+        Command::Bench {
+            names,
+            all,
+            size,
+            frames,
+            warmup,
+            sets: raw,
+            json,
+        } => {
+            let techniques = capture::resolve(names, *all)?;
+            let extent = parse_size(size)?;
+            let sets = sets(raw)?;
+            let params = techniques
+                .iter()
+                .map(|t| capture::params_for(t, &sets, &techniques))
+                .collect::<Result<Vec<_>, Error>>()?;
+            let ctx = context(cli)?;
+            let opts = renderer::bench::BenchOptions {
+                extent,
+                frames: *frames,
+                warmup: *warmup,
+            };
+            println!(
+                "device: {}  allocator: {:?}  size: {}x{}  frames: {}",
+                ctx.device_name(),
+                ctx.allocator_kind(),
+                extent.width,
+                extent.height,
+                frames
+            );
+            println!(
+                "{:<16} {:<12} {:>10} {:>10} {:>10} {:>10} {:>8}",
+                "technique", "pass", "gpu med", "gpu p95", "cpu rec", "frame", "fps"
+            );
+            let mut out = Vec::new();
+            for (t, p) in techniques.iter().zip(&params) {
+                let r = renderer::bench::bench(&ctx, t, p, &opts)?;
+                for pass in &r.passes {
+                    println!(
+                        "{:<16} {:<12} {:>8.3}ms {:>8.3}ms",
+                        r.name, pass.name, pass.gpu_ms.median, pass.gpu_ms.p95
+                    );
+                }
+                println!(
+                    "{:<16} {:<12} {:>8.3}ms {:>8.3}ms {:>8.3}ms {:>8.3}ms {:>8.1}",
+                    r.name,
+                    "(frame)",
+                    r.gpu_ms.median,
+                    r.gpu_ms.p95,
+                    r.cpu_record_ms.median,
+                    r.wall_ms_per_frame,
+                    r.fps
+                );
+                out.push(json!({
+                    "name": r.name, "section": r.section, "width": r.extent.width, "height": r.extent.height, "frames": r.frames,
+                    "gpu_ms": {"median": r.gpu_ms.median, "p95": r.gpu_ms.p95},
+                    "cpu_record_ms": {"median": r.cpu_record_ms.median, "p95": r.cpu_record_ms.p95},
+                    "wall_ms_per_frame": r.wall_ms_per_frame, "fps": r.fps,
+                    "passes": r.passes.iter().map(|p| json!({
+                        "name": p.name, "gpu_ms": {"median": p.gpu_ms.median, "p95": p.gpu_ms.p95},
+                        "stats": p.stats.map(|s| json!({
+                            "input_assembly_vertices": s.input_assembly_vertices, "input_assembly_primitives": s.input_assembly_primitives,
+                            "vertex_shader_invocations": s.vertex_shader_invocations, "clipping_invocations": s.clipping_invocations,
+                            "clipping_primitives": s.clipping_primitives, "fragment_shader_invocations": s.fragment_shader_invocations,
+                            "compute_shader_invocations": s.compute_shader_invocations,
+                        })),
+                    })).collect::<Vec<_>>(),
+                }));
+            }
+            ctx.check_validation_if_enabled()?;
+            if let Some(path) = json {
+                let v = json!({"device": ctx.device_name(), "allocator": format!("{:?}", ctx.allocator_kind()), "results": out});
+                std::fs::write(path, serde_json::to_string_pretty(&v).unwrap_or_default())
+                    .map_err(|e| Failure::Runtime(format!("{}: {e}", path.display())))?;
+            }
+            Ok(())
+        }
+    }
+}
+
+fn main() -> ExitCode {
+    env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).init();
+    let cli = match Cli::try_parse() {
+        Ok(c) => c,
+        Err(e) => {
+            let code = if e.use_stderr() { 2 } else { 0 };
+            let _ = e.print();
+            return ExitCode::from(code);
+        }
+    };
+    match run(&cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(Failure::Usage(m)) => {
+            eprintln!("error: {m}");
+            ExitCode::from(2)
+        }
+        Err(Failure::Runtime(m)) => {
+            eprintln!("error: {m}");
+            ExitCode::from(1)
+        }
+    }
+}
