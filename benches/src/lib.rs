@@ -1,1 +1,2 @@
-//! Bench crate: see benches/cpu.rs.
+//! The bench crate: criterion benches of the CPU code live in `benches/cpu.rs`
+//! (`cargo bench -p benches`); GPU workloads are benchmarked by `ashlar bench`.

@@ -1,1 +1,141 @@
-//! Shared helpers of the integration tests.
+//! Shared helpers of the GPU integration tests: a validated context, rendering one frame, and
+//! the golden-image harness.
+use renderer::frames::render_once;
+use renderer::technique::{find, Params};
+use renderer::vk::{vk, AllocatorKind, Context, ContextOptions, FileFormat, Pixels};
+use std::path::PathBuf;
+
+/// A context with the Khronos validation layer and synchronization validation on.
+pub fn context(allocator: AllocatorKind) -> Context {
+    Context::new(&ContextOptions {
+        validation: true,
+        allocator,
+        no_pipeline_cache_file: true,
+        ..Default::default()
+    })
+    .unwrap_or_else(|e| panic!("cannot create a validated Vulkan context: {e}"))
+}
+
+/// Renders one frame of `name` and fails the test on any validation message.
+pub fn render(
+    ctx: &Context,
+    name: &str,
+    sets: &[(&str, &str)],
+    size: u32,
+    format: FileFormat,
+    time: f32,
+) -> Pixels {
+    let info = find(name).unwrap_or_else(|e| panic!("{e}"));
+    let sets: Vec<(String, String)> = sets
+        .iter()
+        .map(|(k, v)| (k.to_string(), v.to_string()))
+        .collect();
+    let params = Params::new(info, &sets).unwrap_or_else(|e| panic!("{e}"));
+    let extent = vk::Extent2D {
+        width: size,
+        height: size,
+    };
+    let r = render_once(ctx, info, &params, extent, format.color_format(), time)
+        .unwrap_or_else(|e| panic!("{name}: {e}"));
+    assert_clean(ctx);
+    r.pixels
+        .unwrap_or_else(|| panic!("{name}: no pixels read back"))
+}
+
+/// Fails with the messages if the validation layer said anything.
+pub fn assert_clean(ctx: &Context) {
+    let m = ctx.take_validation_messages();
+    assert!(
+        m.is_empty(),
+        "{} validation message(s):\n{}",
+        m.len(),
+        m.join("\n")
+    );
+}
+
+pub fn rgba8(p: Pixels) -> image::RgbaImage {
+    match p {
+        Pixels::Rgba8(i) => i,
+        other => panic!(
+            "expected 8-bit pixels, got {:?}",
+            std::mem::discriminant(&other)
+        ),
+    }
+}
+
+pub fn rgba32f(p: Pixels) -> image::Rgba32FImage {
+    match p {
+        Pixels::Rgba32F(i) => i,
+        other => panic!(
+            "expected float pixels, got {:?}",
+            std::mem::discriminant(&other)
+        ),
+    }
+}
+
+fn workspace() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+/// A pixel differs when any channel differs by more than this (of 255): covers rounding and
+/// filtering differences between drivers and LLVM versions.
+pub const GOLDEN_CHANNEL_TOLERANCE: u8 = 8;
+/// A golden matches when at most this fraction of pixels differ (edge pixels may move by
+/// sub-pixel snapping on another driver).
+pub const GOLDEN_OUTLIER_FRACTION: f64 = 0.005;
+
+/// Compares `actual` with `tests/golden/<name>.png`. `ASHLAR_BLESS=1` rewrites the golden.
+/// On a mismatch the actual and a difference image are written under `target/golden-failures/`.
+pub fn assert_golden(name: &str, actual: &image::RgbaImage) {
+    let golden_path = workspace().join("tests/golden").join(format!("{name}.png"));
+    if std::env::var_os("ASHLAR_BLESS").is_some_and(|v| v == "1") {
+        actual
+            .save(&golden_path)
+            .unwrap_or_else(|e| panic!("{}: {e}", golden_path.display()));
+        return;
+    }
+    let golden = image::open(&golden_path)
+        .unwrap_or_else(|e| {
+            panic!(
+                "{}: {e} (render it with ASHLAR_BLESS=1, then look at it)",
+                golden_path.display()
+            )
+        })
+        .to_rgba8();
+    assert_eq!(
+        golden.dimensions(),
+        actual.dimensions(),
+        "{name}: golden size differs"
+    );
+    let mut diff = image::RgbaImage::new(actual.width(), actual.height());
+    let mut outliers = 0usize;
+    let mut worst = 0u8;
+    for (x, y, a) in actual.enumerate_pixels() {
+        let g = golden.get_pixel(x, y);
+        let d = (0..4).map(|c| a[c].abs_diff(g[c])).max().unwrap_or(0);
+        worst = worst.max(d);
+        if d > GOLDEN_CHANNEL_TOLERANCE {
+            outliers += 1;
+            diff.put_pixel(x, y, image::Rgba([255, 0, 255, 255]));
+        } else {
+            let l = (a[0] as u16 + a[1] as u16 + a[2] as u16) / 12;
+            diff.put_pixel(x, y, image::Rgba([l as u8, l as u8, l as u8, 255]));
+        }
+    }
+    let fraction = outliers as f64 / (actual.width() * actual.height()) as f64;
+    if fraction > GOLDEN_OUTLIER_FRACTION {
+        let dir = workspace().join("target/golden-failures");
+        let _ = std::fs::create_dir_all(&dir);
+        let a = dir.join(format!("{name}.actual.png"));
+        let d = dir.join(format!("{name}.diff.png"));
+        let _ = actual.save(&a);
+        let _ = diff.save(&d);
+        panic!(
+            "{name}: {outliers} pixels ({:.3}%) differ by more than {GOLDEN_CHANNEL_TOLERANCE}/255 (limit {:.3}%, worst {worst}); actual: {}, difference: {}",
+            fraction * 100.0,
+            GOLDEN_OUTLIER_FRACTION * 100.0,
+            a.display(),
+            d.display()
+        );
+    }
+}

@@ -256,8 +256,9 @@ impl Mesh {
 
     /// Trefoil knot tube. The book calls `createKnot(1, 4, 120, 30)` but never
     /// prints it; this is ashlar's reading of that unprinted factory: a tube
-    /// of radius `r1/r2` swept along the (2,3) torus knot
-    /// `C(t) = (r1/2)·((2 + cos 3t)·cos 2t, (2 + cos 3t)·sin 2t, sin 3t)`,
+    /// of radius `2·r1/r2` swept along the (2,3) torus knot
+    /// `C(t) = r1·((2 + cos 3t)·cos 2t, (2 + cos 3t)·sin 2t, sin 3t)`
+    /// (so (1, 4) spans about ±3.5 and fills the view from the book's eye (5,5,5)),
     /// `rings` samples along the curve and `sides` around the tube. The frame
     /// is rotation-minimizing (parallel transport) with the closing twist
     /// spread evenly so the tube closes without a seam. Tex u runs along the
@@ -266,11 +267,11 @@ impl Mesh {
     pub fn knot(r1: f32, r2: f32, rings: u32, sides: u32) -> Mesh {
         let rings = rings.max(3);
         let sides = sides.max(3);
-        let tube = if r2 != 0.0 { r1 / r2 } else { 0.0 };
+        let tube = if r2 != 0.0 { 2.0 * r1 / r2 } else { 0.0 };
         let curve = |t: f32| {
             let (s2, c2) = (2.0 * t).sin_cos();
             let (s3, c3) = (3.0 * t).sin_cos();
-            let p = Vec3::new((2.0 + c3) * c2, (2.0 + c3) * s2, s3) * (0.5 * r1);
+            let p = Vec3::new((2.0 + c3) * c2, (2.0 + c3) * s2, s3) * r1;
             // Analytic derivative; only its direction is used.
             let d = Vec3::new(
                 -3.0 * s3 * c2 - 2.0 * (2.0 + c3) * s2,
@@ -683,18 +684,18 @@ mod tests {
         check_closed(&k);
         let (lo, hi) = k.bounds();
         assert!(
-            lo.min_element() > -1.8 && hi.max_element() < 1.8,
+            lo.min_element() > -3.6 && hi.max_element() < 3.6,
             "{lo} {hi}"
         );
-        assert!(hi.x > 1.7, "extent about 1.75, got {hi}");
+        assert!(hi.x > 3.4, "extent about 3.5, got {hi}");
         for (idx, v) in k.vertices.iter().enumerate() {
             let i = idx / (sides as usize + 1) % rings as usize;
             let t = TAU * i as f32 / rings as f32;
             let (s2, c2) = (2.0 * t).sin_cos();
             let (s3, c3) = (3.0 * t).sin_cos();
-            let c = Vec3::new((2.0 + c3) * c2, (2.0 + c3) * s2, s3) * 0.5;
+            let c = Vec3::new((2.0 + c3) * c2, (2.0 + c3) * s2, s3);
             let d = vec(v.pos) - c;
-            assert!((d.length() - 0.25).abs() < 1e-4);
+            assert!((d.length() - 0.5).abs() < 1e-4);
             assert!(d.normalize().dot(vec(v.normal)) > 0.9999);
         }
         // Adjacent rings differ by a small rotation only: no twist jump at the seam.

@@ -40,7 +40,6 @@ fn create_torus(setup: &Setup) -> Result<Box<dyn Technique>> {
         "ch01/flat.frag",
         bytemuck::cast_slice(&color),
         None,
-        [0.0, 0.0, 0.0, 1.0],
     )?)))
 }
 
@@ -73,7 +72,6 @@ fn create_torus_lit(setup: &Setup) -> Result<Box<dyn Technique>> {
         "ch01/lit-textured.frag",
         bytemuck::cast_slice(&material),
         Some(texture),
-        [0.0, 0.0, 0.0, 1.0],
     )?)))
 }
 

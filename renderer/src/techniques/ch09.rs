@@ -175,7 +175,6 @@ fn create_knot_textured(setup: &Setup) -> Result<Box<dyn Technique>> {
         "ch09/textured.frag",
         bytemuck::cast_slice(&material),
         Some(texture),
-        [0.0, 0.0, 0.0, 1.0],
     )?)))
 }
 

@@ -78,8 +78,8 @@ impl MeshScene {
         frag: &str,
         material: &[u8],
         texture: Option<Texture>,
-        clear: [f32; 4],
     ) -> Result<MeshScene> {
+        let clear = [0.0, 0.0, 0.0, 1.0];
         let ctx = setup.ctx;
         let render_pass = RenderPass::new(
             ctx,

@@ -4,6 +4,8 @@ pub mod ch01;
 pub mod ch09;
 pub(crate) mod mesh_scene;
 
+pub use mesh_scene::model_at;
+
 use crate::technique::TechniqueInfo;
 
 /// Every registered technique, in book order.

@@ -58,7 +58,7 @@ impl Allocation {
 }
 
 pub(crate) enum AllocatorBackend {
-    Gpu(Mutex<gpu_allocator::vulkan::Allocator>),
+    Gpu(Box<Mutex<gpu_allocator::vulkan::Allocator>>),
     Vma(vk_mem::Allocator),
 }
 
@@ -134,7 +134,7 @@ impl AllocatorBackend {
                     allocation_sizes: Default::default(),
                 };
                 let a = gpu_allocator::vulkan::Allocator::new(&desc).map_err(alloc_err)?;
-                Ok(Self::Gpu(Mutex::new(a)))
+                Ok(Self::Gpu(Box::new(Mutex::new(a))))
             }
             AllocatorKind::Vma => {
                 let mut info = vk_mem::AllocatorCreateInfo::new(instance, device, physical);

@@ -1,0 +1,274 @@
+//! The `ashlar` command line: bad input gets one clear line and a non-zero exit; capture writes
+//! complete files (and nothing half-written); `list`/`info` work.
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn ashlar(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_ashlar"))
+        .args(args)
+        .env("XDG_CACHE_HOME", scratch("cache"))
+        .output()
+        .expect("run ashlar")
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let d = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
+        .join("cli")
+        .join(name);
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).expect("scratch dir");
+    d
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// Exit code and a one-line "error: ..." naming `needle`.
+fn assert_error(o: &Output, code: i32, needle: &str) {
+    let e = stderr(o);
+    assert_eq!(o.status.code(), Some(code), "stderr: {e}");
+    let lines: Vec<&str> = e.lines().filter(|l| l.starts_with("error:")).collect();
+    assert_eq!(lines.len(), 1, "expected one error line, got: {e}");
+    assert!(lines[0].contains(needle), "'{needle}' not in: {e}");
+    assert!(!e.contains("panicked"), "{e}");
+}
+
+fn no_files_left(dir: &Path) -> Vec<PathBuf> {
+    std::fs::read_dir(dir)
+        .map(|r| r.filter_map(|e| e.ok()).map(|e| e.path()).collect())
+        .unwrap_or_default()
+}
+
+#[test]
+fn unknown_technique_suggests_the_nearest() {
+    let o = ashlar(&["capture", "knot-texured", "--size", "8x8"]);
+    assert_error(&o, 2, "did you mean knot-textured");
+}
+
+#[test]
+fn bad_set_names_the_valid_parameters() {
+    let d = scratch("badset");
+    let out = d.to_str().unwrap();
+    assert_error(
+        &ashlar(&["capture", "torus", "--set", "colour=1", "--out", out]),
+        2,
+        "valid: mesh, r, g, b",
+    );
+    assert_error(
+        &ashlar(&["capture", "torus", "--set", "r=7", "--out", out]),
+        2,
+        "expected a number in 0..=1",
+    );
+    assert_error(
+        &ashlar(&["capture", "torus", "--set", "r", "--out", out]),
+        2,
+        "expected key=value",
+    );
+    assert!(no_files_left(&d).is_empty());
+}
+
+#[test]
+fn zero_and_huge_sizes_are_refused() {
+    let d = scratch("size");
+    let out = d.to_str().unwrap();
+    assert_error(
+        &ashlar(&["capture", "triangle", "--size", "0x64", "--out", out]),
+        2,
+        "at least 1",
+    );
+    assert_error(
+        &ashlar(&["capture", "triangle", "--size", "64", "--out", out]),
+        2,
+        "WIDTHxHEIGHT",
+    );
+    assert_error(
+        &ashlar(&["capture", "triangle", "--size", "100000x64", "--out", out]),
+        2,
+        "100000x64",
+    );
+    assert!(no_files_left(&d).is_empty(), "{:?}", no_files_left(&d));
+}
+
+#[test]
+fn malformed_obj_and_missing_texture_are_clear_errors() {
+    let d = scratch("inputs");
+    let obj = d.join("broken.obj");
+    std::fs::write(&obj, "v 0 0 0\nv 1 0 0\nf 1 2 99\n").unwrap();
+    let out = d.join("out");
+    let o = ashlar(&[
+        "capture",
+        "torus",
+        "--size",
+        "32x32",
+        "--set",
+        &format!("mesh={}", obj.display()),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_error(&o, 1, "broken.obj");
+    let o = ashlar(&[
+        "capture",
+        "knot-textured",
+        "--size",
+        "32x32",
+        "--set",
+        "texture=/nonexistent/stone.png",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_error(&o, 1, "/nonexistent/stone.png");
+    assert!(no_files_left(&out).is_empty(), "{:?}", no_files_left(&out));
+}
+
+#[test]
+fn capture_writes_png_exr_and_sequences_deterministically() {
+    let d = scratch("capture");
+    let a = d.join("a.png");
+    let b = d.join("b.png");
+    for p in [&a, &b] {
+        let o = ashlar(&[
+            "--validation",
+            "capture",
+            "torus-lit",
+            "--size",
+            "64x48",
+            "--time",
+            "0.3",
+            "-o",
+            p.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+    }
+    let (ra, rb) = (std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap());
+    assert!(ra == rb, "two captures differ");
+    let img = image::open(&a).unwrap();
+    assert_eq!((img.width(), img.height()), (64, 48));
+    let o = ashlar(&[
+        "capture",
+        "interpolation",
+        "--size",
+        "32x32",
+        "--format",
+        "exr",
+        "--out",
+        d.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let exr = image::open(d.join("interpolation.exr"))
+        .unwrap()
+        .to_rgba32f();
+    assert!(
+        exr.get_pixel(16, 16)[0] > 0.05,
+        "EXR holds linear float color"
+    );
+    let seq = d.join("seq");
+    let o = ashlar(&[
+        "capture",
+        "triangle",
+        "--size",
+        "16x16",
+        "--frames",
+        "3",
+        "--fps",
+        "30",
+        "--out",
+        seq.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let mut files: Vec<String> = no_files_left(&seq)
+        .iter()
+        .map(|p| p.file_name().unwrap().to_string_lossy().into_owned())
+        .collect();
+    files.sort();
+    assert_eq!(
+        files,
+        [
+            "triangle-0001.png",
+            "triangle-0002.png",
+            "triangle-0003.png"
+        ]
+    );
+    assert!(!no_files_left(&d)
+        .iter()
+        .any(|p| p.to_string_lossy().ends_with(".part")));
+}
+
+#[test]
+fn capture_all_writes_the_contact_sheet() {
+    let d = scratch("all");
+    let o = ashlar(&[
+        "capture",
+        "--all",
+        "--size",
+        "32x32",
+        "--out",
+        d.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let html = std::fs::read_to_string(d.join("index.html")).unwrap();
+    for t in [
+        "triangle",
+        "interpolation",
+        "torus",
+        "torus-lit",
+        "knot-textured",
+    ] {
+        assert!(d.join(format!("{t}.png")).is_file(), "{t}.png missing");
+        assert!(
+            html.contains(&format!("<b>{t}</b>")),
+            "{t} not in the contact sheet"
+        );
+    }
+    assert!(html.contains("§9.6") && html.contains("32×32") && html.contains("ms/frame"));
+}
+
+#[test]
+fn list_and_info_report() {
+    let o = ashlar(&["list", "--json"]);
+    assert!(o.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let names: Vec<&str> = v
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|t| t["name"].as_str().unwrap())
+        .collect();
+    assert!(names.contains(&"knot-textured") && names.contains(&"triangle"));
+    let o = ashlar(&["info", "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let devs = v["devices"].as_array().unwrap();
+    assert_eq!(devs.iter().filter(|d| d["selected"] == true).count(), 1);
+    assert_error(
+        &ashlar(&["info", "--device", "no-such-gpu"]),
+        2,
+        "no-such-gpu",
+    );
+}
+
+#[test]
+fn bench_reports_passes() {
+    let d = scratch("bench");
+    let j = d.join("b.json");
+    let o = ashlar(&[
+        "bench",
+        "torus",
+        "--size",
+        "64x64",
+        "--frames",
+        "4",
+        "--warmup",
+        "1",
+        "--json",
+        j.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&j).unwrap()).unwrap();
+    let r = &v["results"][0];
+    assert_eq!(r["name"], "torus");
+    assert_eq!(r["passes"][0]["name"], "shade");
+    assert!(r["fps"].as_f64().unwrap() > 0.0);
+    // The torus mesh: 64·32 quads → 4096 triangles submitted.
+    assert_eq!(r["passes"][0]["stats"]["input_assembly_primitives"], 4096);
+}
