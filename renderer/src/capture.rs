@@ -58,8 +58,10 @@ pub struct CaptureRecord {
     pub description: &'static str,
     pub files: Vec<PathBuf>,
     pub extent: vk::Extent2D,
-    /// Median GPU time of a frame (all passes), ms.
+    /// Median GPU time of a frame's own passes, ms.
     pub gpu_ms: f64,
+    /// Median GPU time of the copy to the host, ms.
+    pub readback_ms: f64,
     /// Wall time of the whole capture (set-up excluded), ms.
     pub wall_ms: f64,
     pub frames: u32,
@@ -201,9 +203,26 @@ pub fn capture(
                 )?;
                 let start = Instant::now();
                 let mut gpu = Vec::new();
+                let mut readback = Vec::new();
                 let mut files = Vec::new();
                 let mut handle = |r: crate::frames::FrameResult| -> Result<()> {
-                    gpu.push(r.passes.iter().map(|p| p.gpu_ns).sum::<f64>() / 1e6);
+                    // Render time: the technique's passes, not the copy to the host.
+                    gpu.push(
+                        r.passes
+                            .iter()
+                            .filter(|p| p.name != "readback")
+                            .map(|p| p.gpu_ns)
+                            .sum::<f64>()
+                            / 1e6,
+                    );
+                    readback.push(
+                        r.passes
+                            .iter()
+                            .filter(|p| p.name == "readback")
+                            .map(|p| p.gpu_ns)
+                            .sum::<f64>()
+                            / 1e6,
+                    );
                     let path = frame_path(opts, info.name, r.index as u32 + 1);
                     files.push(path.clone());
                     if let Some(px) = r.pixels {
@@ -225,6 +244,7 @@ pub fn capture(
                 }
                 drop(fl);
                 gpu.sort_by(f64::total_cmp);
+                readback.sort_by(f64::total_cmp);
                 records.push(CaptureRecord {
                     name: info.name,
                     section: info.section,
@@ -232,6 +252,7 @@ pub fn capture(
                     files,
                     extent: opts.extent,
                     gpu_ms: gpu.get(gpu.len() / 2).copied().unwrap_or(0.0),
+                    readback_ms: readback.get(readback.len() / 2).copied().unwrap_or(0.0),
                     wall_ms: start.elapsed().as_secs_f64() * 1e3,
                     frames: opts.frames,
                 });

@@ -183,9 +183,10 @@ impl FrameLoop {
         };
         self.technique.record(&mut frame)?;
         if let Some(rb) = &s.readback {
-            self.ctx.begin_label(s.cmd, "readback");
+            // Timed like any pass, so captures show what the copy to the host costs.
+            s.timer.begin(s.cmd, "readback")?;
             rb.record(&self.ctx, s.cmd, &self.outputs[slot]);
-            self.ctx.end_label(s.cmd);
+            s.timer.end(s.cmd);
         }
         unsafe { d.end_command_buffer(s.cmd) }.call("vkEndCommandBuffer")?;
         let record_ns = t0.elapsed().as_nanos() as u64;

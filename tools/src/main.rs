@@ -322,13 +322,14 @@ fn run(cli: &Cli) -> Result<(), Failure> {
                     .map(|f| f.display().to_string())
                     .unwrap_or_default();
                 println!(
-                    "{:<16} §{:<12} {}x{}  {} frame(s)  GPU {:.2} ms/frame  {:.0} ms  {}{}",
+                    "{:<16} §{:<12} {}x{}  {} frame(s)  GPU {:.2} ms/frame (+{:.2} ms readback)  {:.0} ms  {}{}",
                     r.name,
                     r.section,
                     r.extent.width,
                     r.extent.height,
                     r.frames,
                     r.gpu_ms,
+                    r.readback_ms,
                     r.wall_ms,
                     first,
                     if r.files.len() > 1 { " ..." } else { "" }

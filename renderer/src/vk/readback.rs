@@ -202,18 +202,10 @@ pub fn save(pixels: &Pixels, path: &Path) -> Result<()> {
             .extension()
             .is_some_and(|e| e.eq_ignore_ascii_case("exr"));
         match (pixels, is_exr) {
-            (Pixels::Rgba8(img), false) => image::codecs::png::PngEncoder::new_with_quality(
-                w,
-                image::codecs::png::CompressionType::Fast,
-                image::codecs::png::FilterType::Sub,
-            )
-            .write_image(
-                img.as_raw(),
-                img.width(),
-                img.height(),
-                image::ExtendedColorType::Rgba8,
-            )
-            .map_err(img_err),
+            (Pixels::Rgba8(img), false) => write_png_fast(w, img).map_err(|e| Error::Image {
+                path: path.to_path_buf(),
+                message: e.to_string(),
+            }),
             (Pixels::Rgba32F(img), true) => image::codecs::openexr::OpenExrEncoder::new(w)
                 .write_image(
                     bytemuck::cast_slice(img.as_raw()),
@@ -280,6 +272,23 @@ pub fn save(pixels: &Pixels, path: &Path) -> Result<()> {
             Err(e)
         }
     }
+}
+
+/// PNG with the `png` crate's fastest deflate (capture speed matters more than file size here);
+/// the image is tagged sRGB, which is what the 8-bit targets hold.
+fn write_png_fast<W: std::io::Write>(
+    w: W,
+    img: &image::RgbaImage,
+) -> std::result::Result<(), png::EncodingError> {
+    let mut enc = png::Encoder::new(w, img.width(), img.height());
+    enc.set_color(png::ColorType::Rgba);
+    enc.set_depth(png::BitDepth::Eight);
+    enc.set_compression(png::Compression::Fastest);
+    enc.set_filter(png::Filter::Up);
+    enc.set_source_srgb(png::SrgbRenderingIntent::Perceptual);
+    let mut writer = enc.write_header()?;
+    writer.write_image_data(img.as_raw())?;
+    writer.finish()
 }
 
 /// The sRGB transfer function (IEC 61966-2-1), linear → encoded.
