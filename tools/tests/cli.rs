@@ -272,3 +272,54 @@ fn bench_reports_passes() {
     // The torus mesh: 64·32 quads → 4096 triangles submitted.
     assert_eq!(r["passes"][0]["stats"]["input_assembly_primitives"], 4096);
 }
+
+#[test]
+fn shader_dir_compiles_edited_glsl_at_run_time() {
+    let d = scratch("shaders");
+    let src = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shaders-glsl");
+    let dst = d.join("glsl");
+    for sub in ["ch09", "common"] {
+        std::fs::create_dir_all(dst.join(sub)).unwrap();
+        for e in std::fs::read_dir(src.join(sub)).unwrap() {
+            let p = e.unwrap().path();
+            std::fs::copy(&p, dst.join(sub).join(p.file_name().unwrap())).unwrap();
+        }
+    }
+    let frag = dst.join("ch09/triangle.frag");
+    let text = std::fs::read_to_string(&frag)
+        .unwrap()
+        .replace("vec4(1.0, 0.0, 0.0, 1.0)", "vec4(0.0, 1.0, 0.0, 1.0)");
+    std::fs::write(&frag, text).unwrap();
+    let out = d.join("t.png");
+    let o = ashlar(&[
+        "--validation",
+        "--shader-dir",
+        dst.to_str().unwrap(),
+        "capture",
+        "triangle",
+        "--size",
+        "16x16",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let img = image::open(&out).unwrap().to_rgba8();
+    assert_eq!(
+        img.get_pixel(8, 12).0,
+        [0, 255, 0, 255],
+        "the edited shader was not used"
+    );
+    // A GLSL error is reported with file:line.
+    std::fs::write(&frag, "#version 450\nvoid main() {\n  nope = 1;\n}\n").unwrap();
+    let o = ashlar(&[
+        "--shader-dir",
+        dst.to_str().unwrap(),
+        "capture",
+        "triangle",
+        "--size",
+        "16x16",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert_error(&o, 1, "ch09/triangle.frag:3");
+}
