@@ -83,6 +83,19 @@ impl FrameLoop {
         let technique = (info.create)(&setup)?;
         let mut slots = Vec::new();
         for i in 0..SLOTS {
+            // Fallible objects first: they clean up after themselves, the raw pool does not.
+            let timer = GpuTimer::new(ctx, &format!("{}.slot{i}", info.name))?;
+            let readback = readback
+                .then(|| {
+                    Readback::new(
+                        ctx,
+                        extent.width,
+                        extent.height,
+                        color_format,
+                        &format!("{}.readback{i}", info.name),
+                    )
+                })
+                .transpose()?;
             let d = ctx.device();
             let pinfo = vk::CommandPoolCreateInfo::default().queue_family_index(ctx.queue_family());
             // SAFETY: valid create info; the pool is destroyed in Drop.
@@ -104,26 +117,13 @@ impl FrameLoop {
                 }
             };
             ctx.set_name(cmd, &format!("{}.slot{i}.cmd", info.name));
-            let slot = Slot {
+            slots.push(Slot {
                 pool,
                 cmd,
-                timer: GpuTimer::new(ctx, &format!("{}.slot{i}", info.name))?,
-                readback: None,
+                timer,
+                readback,
                 pending: None,
-            };
-            slots.push(slot);
-            if readback {
-                let rb = Readback::new(
-                    ctx,
-                    extent.width,
-                    extent.height,
-                    color_format,
-                    &format!("{}.readback{i}", info.name),
-                )?;
-                if let Some(s) = slots.last_mut() {
-                    s.readback = Some(rb);
-                }
-            }
+            });
         }
         Ok(FrameLoop {
             ctx: ctx.clone(),

@@ -231,8 +231,8 @@ impl RenderPass {
             Default::default();
         for a in &desc.attachments {
             let (s, ac) = src_masks(a.before);
-            // Also wait for reads of the previous contents (write-after-read).
-            in_src_s |= s | a.before.info().stage;
+            // The full source stage also orders earlier reads before the new writes (write-after-read).
+            in_src_s |= s;
             in_src_a |= ac;
             let (ds, da) = dst_masks(use_state(a));
             in_dst_s |= ds;
