@@ -25,5 +25,19 @@ fn textures(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, meshes, textures);
+/// What capture pays per 1080p frame on the host: the fast PNG encoder on a stone-like image.
+fn png(c: &mut Criterion) {
+    let (w, h) = (1920u32, 1080u32);
+    let tile = renderer::texture::procedural::fieldstone(256, 256, 7);
+    let frame = image::RgbaImage::from_fn(w, h, |x, y| *tile.get_pixel(x % 256, y % 256));
+    let mut out = Vec::with_capacity(16 << 20);
+    c.bench_function("png/encode_fast(1920x1080)", |b| {
+        b.iter(|| {
+            out.clear();
+            renderer::vk::readback::encode_png(&mut out, w, h, black_box(frame.as_raw()))
+        })
+    });
+}
+
+criterion_group!(benches, meshes, textures, png);
 criterion_main!(benches);

@@ -2,7 +2,7 @@
 //! no readback; per pass the GPU time from timestamps (median, p95) and pipeline statistics,
 //! the CPU recording time, whole-frame wall time and frames/s.
 use crate::error::{Error, Result};
-use crate::frames::{FrameLoop, FrameResult};
+use crate::frames::{FrameLoop, FrameResult, Readout};
 use crate::technique::{Params, TechniqueInfo};
 use crate::vk::{Context, FileFormat, PipelineStats};
 use ash::vk;
@@ -85,6 +85,7 @@ pub fn bench(
         params,
         opts.extent,
         FileFormat::Png.color_format(),
+        Readout::Off,
         false,
     )?;
     let time_of = |i: u32| i as f32 / 60.0;

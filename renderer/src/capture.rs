@@ -1,12 +1,13 @@
 //! Headless capture: any technique, any size, any time, to PNG or EXR, with no window system.
 //! Read-back and file encoding run on worker threads while the GPU renders the next frame.
 use crate::error::{Error, Result};
-use crate::frames::FrameLoop;
+use crate::frames::{FrameImage, FrameLoop, Readout, SLOTS_IN_PLACE};
 use crate::technique::{find, registry, Params, TechniqueInfo};
-use crate::vk::{readback, Context, FileFormat, Pixels};
+use crate::vk::context::lock;
+use crate::vk::{readback, Context, FileFormat};
 use ash::vk;
 use std::path::{Path, PathBuf};
-use std::sync::{mpsc, Mutex};
+use std::sync::{mpsc, Condvar, Mutex};
 use std::time::Instant;
 
 /// Where files go.
@@ -30,6 +31,10 @@ pub struct CaptureOptions {
     pub output: Output,
     /// Write `index.html` (a contact sheet) into the output directory.
     pub contact_sheet: bool,
+    /// How frames reach the host (`Auto`: in place on unified memory, else a copy).
+    pub readout: Readout,
+    /// Also write each frame's depth buffer (0..1, replicated into RGB) as `*-depth.exr`.
+    pub depth: bool,
 }
 
 impl Default for CaptureOptions {
@@ -46,6 +51,8 @@ impl Default for CaptureOptions {
             format: FileFormat::Png,
             output: Output::Dir(PathBuf::from("captures")),
             contact_sheet: false,
+            readout: Readout::Auto,
+            depth: false,
         }
     }
 }
@@ -65,6 +72,8 @@ pub struct CaptureRecord {
     /// Wall time of the whole capture (set-up excluded), ms.
     pub wall_ms: f64,
     pub frames: u32,
+    /// How the frames reached the host (never `Auto`).
+    pub readout: Readout,
 }
 
 /// Resolves technique names (`all` for every technique).
@@ -130,6 +139,91 @@ fn frame_path(opts: &CaptureOptions, name: &str, frame: u32) -> PathBuf {
     }
 }
 
+/// Encoder threads yield the CPU to the renderer: on a CPU rasterizer (lavapipe) they share
+/// cores with it, and an encoder preempting one raster thread stalls the whole frame.
+fn background_priority() {
+    #[cfg(target_os = "linux")]
+    {
+        let param = libc::sched_param { sched_priority: 0 };
+        // SAFETY: plain syscall on the calling thread (pid 0); failure leaves the priority.
+        unsafe { libc::sched_setscheduler(0, libc::SCHED_IDLE, &param) };
+    }
+}
+
+type Job = (FrameImage, PathBuf);
+
+/// Frames sent to the encoders and not yet written.
+#[derive(Default)]
+struct Outstanding {
+    count: Mutex<usize>,
+    zero: Condvar,
+}
+
+impl Outstanding {
+    fn add(&self) {
+        *lock(&self.count) += 1;
+    }
+    fn done(&self) {
+        let mut c = lock(&self.count);
+        *c = c.saturating_sub(1);
+        if *c == 0 {
+            self.zero.notify_all();
+        }
+    }
+    fn wait_zero(&self) {
+        let mut c = lock(&self.count);
+        while *c > 0 {
+            c = self.zero.wait(c).unwrap_or_else(|e| e.into_inner());
+        }
+    }
+}
+
+fn encoder_loop(
+    rx: &Mutex<mpsc::Receiver<Job>>,
+    errors: &Mutex<Vec<Error>>,
+    outstanding: &Outstanding,
+) {
+    loop {
+        let job = lock(rx).recv();
+        let Ok((image, path)) = job else { break };
+        if let Err(e) = encode(image, &path) {
+            lock(errors).push(e);
+        }
+        outstanding.done();
+    }
+}
+
+/// Writes one frame; in-place 8-bit frames are encoded straight from the output image.
+fn encode(image: FrameImage, path: &Path) -> Result<()> {
+    match image {
+        FrameImage::Pixels(p) => readback::save(&p, path),
+        FrameImage::InPlace(h) => {
+            let e = h.extent();
+            let (texels, pitch) = h.texels()?;
+            let png = FileFormat::from_path(path) == Some(FileFormat::Png);
+            let rgba8 = matches!(
+                h.format(),
+                vk::Format::R8G8B8A8_SRGB | vk::Format::R8G8B8A8_UNORM
+            );
+            if png && rgba8 && pitch == e.width as usize * 4 {
+                let len = pitch * e.height as usize;
+                readback::save_png_rgba8(&texels[..len], e.width, e.height, path)
+            } else {
+                readback::save(&h.to_pixels()?, path)
+            }
+        }
+    }
+}
+
+/// `dir/name.png` → `dir/name-depth.exr`.
+fn depth_path(color: &Path) -> PathBuf {
+    let stem = color
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    color.with_file_name(format!("{stem}-depth.exr"))
+}
+
 /// Captures each technique; `progress(done, total, label)` is called after every frame.
 pub fn capture(
     ctx: &Context,
@@ -171,24 +265,22 @@ pub fn capture(
     let total = techniques.len() as u64 * opts.frames as u64;
     let mut done = 0u64;
     let errors: Mutex<Vec<Error>> = Mutex::new(Vec::new());
-    let workers = std::thread::available_parallelism()
-        .map(|n| n.get())
-        .unwrap_or(2)
-        .clamp(1, 4);
+    let outstanding = Outstanding::default();
+    // As many encoders as frames the in-place loop lets the host hold; they run at idle
+    // priority, so more of them than cores only fills the renderer's idle moments sooner.
+    let workers = SLOTS_IN_PLACE - 2;
     let mut records = Vec::new();
     // Bounded: rendering may run at most a few frames ahead of encoding.
-    let (tx, rx) = mpsc::sync_channel::<(Pixels, PathBuf)>(workers * 2);
+    let (tx, rx) = mpsc::sync_channel::<Job>(workers * 2);
     let rx = Mutex::new(rx);
     std::thread::scope(|scope| -> Result<()> {
         for _ in 0..workers {
             let rx = &rx;
             let errors = &errors;
-            scope.spawn(move || loop {
-                let job = crate::vk::context::lock(rx).recv();
-                let Ok((pixels, path)) = job else { break };
-                if let Err(e) = readback::save(&pixels, &path) {
-                    crate::vk::context::lock(errors).push(e);
-                }
+            let outstanding = &outstanding;
+            scope.spawn(move || {
+                background_priority();
+                encoder_loop(rx, errors, outstanding)
             });
         }
         let result = (|| {
@@ -199,8 +291,16 @@ pub fn capture(
                     params,
                     opts.extent,
                     opts.format.color_format(),
-                    true,
+                    opts.readout,
+                    opts.depth,
                 )?;
+                if opts.depth && !fl.has_depth() && techniques.len() == 1 {
+                    return Err(Error::Parameter(format!(
+                        "'{}' has no depth buffer to write (--depth)",
+                        info.name
+                    )));
+                }
+                let readout = fl.readout();
                 let start = Instant::now();
                 let mut gpu = Vec::new();
                 let mut readback = Vec::new();
@@ -225,8 +325,16 @@ pub fn capture(
                     );
                     let path = frame_path(opts, info.name, r.index as u32 + 1);
                     files.push(path.clone());
-                    if let Some(px) = r.pixels {
-                        tx.send((px, path))
+                    if let Some(depth) = r.depth {
+                        let p = depth_path(&path);
+                        files.push(p.clone());
+                        outstanding.add();
+                        tx.send((FrameImage::Pixels(depth), p))
+                            .map_err(|_| Error::Pipeline("encoder threads stopped".into()))?;
+                    }
+                    if let Some(image) = r.image {
+                        outstanding.add();
+                        tx.send((image, path))
                             .map_err(|_| Error::Pipeline("encoder threads stopped".into()))?;
                     }
                     done += 1;
@@ -243,6 +351,8 @@ pub fn capture(
                     handle(r)?;
                 }
                 drop(fl);
+                // The wall time includes writing this technique's files.
+                outstanding.wait_zero();
                 gpu.sort_by(f64::total_cmp);
                 readback.sort_by(f64::total_cmp);
                 records.push(CaptureRecord {
@@ -255,6 +365,7 @@ pub fn capture(
                     readback_ms: readback.get(readback.len() / 2).copied().unwrap_or(0.0),
                     wall_ms: start.elapsed().as_secs_f64() * 1e3,
                     frames: opts.frames,
+                    readout,
                 });
                 ctx.check_validation_if_enabled()?;
             }
@@ -263,7 +374,7 @@ pub fn capture(
         drop(tx);
         result
     })?;
-    if let Some(e) = crate::vk::context::lock(&errors).drain(..).next() {
+    if let Some(e) = lock(&errors).drain(..).next() {
         return Err(e);
     }
     if opts.contact_sheet {

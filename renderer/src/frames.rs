@@ -1,53 +1,210 @@
 //! The frame loop both drivers share: a few frame *slots* in flight, each with its own command
-//! buffer, output image, query pools and readback buffer, so that reading back and encoding
-//! frame N overlaps rendering frame N+1. Completion is tracked with the context's timeline
-//! semaphore.
+//! buffer, output image, query pools and (when copying) readback buffer, so that reading back and
+//! encoding frame N overlaps rendering frame N+1. Completion is tracked with the context's
+//! timeline semaphore.
+//!
+//! Two ways to get a frame to the host ([`Readout`]):
+//! - **Copy**: the output is an optimal-tiled image; each frame ends with a copy into a
+//!   host-visible buffer (`vkCmdCopyImageToBuffer`). Right for discrete GPUs.
+//! - **InPlace**: where device memory *is* host memory (lavapipe, integrated GPUs) the output is
+//!   a linear, host-visible image left in GENERAL for the host. No copy is recorded and nothing
+//!   is duplicated on the host: the encoder reads the texels where the GPU wrote them, and the
+//!   slot is not rendered into again until the [`HostFrame`] handed out for it is dropped.
 use crate::error::{Error, Result, VkCall};
 use crate::technique::{Frame, Params, Setup, Technique, TechniqueInfo};
-use crate::vk::{Context, GpuTimer, Image, ImageDesc, PassTiming, Pixels, Readback};
+use crate::vk::context::lock;
+use crate::vk::readback::pixels_from_bytes;
+use crate::vk::{Access, Context, GpuTimer, Image, ImageDesc, PassTiming, Pixels, Readback};
 use ash::vk;
+use std::sync::{Arc, Condvar, Mutex};
 use std::time::Instant;
 
-/// Frames in flight.
+/// Frames in flight when copying out (or not reading back at all).
 pub const SLOTS: usize = 2;
+/// Frames in flight when the host reads in place: one being recorded, one on the GPU and two
+/// the host may hold (two encoder threads). Holding more makes [`FrameLoop::submit`] wait.
+pub const SLOTS_IN_PLACE: usize = 6;
+
+/// How (and whether) frames come back to the host.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Readout {
+    /// Frames stay on the GPU (benchmarks).
+    Off,
+    /// Copy each frame into a host-visible buffer.
+    Copy,
+    /// Render into linear host-visible images and read them in place.
+    InPlace,
+    /// `InPlace` where the device supports it for the format and size, else `Copy`.
+    Auto,
+}
 
 /// What one finished frame produced.
 #[derive(Debug)]
 pub struct FrameResult {
     pub index: u64,
     pub time: f32,
-    pub pixels: Option<Pixels>,
+    pub image: Option<FrameImage>,
+    /// Depth values (0..1), when the loop reads depth back.
+    pub depth: Option<Pixels>,
     pub passes: Vec<PassTiming>,
     /// CPU time spent recording the frame's commands.
     pub record_ns: u64,
 }
 
+/// A frame's pixels on the host.
+#[derive(Debug)]
+pub enum FrameImage {
+    /// Copied out of the readback buffer.
+    Pixels(Pixels),
+    /// Still in the slot's output image, which stays reserved while this lives.
+    InPlace(HostFrame),
+}
+
+impl FrameImage {
+    /// The pixels as an owned image (copies an in-place frame).
+    pub fn into_pixels(self) -> Result<Pixels> {
+        match self {
+            FrameImage::Pixels(p) => Ok(p),
+            FrameImage::InPlace(h) => h.to_pixels(),
+        }
+    }
+}
+
+/// A slot reserved by the host: set while a [`HostFrame`] of it is alive.
+#[derive(Default)]
+struct Gate {
+    busy: Mutex<bool>,
+    free: Condvar,
+}
+
+impl Gate {
+    fn wait_free(&self) {
+        let mut busy = lock(&self.busy);
+        while *busy {
+            busy = self.free.wait(busy).unwrap_or_else(|e| e.into_inner());
+        }
+    }
+}
+
+/// A finished frame read where the GPU wrote it. Send it to another thread to encode it; the
+/// slot is rendered into again only after this is dropped, so a caller that holds more than
+/// `SLOTS_IN_PLACE - 2` of them on the submitting thread waits forever.
+pub struct HostFrame {
+    image: Arc<Image>,
+    gate: Arc<Gate>,
+}
+
+impl std::fmt::Debug for HostFrame {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("HostFrame")
+            .field("extent", &self.image.extent())
+            .field("format", &self.image.format())
+            .finish()
+    }
+}
+
+impl HostFrame {
+    /// The texels of the frame and the row pitch in bytes.
+    pub fn texels(&self) -> Result<(&[u8], usize)> {
+        self.image
+            .mapped_texels()
+            .ok_or_else(|| Error::Allocation("in-place output image is not mapped".into()))
+    }
+    pub fn extent(&self) -> vk::Extent2D {
+        self.image.extent()
+    }
+    pub fn format(&self) -> vk::Format {
+        self.image.format()
+    }
+    /// Copies the frame into an owned image.
+    pub fn to_pixels(&self) -> Result<Pixels> {
+        let (bytes, pitch) = self.texels()?;
+        let e = self.extent();
+        pixels_from_bytes(bytes, pitch, e.width, e.height, self.format())
+    }
+}
+
+impl Drop for HostFrame {
+    fn drop(&mut self) {
+        *lock(&self.gate.busy) = false;
+        self.gate.free.notify_all();
+    }
+}
+
+/// A command pool that destroys itself (only once its command buffers are no longer in use:
+/// `FrameLoop` waits for the device before its slots drop).
+struct CommandPool {
+    ctx: Context,
+    raw: vk::CommandPool,
+}
+
+impl Drop for CommandPool {
+    fn drop(&mut self) {
+        // SAFETY: no command buffer of the pool is pending (see above).
+        unsafe { self.ctx.device().destroy_command_pool(self.raw, None) };
+    }
+}
+
 struct Slot {
-    pool: vk::CommandPool,
+    pool: CommandPool,
     cmd: vk::CommandBuffer,
     timer: GpuTimer,
     readback: Option<Readback>,
+    depth_readback: Option<Readback>,
+    gate: Arc<Gate>,
     pending: Option<(u64, u64, f32, u64)>, // (timeline value, frame index, time, record ns)
+}
+
+/// Whether the device can render `format` into a linear image of `extent`.
+fn in_place_supported(ctx: &Context, format: vk::Format, extent: vk::Extent2D) -> bool {
+    if !ctx.unified_host_memory() {
+        return false;
+    }
+    let usage = vk::ImageUsageFlags::COLOR_ATTACHMENT;
+    // SAFETY: plain queries on a valid physical device.
+    let (props, limits) = unsafe {
+        let i = ctx.instance();
+        (
+            i.get_physical_device_format_properties(ctx.physical_device(), format),
+            i.get_physical_device_image_format_properties(
+                ctx.physical_device(),
+                format,
+                vk::ImageType::TYPE_2D,
+                vk::ImageTiling::LINEAR,
+                usage,
+                vk::ImageCreateFlags::empty(),
+            ),
+        )
+    };
+    props
+        .linear_tiling_features
+        .contains(vk::FormatFeatureFlags::COLOR_ATTACHMENT)
+        && limits.is_ok_and(|l| {
+            l.max_extent.width >= extent.width && l.max_extent.height >= extent.height
+        })
 }
 
 pub struct FrameLoop {
     ctx: Context,
     technique: Box<dyn Technique>,
     slots: Vec<Slot>,
-    outputs: Vec<Image>,
+    outputs: Vec<Arc<Image>>,
+    readout: Readout,
     extent: vk::Extent2D,
     next_index: u64,
 }
 
 impl FrameLoop {
-    /// Creates the technique and its slots. `readback`: copy each frame to the host.
+    /// Creates the technique and its slots. `depth`: also read back the depth buffer of
+    /// techniques that have one (copied, whatever the readout; not with `Readout::Off`).
     pub fn new(
         ctx: &Context,
         info: &TechniqueInfo,
         params: &Params,
         extent: vk::Extent2D,
         color_format: vk::Format,
-        readback: bool,
+        readout: Readout,
+        depth: bool,
     ) -> Result<FrameLoop> {
         let max = ctx
             .limits()
@@ -59,33 +216,54 @@ impl FrameLoop {
                 extent.width, extent.height
             )));
         }
+        let readout = match readout {
+            Readout::Auto if in_place_supported(ctx, color_format, extent) => Readout::InPlace,
+            Readout::Auto => Readout::Copy,
+            Readout::InPlace if !in_place_supported(ctx, color_format, extent) => {
+                return Err(Error::Unsupported(format!(
+                    "in-place readback of {color_format:?} at {}x{} on this device",
+                    extent.width, extent.height
+                )))
+            }
+            r => r,
+        };
+        let (n, output_state) = match readout {
+            Readout::InPlace => (SLOTS_IN_PLACE, Access::HostRead),
+            _ => (SLOTS, Access::TransferRead),
+        };
         let mut outputs = Vec::new();
-        for i in 0..SLOTS {
-            outputs.push(Image::new(
+        for i in 0..n {
+            let mut desc = ImageDesc::new_2d(
+                extent.width,
+                extent.height,
+                color_format,
+                vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC,
+            );
+            if readout == Readout::InPlace {
+                desc = desc.host_readable();
+            }
+            outputs.push(Arc::new(Image::new(
                 ctx,
-                ImageDesc::new_2d(
-                    extent.width,
-                    extent.height,
-                    color_format,
-                    vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC,
-                ),
+                desc,
                 &format!("{}.output{i}", info.name),
-            )?);
+            )?));
         }
-        let refs: Vec<&Image> = outputs.iter().collect();
+        let refs: Vec<&Image> = outputs.iter().map(|o| o.as_ref()).collect();
         let setup = Setup {
             ctx,
             extent,
             color_format,
             outputs: &refs,
+            output_state,
+            depth_output: depth && readout != Readout::Off,
             params,
         };
         let technique = (info.create)(&setup)?;
+        let depth_format = technique.depth().map(|d| d.format());
         let mut slots = Vec::new();
-        for i in 0..SLOTS {
-            // Fallible objects first: they clean up after themselves, the raw pool does not.
+        for i in 0..n {
             let timer = GpuTimer::new(ctx, &format!("{}.slot{i}", info.name))?;
-            let readback = readback
+            let readback = (readout == Readout::Copy)
                 .then(|| {
                     Readback::new(
                         ctx,
@@ -96,32 +274,40 @@ impl FrameLoop {
                     )
                 })
                 .transpose()?;
+            let depth_readback = depth_format
+                .map(|f| {
+                    Readback::new(
+                        ctx,
+                        extent.width,
+                        extent.height,
+                        f,
+                        &format!("{}.depth-readback{i}", info.name),
+                    )
+                })
+                .transpose()?;
             let d = ctx.device();
             let pinfo = vk::CommandPoolCreateInfo::default().queue_family_index(ctx.queue_family());
-            // SAFETY: valid create info; the pool is destroyed in Drop.
-            let pool =
-                unsafe { d.create_command_pool(&pinfo, None) }.call("vkCreateCommandPool")?;
-            ctx.set_name(pool, &format!("{}.slot{i}.pool", info.name));
+            // SAFETY: valid create info; the pool destroys itself on drop.
+            let pool = CommandPool {
+                ctx: ctx.clone(),
+                raw: unsafe { d.create_command_pool(&pinfo, None) }.call("vkCreateCommandPool")?,
+            };
+            ctx.set_name(pool.raw, &format!("{}.slot{i}.pool", info.name));
             let ainfo = vk::CommandBufferAllocateInfo::default()
-                .command_pool(pool)
+                .command_pool(pool.raw)
                 .level(vk::CommandBufferLevel::PRIMARY)
                 .command_buffer_count(1);
-            let cmd = match unsafe { d.allocate_command_buffers(&ainfo) } {
-                Ok(c) => c[0],
-                Err(result) => {
-                    unsafe { d.destroy_command_pool(pool, None) };
-                    return Err(Error::Vulkan {
-                        call: "vkAllocateCommandBuffers",
-                        result,
-                    });
-                }
-            };
+            // SAFETY: valid pool.
+            let cmd =
+                unsafe { d.allocate_command_buffers(&ainfo) }.call("vkAllocateCommandBuffers")?[0];
             ctx.set_name(cmd, &format!("{}.slot{i}.cmd", info.name));
             slots.push(Slot {
                 pool,
                 cmd,
                 timer,
                 readback,
+                depth_readback,
+                gate: Arc::default(),
                 pending: None,
             });
         }
@@ -130,9 +316,20 @@ impl FrameLoop {
             technique,
             slots,
             outputs,
+            readout,
             extent,
             next_index: 0,
         })
+    }
+
+    /// Whether frames come back with depth.
+    pub fn has_depth(&self) -> bool {
+        self.slots.iter().any(|s| s.depth_readback.is_some())
+    }
+
+    /// The readout this loop uses (`Auto` resolved).
+    pub fn readout(&self) -> Readout {
+        self.readout
     }
 
     fn harvest(&mut self, slot: usize) -> Result<Option<FrameResult>> {
@@ -141,29 +338,48 @@ impl FrameLoop {
         };
         self.ctx.wait(value)?;
         let s = &self.slots[slot];
-        let pixels = s.readback.as_ref().map(|r| r.pixels()).transpose()?;
+        let image = match (&s.readback, self.readout) {
+            (Some(r), _) => Some(FrameImage::Pixels(r.pixels()?)),
+            (None, Readout::InPlace) => {
+                *lock(&s.gate.busy) = true;
+                Some(FrameImage::InPlace(HostFrame {
+                    image: self.outputs[slot].clone(),
+                    gate: s.gate.clone(),
+                }))
+            }
+            _ => None,
+        };
+        let depth = s.depth_readback.as_ref().map(|r| r.pixels()).transpose()?;
         Ok(Some(FrameResult {
             index,
             time,
-            pixels,
+            image,
+            depth,
             passes: s.timer.results()?,
             record_ns,
         }))
     }
 
-    /// Records and submits a frame at `time`; returns the frame that previously used the same
-    /// slot, once finished (so results come back in submission order, `SLOTS − 1` frames late).
+    /// Records and submits a frame at `time`, then waits for the frame before it and returns
+    /// that one (so results come back in submission order, one frame late, while the GPU always
+    /// has the next frame queued).
     pub fn submit(&mut self, time: f32) -> Result<Option<FrameResult>> {
-        let slot = (self.next_index % SLOTS as u64) as usize;
-        let done = self.harvest(slot)?;
+        let n = self.slots.len() as u64;
+        let slot = (self.next_index % n) as usize;
+        if self.slots[slot].pending.is_some() {
+            // Not reached: the previous call harvested it. Dropping the result frees the gate.
+            drop(self.harvest(slot)?);
+        }
+        self.slots[slot].gate.wait_free();
         let index = self.next_index;
         self.next_index += 1;
         let t0 = Instant::now();
         let d = self.ctx.device();
         let s = &mut self.slots[slot];
-        // SAFETY: the slot's previous submission has completed (harvested above).
+        // SAFETY: the slot's previous submission has completed (harvested) and the host has
+        // released its output (gate).
         unsafe {
-            d.reset_command_pool(s.pool, vk::CommandPoolResetFlags::empty())
+            d.reset_command_pool(s.pool.raw, vk::CommandPoolResetFlags::empty())
                 .call("vkResetCommandPool")?;
             d.begin_command_buffer(
                 s.cmd,
@@ -182,24 +398,35 @@ impl FrameLoop {
             timer: &mut s.timer,
         };
         self.technique.record(&mut frame)?;
-        if let Some(rb) = &s.readback {
+        let depth = self.technique.depth();
+        if s.readback.is_some() || s.depth_readback.is_some() {
             // Timed like any pass, so captures show what the copy to the host costs.
             s.timer.begin(s.cmd, "readback")?;
-            rb.record(&self.ctx, s.cmd, &self.outputs[slot]);
+            if let Some(rb) = &s.readback {
+                rb.record(&self.ctx, s.cmd, &self.outputs[slot]);
+            }
+            if let (Some(rb), Some(depth)) = (&s.depth_readback, depth) {
+                rb.record(&self.ctx, s.cmd, depth);
+            }
             s.timer.end(s.cmd);
         }
+        s.timer.resolve(s.cmd);
         unsafe { d.end_command_buffer(s.cmd) }.call("vkEndCommandBuffer")?;
         let record_ns = t0.elapsed().as_nanos() as u64;
         let value = self.ctx.submit(&[s.cmd])?;
         s.pending = Some((value, index, time, record_ns));
-        Ok(done)
+        if index == 0 {
+            return Ok(None);
+        }
+        self.harvest(((index - 1) % n) as usize)
     }
 
     /// Waits for and returns every frame still in flight, oldest first.
     pub fn finish(&mut self) -> Result<Vec<FrameResult>> {
+        let n = self.slots.len() as u64;
         let mut out = Vec::new();
-        for k in 0..SLOTS as u64 {
-            let slot = ((self.next_index + k) % SLOTS as u64) as usize;
+        for k in 0..n {
+            let slot = ((self.next_index + k) % n) as usize;
             if let Some(r) = self.harvest(slot)? {
                 out.push(r);
             }
@@ -214,11 +441,8 @@ impl FrameLoop {
 
 impl Drop for FrameLoop {
     fn drop(&mut self) {
+        // The slots' command pools and the outputs go only after the GPU is done with them.
         let _ = self.ctx.wait_idle();
-        for s in &self.slots {
-            // SAFETY: all work has completed.
-            unsafe { self.ctx.device().destroy_command_pool(s.pool, None) };
-        }
     }
 }
 
@@ -230,10 +454,13 @@ pub fn render_once(
     extent: vk::Extent2D,
     color_format: vk::Format,
     time: f32,
-) -> Result<FrameResult> {
-    let mut fl = FrameLoop::new(ctx, info, params, extent, color_format, true)?;
+    readout: Readout,
+) -> Result<Pixels> {
+    let mut fl = FrameLoop::new(ctx, info, params, extent, color_format, readout, false)?;
     fl.submit(time)?;
     fl.finish()?
         .pop()
-        .ok_or_else(|| Error::Pipeline("no frame came back".into()))
+        .and_then(|r| r.image)
+        .ok_or_else(|| Error::Pipeline("no frame came back".into()))?
+        .into_pixels()
 }

@@ -164,6 +164,13 @@ pub struct Setup<'a> {
     pub color_format: vk::Format,
     /// One output image per frame slot; frame `slot` renders into `outputs[slot]`.
     pub outputs: &'a [&'a Image],
+    /// The state the last pass must leave the output in: [`Access::TransferRead`] when the
+    /// frame loop copies it out (or nobody reads it), [`Access::HostRead`] when the host reads
+    /// the (linear, host-visible) output in place.
+    pub output_state: Access,
+    /// The frame loop reads the depth buffer back too: a technique with one stores it and
+    /// leaves it in [`Access::TransferRead`] (see [`Technique::depth`]).
+    pub depth_output: bool,
     pub params: &'a Params,
 }
 
@@ -171,17 +178,14 @@ impl Setup<'_> {
     pub fn aspect(&self) -> f32 {
         self.extent.width as f32 / self.extent.height as f32
     }
-}
 
-/// The state a technique's last pass leaves the output in: ready for the readback copy. It is
-/// also the state the output is in when the next frame of the same slot begins.
-pub const OUTPUT_STATE: Access = Access::TransferRead;
-
-/// The output color attachment, cleared to `rgba`, with the before/after states of the contract.
-pub fn output_attachment(format: vk::Format, rgba: [f32; 4]) -> Attachment {
-    Attachment::color("output", format, rgba)
-        .before(OUTPUT_STATE)
-        .after(OUTPUT_STATE)
+    /// The output color attachment, cleared to `rgba`, left in [`Setup::output_state`]. Its
+    /// "before" state is the same: the previous frame of the slot, or the host, read it last.
+    pub fn output_attachment(&self, rgba: [f32; 4]) -> Attachment {
+        Attachment::color("output", self.color_format, rgba)
+            .before(self.output_state)
+            .after(self.output_state)
+    }
 }
 
 /// What a technique records into for one frame.
@@ -208,8 +212,14 @@ impl Frame<'_> {
 /// A technique instance: GPU objects created once, commands recorded per frame.
 pub trait Technique {
     /// Records one frame into `frame.cmd`, writing `outputs[frame.slot]` and leaving it in
-    /// [`OUTPUT_STATE`].
+    /// [`Setup::output_state`].
     fn record(&mut self, frame: &mut Frame) -> Result<()>;
+
+    /// With [`Setup::depth_output`], the depth buffer each frame leaves in
+    /// [`Access::TransferRead`]; `None` for techniques without one.
+    fn depth(&self) -> Option<&Image> {
+        None
+    }
 }
 
 /// A registered technique.

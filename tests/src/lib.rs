@@ -1,6 +1,6 @@
 //! Shared helpers of the GPU integration tests: a validated context, rendering one frame, and
 //! the golden-image harness.
-use renderer::frames::render_once;
+use renderer::frames::{render_once, Readout};
 use renderer::technique::{find, Params};
 use renderer::vk::{vk, AllocatorKind, Context, ContextOptions, FileFormat, Pixels};
 use std::path::PathBuf;
@@ -16,7 +16,8 @@ pub fn context(allocator: AllocatorKind) -> Context {
     .unwrap_or_else(|e| panic!("cannot create a validated Vulkan context: {e}"))
 }
 
-/// Renders one frame of `name` and fails the test on any validation message.
+/// Renders one frame of `name` (readout chosen by the device) and fails the test on any
+/// validation message.
 pub fn render(
     ctx: &Context,
     name: &str,
@@ -24,6 +25,19 @@ pub fn render(
     size: u32,
     format: FileFormat,
     time: f32,
+) -> Pixels {
+    render_with(ctx, name, sets, size, format, time, Readout::Auto)
+}
+
+/// [`render`] with an explicit readout.
+pub fn render_with(
+    ctx: &Context,
+    name: &str,
+    sets: &[(&str, &str)],
+    size: u32,
+    format: FileFormat,
+    time: f32,
+    readout: Readout,
 ) -> Pixels {
     let info = find(name).unwrap_or_else(|e| panic!("{e}"));
     let sets: Vec<(String, String)> = sets
@@ -35,11 +49,18 @@ pub fn render(
         width: size,
         height: size,
     };
-    let r = render_once(ctx, info, &params, extent, format.color_format(), time)
-        .unwrap_or_else(|e| panic!("{name}: {e}"));
+    let px = render_once(
+        ctx,
+        info,
+        &params,
+        extent,
+        format.color_format(),
+        time,
+        readout,
+    )
+    .unwrap_or_else(|e| panic!("{name}: {e}"));
     assert_clean(ctx);
-    r.pixels
-        .unwrap_or_else(|| panic!("{name}: no pixels read back"))
+    px
 }
 
 /// Fails with the messages if the validation layer said anything.

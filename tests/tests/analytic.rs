@@ -1,9 +1,11 @@
 //! Checks independent of the goldens: the GPU's pictures against CPU evaluations of the book's
-//! geometry (pixel centres tested against the same triangles, barycentric interpolation).
+//! geometry (pixel centres tested against the same triangles, barycentric interpolation, a CPU
+//! z-buffer).
 use glam::{Vec2, Vec3, Vec4};
+use renderer::frames::{FrameLoop, Readout};
 use renderer::techniques::{ch01, ch09, model_at};
-use renderer::vk::{AllocatorKind, FileFormat};
-use tests::{context, render, rgba32f, rgba8};
+use renderer::vk::{AllocatorKind, FileFormat, Pixels};
+use tests::{assert_clean, context, render, rgba32f, rgba8};
 
 /// Signed doubled area of (a, b, p): the edge function.
 fn edge(a: Vec2, b: Vec2, p: Vec2) -> f32 {
@@ -173,4 +175,100 @@ fn torus_silhouette_matches_a_cpu_projection_of_its_vertices() {
         mismatches as f64 <= 0.01 * covered as f64,
         "{mismatches} of {covered} silhouette pixels differ"
     );
+}
+
+/// The depth read back (and written to EXR) equals a CPU z-buffer of the same triangles:
+/// Vulkan's window z is z_clip / w_clip, affine across each triangle in screen space.
+#[test]
+fn torus_depth_matches_a_cpu_z_buffer() {
+    let n = 64u32;
+    let time = 0.3;
+    let ctx = context(AllocatorKind::Gpu);
+    let info = renderer::technique::find("torus").unwrap();
+    let params = renderer::technique::Params::new(info, &[]).unwrap();
+    let extent = renderer::vk::vk::Extent2D {
+        width: n,
+        height: n,
+    };
+    let mut fl = FrameLoop::new(
+        &ctx,
+        info,
+        &params,
+        extent,
+        FileFormat::Png.color_format(),
+        Readout::Auto,
+        true,
+    )
+    .unwrap();
+    assert!(fl.has_depth());
+    fl.submit(time).unwrap();
+    let r = fl.finish().unwrap().pop().unwrap();
+    drop(fl);
+    assert_clean(&ctx);
+    let Some(Pixels::Depth { values, .. }) = r.depth.clone() else {
+        panic!("no depth came back: {:?}", r.depth.is_some());
+    };
+    let color = rgba8(r.image.unwrap().into_pixels().unwrap());
+
+    let mesh = ch01::book_torus();
+    let cam = ch01::torus_camera();
+    let mvp = cam.projection_vulkan(1.0) * cam.view() * model_at(time);
+    let win: Vec<Vec3> = mesh
+        .vertices
+        .iter()
+        .map(|v| {
+            let c = mvp * Vec4::new(v.pos[0], v.pos[1], v.pos[2], 1.0);
+            Vec3::new(
+                (c.x / c.w + 1.0) * 0.5 * n as f32,
+                (c.y / c.w + 1.0) * 0.5 * n as f32,
+                c.z / c.w,
+            )
+        })
+        .collect();
+    let mut zbuf = vec![1.0f32; (n * n) as usize];
+    for t in mesh.indices.chunks_exact(3) {
+        let v = [win[t[0] as usize], win[t[1] as usize], win[t[2] as usize]];
+        let tri = v.map(|p| Vec2::new(p.x, p.y));
+        for y in 0..n {
+            for x in 0..n {
+                let p = Vec2::new(x as f32 + 0.5, y as f32 + 0.5);
+                // Either winding: the depth buffer keeps the nearest surface anyway.
+                let w = inside(tri, p)
+                    .or_else(|| inside([tri[0], tri[2], tri[1]], p).map(|w| [w[0], w[2], w[1]]));
+                if let Some(w) = w {
+                    let z = v[0].z * w[0] + v[1].z * w[1] + v[2].z * w[2];
+                    let i = (y * n + x) as usize;
+                    zbuf[i] = zbuf[i].min(z);
+                }
+            }
+        }
+    }
+    let (mut covered, mut edge_mismatch, mut worst) = (0, 0, 0.0f32);
+    for (i, (&gpu, &cpu)) in values.iter().zip(&zbuf).enumerate() {
+        let lit = color.as_raw()[i * 4..i * 4 + 3].iter().any(|&c| c > 0);
+        // Background: the clear value exactly, and nothing drawn in color.
+        if gpu == 1.0 {
+            assert!(!lit, "pixel {i}: depth 1 (cleared) but color drawn");
+        } else {
+            assert!(gpu > 0.0 && gpu < 1.0, "pixel {i}: depth {gpu}");
+            covered += 1;
+        }
+        if (gpu == 1.0) != (cpu == 1.0) {
+            edge_mismatch += 1; // pixel centres exactly on a silhouette edge
+        } else if gpu < 1.0 {
+            worst = worst.max((gpu - cpu).abs());
+        }
+    }
+    assert!(covered > 500, "only {covered} pixels covered");
+    assert!(edge_mismatch <= 4, "{edge_mismatch} coverage mismatches");
+    assert!(worst < 1e-4, "worst depth difference {worst}");
+
+    // The EXR writer keeps the values (replicated into R, G, B).
+    let path = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("torus-depth.exr");
+    renderer::vk::readback::save(r.depth.as_ref().unwrap(), &path).unwrap();
+    let exr = image::open(&path).unwrap().to_rgb32f();
+    assert_eq!(exr.dimensions(), (n, n));
+    for (p, &z) in exr.pixels().zip(&values) {
+        assert!(p.0 == [z, z, z], "EXR {:?} vs depth {z}", p.0);
+    }
 }

@@ -1,7 +1,9 @@
-//! Same technique, size, time and parameters give identical bytes: across two contexts, and
-//! with either allocator backend.
+//! Same technique, size, time and parameters give identical bytes: across two contexts, with
+//! either allocator backend, and whether the frame is copied out or read in place.
+use renderer::frames::Readout;
+use renderer::technique::registry;
 use renderer::vk::{AllocatorKind, FileFormat};
-use tests::{context, render, rgba8};
+use tests::{context, render, render_with, rgba32f, rgba8};
 
 #[test]
 fn two_captures_are_byte_identical() {
@@ -49,6 +51,31 @@ fn both_allocators_render_the_same_image() {
         assert!(
             a.as_raw() == b.as_raw(),
             "{name}: gpu-allocator and VMA images differ"
+        );
+    }
+}
+
+/// The in-place readout (linear output image, row pitch of the driver's choosing) gives the
+/// same bytes as the copy; 75 pixels wide so that rows are not a multiple of a typical pitch.
+#[test]
+fn in_place_and_copied_frames_are_identical() {
+    let ctx = context(AllocatorKind::Gpu);
+    if !ctx.unified_host_memory() {
+        eprintln!("device memory is not host memory: no in-place readout to compare");
+        return;
+    }
+    for t in registry() {
+        let copy = |f| render_with(&ctx, t.name, &[], 75, f, 0.5, Readout::Copy);
+        let auto = |f| render_with(&ctx, t.name, &[], 75, f, 0.5, Readout::InPlace);
+        assert!(
+            rgba8(copy(FileFormat::Png)).as_raw() == rgba8(auto(FileFormat::Png)).as_raw(),
+            "{}: in-place and copied PNG frames differ",
+            t.name
+        );
+        assert!(
+            rgba32f(copy(FileFormat::Exr)).as_raw() == rgba32f(auto(FileFormat::Exr)).as_raw(),
+            "{}: in-place and copied float frames differ",
+            t.name
         );
     }
 }

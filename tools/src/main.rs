@@ -2,6 +2,7 @@
 //! arguments and calls `renderer`.
 use clap::{Parser, Subcommand};
 use renderer::capture::{self, CaptureOptions, Output};
+use renderer::frames::Readout;
 use renderer::technique::{parse_set, registry, ParamKind};
 use renderer::vk::{vk, AllocatorKind, Context, ContextOptions, FileFormat};
 use renderer::Error;
@@ -72,6 +73,13 @@ enum Command {
         /// Output directory.
         #[arg(long)]
         out: Option<PathBuf>,
+        /// How frames reach the host: in-place (the host reads linear output images where the
+        /// GPU wrote them; unified memory only), copy (a copy into a buffer), auto.
+        #[arg(long, default_value = "auto")]
+        readout: String,
+        /// Also write each frame's depth buffer (0..1, in R, G and B) as NAME-depth.exr.
+        #[arg(long)]
+        depth: bool,
     },
     /// GPU benchmark: per-pass GPU time (median, p95), CPU recording time, frame time, frames/s.
     Bench {
@@ -278,8 +286,20 @@ fn run(cli: &Cli) -> Result<(), Failure> {
             format,
             output,
             out,
+            readout,
+            depth,
         } => {
             let techniques = capture::resolve(names, *all)?;
+            let readout = match readout.as_str() {
+                "auto" => Readout::Auto,
+                "copy" => Readout::Copy,
+                "in-place" => Readout::InPlace,
+                r => {
+                    return Err(Failure::Usage(format!(
+                        "unknown readout '{r}'; valid: auto, copy, in-place"
+                    )))
+                }
+            };
             let format = match format.as_str() {
                 "png" => FileFormat::Png,
                 "exr" => FileFormat::Exr,
@@ -303,6 +323,8 @@ fn run(cli: &Cli) -> Result<(), Failure> {
                 format,
                 output,
                 contact_sheet: *all,
+                readout,
+                depth: *depth,
             };
             // Parameters are checked before any device work.
             for t in &techniques {
@@ -321,16 +343,23 @@ fn run(cli: &Cli) -> Result<(), Failure> {
                     .first()
                     .map(|f| f.display().to_string())
                     .unwrap_or_default();
+                let readback = match r.readout {
+                    Readout::Copy => format!(" (+{:.2} ms copy)", r.readback_ms),
+                    _ if r.readback_ms > 0.0 => {
+                        format!(" (read in place, +{:.2} ms depth copy)", r.readback_ms)
+                    }
+                    _ => " (read in place)".into(),
+                };
                 println!(
-                    "{:<16} §{:<12} {}x{}  {} frame(s)  GPU {:.2} ms/frame (+{:.2} ms readback)  {:.0} ms  {}{}",
+                    "{:<16} §{:<12} {}x{}  {} frame(s)  GPU {:.2} ms/frame{readback}  {:.0} ms ({:.1} frames/s)  {}{}",
                     r.name,
                     r.section,
                     r.extent.width,
                     r.extent.height,
                     r.frames,
                     r.gpu_ms,
-                    r.readback_ms,
                     r.wall_ms,
+                    r.frames as f64 * 1e3 / r.wall_ms.max(1e-9),
                     first,
                     if r.files.len() > 1 { " ..." } else { "" }
                 );
@@ -423,7 +452,21 @@ fn run(cli: &Cli) -> Result<(), Failure> {
     }
 }
 
+/// lavapipe runs one raster thread per core by default. With encoder threads sharing those
+/// cores, a preempted raster thread holds up the whole frame; one thread more than there are
+/// cores lets the others take over its tiles (capture ran at 0.74x of bench speed with the
+/// default, 0.82x with this; bench itself is unchanged). Other drivers ignore the variable,
+/// and a value the user set is kept.
+fn default_lavapipe_threads() {
+    if std::env::var_os("LP_NUM_THREADS").is_none() {
+        let n = std::thread::available_parallelism().map_or(1, |n| n.get());
+        // Still single-threaded here: nothing else reads the environment concurrently.
+        std::env::set_var("LP_NUM_THREADS", (n + 1).to_string());
+    }
+}
+
 fn main() -> ExitCode {
+    default_lavapipe_threads();
     env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).init();
     let cli = match Cli::try_parse() {
         Ok(c) => c,

@@ -323,3 +323,98 @@ fn shader_dir_compiles_edited_glsl_at_run_time() {
     ]);
     assert_error(&o, 1, "ch09/triangle.frag:3");
 }
+
+#[test]
+fn missing_loader_or_driver_names_the_debian_packages() {
+    let d = scratch("noloader");
+    let out = d.join("t.png");
+    let run = |envs: &[(&str, &str)]| {
+        let mut c = Command::new(env!("CARGO_BIN_EXE_ashlar"));
+        c.args(["capture", "triangle", "--size", "8x8", "-o"])
+            .arg(&out)
+            .env("XDG_CACHE_HOME", scratch("cache"));
+        for (k, v) in envs {
+            c.env(k, v);
+        }
+        c.output().expect("run ashlar")
+    };
+    let o = run(&[("ASHLAR_VULKAN_LOADER", "/nonexistent/libvulkan.so.1")]);
+    assert_error(&o, 1, "apt-get install libvulkan1 mesa-vulkan-drivers");
+    // A loader without any driver (ICD) manifest: old and new loader variables.
+    let o = run(&[
+        ("VK_ICD_FILENAMES", "/nonexistent/icd.json"),
+        ("VK_DRIVER_FILES", "/nonexistent/icd.json"),
+    ]);
+    assert_error(&o, 1, "apt-get install mesa-vulkan-drivers");
+    assert!(
+        no_files_left(&d).is_empty(),
+        "files left: {:?}",
+        no_files_left(&d)
+    );
+}
+
+#[test]
+fn readouts_agree_and_depth_is_written() {
+    let d = scratch("readout");
+    for r in ["copy", "in-place", "auto"] {
+        let o = ashlar(&[
+            "--validation",
+            "capture",
+            "knot-textured",
+            "--size",
+            "61x40",
+            "--readout",
+            r,
+            "--depth",
+            "-o",
+            d.join(format!("{r}.png")).to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{r}: {}", stderr(&o));
+    }
+    let png = |n: &str| image::open(d.join(n)).unwrap().to_rgba8().into_raw();
+    assert!(
+        png("copy.png") == png("in-place.png"),
+        "copy and in-place differ"
+    );
+    assert!(png("copy.png") == png("auto.png"), "copy and auto differ");
+    let depth = image::open(d.join("copy-depth.exr")).unwrap().to_rgb32f();
+    assert_eq!(depth.dimensions(), (61, 40));
+    let (mut near, mut far) = (0, 0);
+    for p in depth.pixels() {
+        assert!(p.0[0] > 0.0 && p.0[0] <= 1.0, "depth {:?}", p.0);
+        if p.0[0] < 1.0 {
+            near += 1
+        } else {
+            far += 1
+        }
+    }
+    assert!(
+        near > 200 && far > 200,
+        "knot {near} px, background {far} px"
+    );
+    assert_error(
+        &ashlar(&[
+            "capture",
+            "triangle",
+            "--readout",
+            "mapped",
+            "--size",
+            "8x8",
+        ]),
+        2,
+        "valid: auto, copy, in-place",
+    );
+    assert_error(
+        &ashlar(&[
+            "capture",
+            "triangle",
+            "--depth",
+            "--size",
+            "8x8",
+            "--out",
+            d.to_str().unwrap(),
+        ]),
+        2,
+        "no depth buffer",
+    );
+}

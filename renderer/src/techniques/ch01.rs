@@ -8,6 +8,7 @@ use crate::error::Result;
 use crate::mesh::Mesh;
 use crate::scene::Camera;
 use crate::technique::{Frame, ParamKind, ParamSpec, Setup, Technique, TechniqueInfo};
+use crate::vk::Image;
 use glam::Vec4;
 
 struct Torus(MeshScene);
@@ -15,6 +16,9 @@ struct Torus(MeshScene);
 impl Technique for Torus {
     fn record(&mut self, frame: &mut Frame) -> Result<()> {
         self.0.record(frame)
+    }
+    fn depth(&self) -> Option<&Image> {
+        self.0.depth()
     }
 }
 

@@ -11,11 +11,10 @@ use super::mesh_scene::{mesh_or_obj, texture_or_file, MeshScene};
 use crate::error::{Error, Result};
 use crate::mesh::Mesh;
 use crate::scene::Camera;
-use crate::technique::{
-    output_attachment, Frame, ParamKind, ParamSpec, Setup, Technique, TechniqueInfo,
-};
+use crate::technique::{Frame, ParamKind, ParamSpec, Setup, Technique, TechniqueInfo};
 use crate::vk::{
-    Buffer, Framebuffer, GraphicsPipelineDesc, Pipeline, RenderPass, RenderPassDesc, VertexLayout,
+    Buffer, Framebuffer, GraphicsPipelineDesc, Image, Pipeline, RenderPass, RenderPassDesc,
+    VertexLayout,
 };
 use ash::vk;
 
@@ -49,10 +48,7 @@ impl Flat {
         let ctx = setup.ctx;
         let render_pass = RenderPass::new(
             ctx,
-            RenderPassDesc::single(
-                name,
-                vec![output_attachment(setup.color_format, [0.0, 0.0, 0.0, 1.0])],
-            ),
+            RenderPassDesc::single(name, vec![setup.output_attachment([0.0, 0.0, 0.0, 1.0])]),
         )?;
         let framebuffers = setup
             .outputs
@@ -145,6 +141,9 @@ struct KnotTextured(MeshScene);
 impl Technique for KnotTextured {
     fn record(&mut self, frame: &mut Frame) -> Result<()> {
         self.0.record(frame)
+    }
+    fn depth(&self) -> Option<&Image> {
+        self.0.depth()
     }
 }
 

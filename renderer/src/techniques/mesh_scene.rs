@@ -3,7 +3,7 @@
 use crate::error::{Error, Result};
 use crate::mesh::Mesh;
 use crate::scene::Camera;
-use crate::technique::{output_attachment, Frame, Setup};
+use crate::technique::{Frame, Setup};
 use crate::texture::Texture;
 use crate::vk::{
     Access, Attachment, Buffer, Framebuffer, GraphicsPipelineDesc, Image, ImageDesc, Pipeline,
@@ -51,13 +51,28 @@ pub fn model_at(time: f32) -> Mat4 {
     Mat4::from_rotation_z(0.5 * time) * Mat4::from_rotation_x(time)
 }
 
+/// The depth buffer: discarded after the pass, or stored and left for the frame loop's copy
+/// when depth is read back. Either way the previous frame's use (its depth writes, or the copy)
+/// must finish before this frame's clear.
+fn depth_attachment(setup: &Setup) -> Attachment {
+    let a = Attachment::depth("depth", DEPTH_FORMAT);
+    if setup.depth_output {
+        a.store(vk::AttachmentStoreOp::STORE)
+            .before(Access::TransferRead)
+            .after(Access::TransferRead)
+    } else {
+        a.before(Access::DepthAttachmentWrite)
+    }
+}
+
 pub(crate) struct MeshScene {
     pub name: &'static str,
     pub camera: Camera,
     aspect: f32,
     render_pass: RenderPass,
     framebuffers: Vec<Framebuffer>,
-    _depth: Image,
+    depth: Image,
+    depth_output: bool,
     pipeline: Pipeline,
     sets: crate::vk::pipeline::DescriptorSets,
     vertices: Buffer,
@@ -85,11 +100,7 @@ impl MeshScene {
             ctx,
             RenderPassDesc::single(
                 name,
-                vec![
-                    output_attachment(setup.color_format, clear),
-                    // The previous frame's depth writes must finish before this frame's clear.
-                    Attachment::depth("depth", DEPTH_FORMAT).before(Access::DepthAttachmentWrite),
-                ],
+                vec![setup.output_attachment(clear), depth_attachment(setup)],
             ),
         )?;
         let depth = Image::new(
@@ -98,7 +109,7 @@ impl MeshScene {
                 setup.extent.width,
                 setup.extent.height,
                 DEPTH_FORMAT,
-                vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT,
+                vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC,
             ),
             &format!("{name}.depth"),
         )?;
@@ -169,7 +180,8 @@ impl MeshScene {
             aspect: setup.aspect(),
             render_pass,
             framebuffers,
-            _depth: depth,
+            depth,
+            depth_output: setup.depth_output,
             pipeline,
             sets,
             vertices,
@@ -178,6 +190,11 @@ impl MeshScene {
             _material: material_buf,
             _texture: texture,
         })
+    }
+
+    /// The depth buffer, when the frame loop reads it back.
+    pub fn depth(&self) -> Option<&Image> {
+        self.depth_output.then_some(&self.depth)
     }
 
     /// Model-view and model-view-projection at `time`.

@@ -194,9 +194,28 @@ fn c_name(raw: &[c_char]) -> String {
     String::from_utf8_lossy(&bytes).into_owned()
 }
 
+/// Loads the system's Vulkan loader, or the library named by `ASHLAR_VULKAN_LOADER`.
 fn load_entry() -> Result<ash::Entry> {
-    // SAFETY: loading the system's Vulkan loader; no other thread is initialising it.
-    unsafe { ash::Entry::load() }.map_err(|e| Error::Loader(e.to_string()))
+    // SAFETY: loading a Vulkan loader library; no other thread is initialising it.
+    match std::env::var_os("ASHLAR_VULKAN_LOADER") {
+        Some(path) => unsafe { ash::Entry::load_from(&path) }
+            .map_err(|e| Error::Loader(format!("{}: {e}", path.to_string_lossy()))),
+        None => unsafe { ash::Entry::load() }.map_err(|e| Error::Loader(e.to_string())),
+    }
+}
+
+/// vkCreateInstance, with "no driver installed" told apart from other failures.
+fn create_instance(entry: &ash::Entry, info: &vk::InstanceCreateInfo) -> Result<ash::Instance> {
+    // SAFETY: the caller's create info is valid; the caller destroys the instance.
+    match unsafe { entry.create_instance(info, None) } {
+        Ok(i) => Ok(i),
+        // The loader found no ICD (no driver package installed).
+        Err(vk::Result::ERROR_INCOMPATIBLE_DRIVER) => Err(Error::NoDevice),
+        Err(result) => Err(Error::Vulkan {
+            call: "vkCreateInstance",
+            result,
+        }),
+    }
 }
 
 struct Candidate {
@@ -349,8 +368,8 @@ pub fn enumerate_devices(selector: Option<&str>) -> Result<(String, Vec<DeviceRe
     let entry = load_entry()?;
     let app = vk::ApplicationInfo::default().api_version(vk::API_VERSION_1_2);
     let info = vk::InstanceCreateInfo::default().application_info(&app);
-    // SAFETY: plain instance, destroyed below.
-    let instance = unsafe { entry.create_instance(&info, None) }.call("vkCreateInstance")?;
+    // Plain instance, destroyed below.
+    let instance = create_instance(&entry, &info)?;
     let loader_version = unsafe { entry.try_enumerate_instance_version() }
         .ok()
         .flatten()
@@ -478,8 +497,8 @@ impl Context {
                 info = info.push_next(&mut messenger_info);
             }
         }
-        // SAFETY: all pointers in `info` point at locals that outlive the call.
-        let instance = unsafe { entry.create_instance(&info, None) }.call("vkCreateInstance")?;
+        // All pointers in `info` point at locals that outlive the call.
+        let instance = create_instance(&entry, &info)?;
         let debug_instance =
             has_debug_utils.then(|| ash::ext::debug_utils::Instance::new(&entry, &instance));
         let messenger = match (&debug_instance, options.validation) {

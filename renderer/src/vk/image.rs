@@ -13,6 +13,8 @@ pub struct ImageDesc {
     pub format: vk::Format,
     pub usage: vk::ImageUsageFlags,
     pub location: MemoryLocation,
+    /// OPTIMAL except for images the host reads in place (see [`ImageDesc::host_readable`]).
+    pub tiling: vk::ImageTiling,
 }
 
 impl ImageDesc {
@@ -24,7 +26,15 @@ impl ImageDesc {
             format,
             usage,
             location: MemoryLocation::GpuOnly,
+            tiling: vk::ImageTiling::OPTIMAL,
         }
+    }
+    /// Linear tiling in host-visible memory, so the host can read texels in place after the GPU
+    /// wrote them (GENERAL layout). Only worth it where device memory is host memory.
+    pub fn host_readable(mut self) -> Self {
+        self.tiling = vk::ImageTiling::LINEAR;
+        self.location = MemoryLocation::GpuToCpu;
+        self
     }
     pub fn mip_levels(mut self, n: u32) -> Self {
         self.mip_levels = n.max(1);
@@ -117,7 +127,7 @@ impl Image {
             .mip_levels(desc.mip_levels)
             .array_layers(1)
             .samples(vk::SampleCountFlags::TYPE_1)
-            .tiling(vk::ImageTiling::OPTIMAL)
+            .tiling(desc.tiling)
             .usage(desc.usage)
             .sharing_mode(vk::SharingMode::EXCLUSIVE)
             .initial_layout(vk::ImageLayout::UNDEFINED);
@@ -160,6 +170,32 @@ impl Image {
     }
     pub fn format(&self) -> vk::Format {
         self.desc.format
+    }
+
+    /// The mapped texels of mip 0 of a [`host_readable`](ImageDesc::host_readable) image and
+    /// their row pitch in bytes. The caller must make sure the GPU is not writing the image.
+    pub fn mapped_texels(&self) -> Option<(&[u8], usize)> {
+        if self.desc.tiling != vk::ImageTiling::LINEAR || self.desc.mip_levels != 1 {
+            return None;
+        }
+        let p = self.allocation.as_ref()?.mapped_ptr()?;
+        let sub = vk::ImageSubresource {
+            aspect_mask: self.desc.aspect(),
+            mip_level: 0,
+            array_layer: 0,
+        };
+        // SAFETY: linear image with one mip level and layer.
+        let layout = unsafe {
+            self.ctx
+                .device()
+                .get_image_subresource_layout(self.raw, sub)
+        };
+        // SAFETY: the allocation's mapping starts at the image's binding offset and covers at
+        // least `offset + size` bytes (the subresource lies inside the image's memory).
+        let bytes = unsafe {
+            std::slice::from_raw_parts(p.add(layout.offset as usize), layout.size as usize)
+        };
+        Some((bytes, layout.row_pitch as usize))
     }
 
     /// Records a barrier moving the whole image from one access state to another.

@@ -1,7 +1,15 @@
 //! GPU timing per named pass (timestamp queries, in nanoseconds via `timestampPeriod`) and
 //! pipeline statistics per pass.
+//!
+//! Results are copied into a host-visible buffer by the frame's own command buffer
+//! (`vkCmdCopyQueryPoolResults`), so reading them after the frame's timeline value is reached is
+//! a plain memory read. Calling `vkGetQueryPoolResults` instead would be simpler, but some
+//! drivers (lavapipe) serialize it with the queue, so it would wait for the *next* frame too.
+use super::buffer::{Buffer, BufferDesc};
 use super::context::{Context, Deferred};
-use crate::error::{Result, VkCall};
+use super::memory::MemoryLocation;
+use super::sync::{global_barrier, Access};
+use crate::error::{Error, Result, VkCall};
 use ash::vk;
 
 /// Most passes one frame may time.
@@ -43,10 +51,15 @@ pub struct GpuTimer {
     ctx: Context,
     timestamps: vk::QueryPool,
     stats: Option<vk::QueryPool>,
+    /// Host-visible copy of the results: 2 timestamps per pass, then 7 statistics per pass.
+    results: Buffer,
     names: Vec<String>,
     open: Option<u32>,
+    resolved: bool,
     period_ns: f64,
 }
+
+const STATS_OFFSET: u64 = MAX_PASSES as u64 * 2 * 8;
 
 impl GpuTimer {
     pub fn new(ctx: &Context, name: &str) -> Result<GpuTimer> {
@@ -57,12 +70,29 @@ impl GpuTimer {
         // SAFETY: valid create info.
         let timestamps = unsafe { d.create_query_pool(&info, None) }.call("vkCreateQueryPool")?;
         ctx.set_name(timestamps, &format!("{name}.timestamps"));
+        let results = match Buffer::new(
+            ctx,
+            BufferDesc::new(
+                STATS_OFFSET + MAX_PASSES as u64 * STAT_COUNT as u64 * 8,
+                vk::BufferUsageFlags::TRANSFER_DST,
+            )
+            .location(MemoryLocation::GpuToCpu),
+            &format!("{name}.query-results"),
+        ) {
+            Ok(b) => b,
+            Err(e) => {
+                ctx.defer(Deferred::QueryPool(timestamps));
+                return Err(e);
+            }
+        };
         let mut timer = GpuTimer {
             ctx: ctx.clone(),
             timestamps,
             stats: None,
+            results,
             names: Vec::new(),
             open: None,
+            resolved: false,
             period_ns: ctx.limits().timestamp_period as f64,
         };
         if ctx.features().pipeline_statistics_query {
@@ -89,6 +119,45 @@ impl GpuTimer {
         }
         self.names.clear();
         self.open = None;
+        self.resolved = false;
+    }
+
+    /// Records the copy of this frame's query results into the host-visible buffer; the last
+    /// thing in the frame's command buffer, outside any render pass.
+    pub fn resolve(&mut self, cmd: vk::CommandBuffer) {
+        let n = self.names.len() as u32;
+        self.resolved = true;
+        if n == 0 {
+            return;
+        }
+        let d = self.ctx.device();
+        let flags = vk::QueryResultFlags::TYPE_64 | vk::QueryResultFlags::WAIT;
+        // SAFETY: the queries were written this frame; the buffer holds MAX_PASSES of each.
+        unsafe {
+            d.cmd_copy_query_pool_results(
+                cmd,
+                self.timestamps,
+                0,
+                2 * n,
+                self.results.raw(),
+                0,
+                8,
+                flags,
+            );
+            if let Some(s) = self.stats {
+                d.cmd_copy_query_pool_results(
+                    cmd,
+                    s,
+                    0,
+                    n,
+                    self.results.raw(),
+                    STATS_OFFSET,
+                    STAT_COUNT as u64 * 8,
+                    flags,
+                );
+            }
+        }
+        global_barrier(&self.ctx, cmd, Access::TransferWrite, Access::HostRead);
     }
 
     /// Opens a timed, labelled pass. Passes do not nest; call outside a render pass.
@@ -147,30 +216,26 @@ impl GpuTimer {
         if n == 0 {
             return Ok(Vec::new());
         }
-        let d = self.ctx.device();
-        let mut ts = vec![0u64; 2 * n];
-        // SAFETY: the submission completed; WAIT is then immediate.
-        unsafe {
-            d.get_query_pool_results(
-                self.timestamps,
-                0,
-                &mut ts,
-                vk::QueryResultFlags::TYPE_64 | vk::QueryResultFlags::WAIT,
-            )
+        if !self.resolved {
+            return Err(Error::Pipeline(
+                "query results read before GpuTimer::resolve was recorded".into(),
+            ));
         }
-        .call("vkGetQueryPoolResults")?;
-        let mut stats = vec![[0u64; STAT_COUNT]; n];
-        if let Some(s) = self.stats {
-            unsafe {
-                d.get_query_pool_results(
-                    s,
-                    0,
-                    &mut stats,
-                    vk::QueryResultFlags::TYPE_64 | vk::QueryResultFlags::WAIT,
-                )
-            }
-            .call("vkGetQueryPoolResults")?;
-        }
+        let bytes = self
+            .results
+            .mapped()
+            .ok_or_else(|| Error::Allocation("query result buffer is not mapped".into()))?;
+        let word = |offset: usize| {
+            let mut b = [0u8; 8];
+            b.copy_from_slice(&bytes[offset..offset + 8]);
+            u64::from_le_bytes(b)
+        };
+        let ts: Vec<u64> = (0..2 * n).map(|i| word(i * 8)).collect();
+        let stats: Vec<[u64; STAT_COUNT]> = (0..n)
+            .map(|i| {
+                std::array::from_fn(|k| word(STATS_OFFSET as usize + (i * STAT_COUNT + k) * 8))
+            })
+            .collect();
         Ok((0..n)
             .map(|i| PassTiming {
                 name: self.names[i].clone(),

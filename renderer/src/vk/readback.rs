@@ -121,42 +121,78 @@ impl Readback {
             .buffer
             .mapped()
             .ok_or_else(|| Error::Allocation("readback buffer is not mapped".into()))?;
-        let (w, h) = (self.width, self.height);
-        let bad = || Error::Unsupported("readback buffer size mismatch".into());
-        Ok(match self.format {
-            vk::Format::R8G8B8A8_SRGB | vk::Format::R8G8B8A8_UNORM => {
-                Pixels::Rgba8(image::RgbaImage::from_raw(w, h, bytes.to_vec()).ok_or_else(bad)?)
-            }
-            vk::Format::B8G8R8A8_SRGB | vk::Format::B8G8R8A8_UNORM => {
-                let mut v = bytes.to_vec();
-                v.chunks_exact_mut(4).for_each(|p| p.swap(0, 2));
-                Pixels::Rgba8(image::RgbaImage::from_raw(w, h, v).ok_or_else(bad)?)
-            }
-            vk::Format::R32G32B32A32_SFLOAT => {
-                let f: Vec<f32> = bytes
-                    .chunks_exact(4)
-                    .map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]]))
-                    .collect();
-                Pixels::Rgba32F(image::Rgba32FImage::from_raw(w, h, f).ok_or_else(bad)?)
-            }
-            vk::Format::R16G16B16A16_SFLOAT => {
-                let f: Vec<f32> = bytes
-                    .chunks_exact(2)
-                    .map(|c| half_to_f32(u16::from_le_bytes([c[0], c[1]])))
-                    .collect();
-                Pixels::Rgba32F(image::Rgba32FImage::from_raw(w, h, f).ok_or_else(bad)?)
-            }
-            vk::Format::D32_SFLOAT | vk::Format::R32_SFLOAT => Pixels::Depth {
-                width: w,
-                height: h,
-                values: bytes
-                    .chunks_exact(4)
-                    .map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]]))
-                    .collect(),
-            },
-            f => return Err(Error::Unsupported(format!("readback of {f:?}"))),
-        })
+        let texel = format_texel_size(self.format).unwrap_or(4) as usize;
+        pixels_from_bytes(
+            bytes,
+            self.width as usize * texel,
+            self.width,
+            self.height,
+            self.format,
+        )
     }
+}
+
+/// Converts `height` rows of `width` texels of `format`, `pitch` bytes apart, into pixels.
+pub fn pixels_from_bytes(
+    bytes: &[u8],
+    pitch: usize,
+    w: u32,
+    h: u32,
+    format: vk::Format,
+) -> Result<Pixels> {
+    let texel = format_texel_size(format)
+        .ok_or_else(|| Error::Unsupported(format!("readback of {format:?}")))?
+        as usize;
+    let row = w as usize * texel;
+    if pitch < row || (h > 0 && bytes.len() < pitch * (h as usize - 1) + row) {
+        return Err(Error::Unsupported(format!(
+            "readback of {w}x{h} {format:?}: {} bytes with row pitch {pitch} is too small",
+            bytes.len()
+        )));
+    }
+    // Tightly packed rows, without the pitch padding.
+    let packed: std::borrow::Cow<[u8]> = if pitch == row {
+        std::borrow::Cow::Borrowed(&bytes[..row * h as usize])
+    } else {
+        std::borrow::Cow::Owned(
+            (0..h as usize)
+                .flat_map(|y| &bytes[y * pitch..y * pitch + row])
+                .copied()
+                .collect(),
+        )
+    };
+    let bad = || Error::Unsupported("readback size mismatch".into());
+    let floats = |b: &[u8]| -> Vec<f32> {
+        b.chunks_exact(4)
+            .map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]]))
+            .collect()
+    };
+    Ok(match format {
+        vk::Format::R8G8B8A8_SRGB | vk::Format::R8G8B8A8_UNORM => {
+            Pixels::Rgba8(image::RgbaImage::from_raw(w, h, packed.into_owned()).ok_or_else(bad)?)
+        }
+        vk::Format::B8G8R8A8_SRGB | vk::Format::B8G8R8A8_UNORM => {
+            let mut v = packed.into_owned();
+            v.chunks_exact_mut(4).for_each(|p| p.swap(0, 2));
+            Pixels::Rgba8(image::RgbaImage::from_raw(w, h, v).ok_or_else(bad)?)
+        }
+        vk::Format::R32G32B32A32_SFLOAT => {
+            Pixels::Rgba32F(image::Rgba32FImage::from_raw(w, h, floats(&packed)).ok_or_else(bad)?)
+        }
+        vk::Format::R16G16B16A16_SFLOAT => {
+            let f: Vec<f32> = packed
+                .chunks_exact(2)
+                .map(|c| half_to_f32(u16::from_le_bytes([c[0], c[1]])))
+                .collect();
+            Pixels::Rgba32F(image::Rgba32FImage::from_raw(w, h, f).ok_or_else(bad)?)
+        }
+        vk::Format::D32_SFLOAT | vk::Format::R32_SFLOAT => Pixels::Depth {
+            width: w,
+            height: h,
+            values: floats(&packed),
+        },
+        f => return Err(Error::Unsupported(format!("readback of {f:?}"))),
+    })
 }
 
 /// Output file formats.
@@ -168,6 +204,13 @@ pub enum FileFormat {
 }
 
 impl FileFormat {
+    /// The format a file name's extension names, if any.
+    pub fn from_path(path: &Path) -> Option<FileFormat> {
+        let e = path.extension()?.to_str()?;
+        [FileFormat::Png, FileFormat::Exr]
+            .into_iter()
+            .find(|f| f.extension().eq_ignore_ascii_case(e))
+    }
     pub fn extension(self) -> &'static str {
         match self {
             FileFormat::Png => "png",
@@ -183,29 +226,62 @@ impl FileFormat {
     }
 }
 
-/// Writes pixels to `path` atomically (temporary file, then rename): no half-written file
-/// is left behind on error. PNG uses fast compression (capture speed matters more than size).
-pub fn save(pixels: &Pixels, path: &Path) -> Result<()> {
-    use image::ImageEncoder;
+/// Runs `write` on a temporary file next to `path`, then renames it into place: no
+/// half-written file is left behind on error.
+fn write_atomic(
+    path: &Path,
+    write: impl FnOnce(std::io::BufWriter<std::fs::File>) -> Result<()>,
+) -> Result<()> {
     let tmp = path.with_extension(format!(
         "{}.part",
         path.extension().and_then(|e| e.to_str()).unwrap_or("out")
     ));
+    let result = std::fs::File::create(&tmp)
+        .map_err(|e| Error::io(&tmp, e))
+        .and_then(|f| write(std::io::BufWriter::with_capacity(1 << 20, f)));
+    match result {
+        Ok(()) => std::fs::rename(&tmp, path).map_err(|e| Error::io(path, e)),
+        Err(e) => {
+            let _ = std::fs::remove_file(&tmp);
+            Err(e)
+        }
+    }
+}
+
+/// Writes tightly packed 8-bit RGBA rows (sRGB-encoded) to a PNG at `path`, atomically.
+pub fn save_png_rgba8(rgba: &[u8], width: u32, height: u32, path: &Path) -> Result<()> {
+    if rgba.len() != width as usize * height as usize * 4 {
+        return Err(Error::Unsupported(format!(
+            "{} bytes are not {width}x{height} RGBA8 texels",
+            rgba.len()
+        )));
+    }
+    write_atomic(path, |w| {
+        encode_png(w, width, height, rgba).map_err(|e| Error::Image {
+            path: path.to_path_buf(),
+            message: e.to_string(),
+        })
+    })
+}
+
+/// Writes pixels to `path` atomically (temporary file, then rename): no half-written file
+/// is left behind on error. PNG uses fast compression (capture speed matters more than size).
+pub fn save(pixels: &Pixels, path: &Path) -> Result<()> {
+    use image::ImageEncoder;
     let img_err = |e: image::ImageError| Error::Image {
         path: path.to_path_buf(),
         message: e.to_string(),
     };
-    let result = (|| {
-        let file = std::fs::File::create(&tmp).map_err(|e| Error::io(&tmp, e))?;
-        let w = std::io::BufWriter::new(file);
+    write_atomic(path, |w| {
         let is_exr = path
             .extension()
             .is_some_and(|e| e.eq_ignore_ascii_case("exr"));
         match (pixels, is_exr) {
-            (Pixels::Rgba8(img), false) => write_png_fast(w, img).map_err(|e| Error::Image {
-                path: path.to_path_buf(),
-                message: e.to_string(),
-            }),
+            (Pixels::Rgba8(img), false) => encode_png(w, img.width(), img.height(), img.as_raw())
+                .map_err(|e| Error::Image {
+                    path: path.to_path_buf(),
+                    message: e.to_string(),
+                }),
             (Pixels::Rgba32F(img), true) => image::codecs::openexr::OpenExrEncoder::new(w)
                 .write_image(
                     bytemuck::cast_slice(img.as_raw()),
@@ -264,30 +340,25 @@ pub fn save(pixels: &Pixels, path: &Path) -> Result<()> {
                 path.display()
             ))),
         }
-    })();
-    match result {
-        Ok(()) => std::fs::rename(&tmp, path).map_err(|e| Error::io(path, e)),
-        Err(e) => {
-            let _ = std::fs::remove_file(&tmp);
-            Err(e)
-        }
-    }
+    })
 }
 
 /// PNG with the `png` crate's fastest deflate (capture speed matters more than file size here);
 /// the image is tagged sRGB, which is what the 8-bit targets hold.
-fn write_png_fast<W: std::io::Write>(
+pub fn encode_png<W: std::io::Write>(
     w: W,
-    img: &image::RgbaImage,
+    width: u32,
+    height: u32,
+    rgba: &[u8],
 ) -> std::result::Result<(), png::EncodingError> {
-    let mut enc = png::Encoder::new(w, img.width(), img.height());
+    let mut enc = png::Encoder::new(w, width, height);
     enc.set_color(png::ColorType::Rgba);
     enc.set_depth(png::BitDepth::Eight);
     enc.set_compression(png::Compression::Fastest);
     enc.set_filter(png::Filter::Up);
     enc.set_source_srgb(png::SrgbRenderingIntent::Perceptual);
     let mut writer = enc.write_header()?;
-    writer.write_image_data(img.as_raw())?;
+    writer.write_image_data(rgba)?;
     writer.finish()
 }
 
