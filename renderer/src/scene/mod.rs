@@ -1,5 +1,6 @@
 //! Cameras and transforms that feed the GPU.
-use glam::{Mat4, Vec3, Vec4};
+use crate::math::projection;
+use glam::{Mat4, Vec3};
 
 /// A perspective camera as the book sets it up (9.7–9.8): lookAt(eye, center, up) and
 /// perspective(fovy, aspect, near, far).
@@ -26,55 +27,30 @@ impl Camera {
         }
     }
 
-    /// The book's lookAt in its code form (9.7): f = normalize(eye − center),
-    /// s = normalize(up × f), u = f × s; rows (s, −(s,eye)), (u, −(u,eye)), (f, −(f,eye)).
-    /// (The printed formula's u' = eye is a misprint for the up vector; see the inventory.)
+    /// The book's lookAt (9.7), see [`projection::look_at`]; identity for a degenerate camera
+    /// (eye = center, or up along the view direction).
     pub fn view(&self) -> Mat4 {
-        let f = (self.eye - self.center).normalize();
-        let s = self.up.cross(f).normalize();
-        let u = f.cross(s);
-        // glam is column-major: the rows above become the columns' components.
-        Mat4::from_cols(
-            Vec4::new(s.x, u.x, f.x, 0.0),
-            Vec4::new(s.y, u.y, f.y, 0.0),
-            Vec4::new(s.z, u.z, f.z, 0.0),
-            Vec4::new(-s.dot(self.eye), -u.dot(self.eye), -f.dot(self.eye), 1.0),
-        )
+        projection::look_at(self.eye, self.center, self.up).unwrap_or(Mat4::IDENTITY)
     }
 
-    /// The projection in Vulkan's clip conventions: z in 0..1 and y pointing down. The book's
-    /// OpenGL form maps z to −1..1 with y up; flipping y here keeps the picture upright and,
-    /// since the image is not mirrored, counter-clockwise triangles stay front-facing.
-    ///
-    /// With c = cot(fovy/2): rows (c/aspect,0,0,0), (0,−c,0,0), (0,0,f/(n−f), n·f/(n−f)), (0,0,−1,0),
-    /// which maps eye-space z = −n to depth 0 and z = −f to depth 1.
+    /// The projection in Vulkan's clip conventions (z in 0..1, y down), see
+    /// [`projection::vulkan::perspective`]; identity for an invalid frustum.
     pub fn projection_vulkan(&self, aspect: f32) -> Mat4 {
-        let c = 1.0 / (0.5 * self.fovy_degrees.to_radians()).tan();
-        let (n, f) = (self.near, self.far);
-        Mat4::from_cols(
-            Vec4::new(c / aspect, 0.0, 0.0, 0.0),
-            Vec4::new(0.0, -c, 0.0, 0.0),
-            Vec4::new(0.0, 0.0, f / (n - f), -1.0),
-            Vec4::new(0.0, 0.0, n * f / (n - f), 0.0),
-        )
+        projection::vulkan::perspective(self.fovy_degrees.to_radians(), aspect, self.near, self.far)
+            .unwrap_or(Mat4::IDENTITY)
     }
 
     /// The book's OpenGL perspective (9.7, gluPerspective): clip z in −1..1, y up.
     pub fn projection_gl(&self, aspect: f32) -> Mat4 {
-        let c = 1.0 / (0.5 * self.fovy_degrees.to_radians()).tan();
-        let (n, f) = (self.near, self.far);
-        Mat4::from_cols(
-            Vec4::new(c / aspect, 0.0, 0.0, 0.0),
-            Vec4::new(0.0, c, 0.0, 0.0),
-            Vec4::new(0.0, 0.0, (f + n) / (n - f), -1.0),
-            Vec4::new(0.0, 0.0, 2.0 * f * n / (n - f), 0.0),
-        )
+        projection::gl::perspective(self.fovy_degrees.to_radians(), aspect, self.near, self.far)
+            .unwrap_or(Mat4::IDENTITY)
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use glam::Vec4;
 
     #[test]
     fn look_at_maps_eye_to_origin_and_center_to_minus_z() {
