@@ -700,9 +700,12 @@ impl SpatialIndex for Bvh {
 }
 
 #[cfg(test)]
-pub(crate) mod tests {
-    use super::super::check::{assert_matches_brute_force, items, queries};
-    use super::super::query::{box_hit, BruteForce};
+mod tests {
+    use super::super::check::{
+        assert_matches_brute_force, items, probes, queries, random_scene, sanity,
+        teapot_in_stadium, INVERTED,
+    };
+    use super::super::query::box_hit;
     use super::*;
     use proptest::prelude::*;
 
@@ -712,101 +715,6 @@ pub(crate) mod tests {
         (Bvh::top_down_sah, 2),
         (Bvh::bottom_up, MAX_CHILDREN),
     ];
-
-    /// A deterministic pseudo-random scene of `n` boxes in a 1000³ cube (sizes up to 20).
-    pub(crate) fn random_scene(n: usize, seed: u64) -> Vec<(u32, Aabb)> {
-        let mut s = seed.wrapping_mul(6364136223846793005).wrapping_add(1);
-        let mut next = move || {
-            s = s
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (s >> 40) as f32 / (1u64 << 24) as f32
-        };
-        (0..n as u32)
-            .map(|id| {
-                let p = Vec3::new(next(), next(), next()) * 1000.0;
-                let e = Vec3::new(next(), next(), next()) * 20.0;
-                (id, Aabb::new(p, p + e))
-            })
-            .collect()
-    }
-
-    /// A huge sparse "stadium" (big walls and floor, sparse seats) around a dense, tiny
-    /// "teapot" cluster of 1500 boxes.
-    pub(crate) fn teapot_in_stadium() -> Vec<(u32, Aabb)> {
-        let mut v = Vec::new();
-        let big = 10_000.0;
-        let mut push = |b: Aabb| v.push((v.len() as u32, b));
-        push(Aabb::new(
-            Vec3::new(-big, -big, -1.0),
-            Vec3::new(big, big, 0.0),
-        ));
-        push(Aabb::new(
-            Vec3::new(-big, -big, 0.0),
-            Vec3::new(-big + 1.0, big, 500.0),
-        ));
-        push(Aabb::new(
-            Vec3::new(big - 1.0, -big, 0.0),
-            Vec3::new(big, big, 500.0),
-        ));
-        for k in random_scene(300, 7) {
-            let p = k.1.min * Vec3::new(20.0, 20.0, 0.5) - Vec3::new(big, big, 0.0);
-            push(Aabb::new(p, p + Vec3::ONE));
-        }
-        for (i, k) in random_scene(1500, 11).into_iter().enumerate() {
-            let p = Vec3::new(3.0, 4.0, 1.0) + k.1.min * 0.001;
-            let b = Aabb::new(p, p + k.1.extent() * 0.0001);
-            push(if i % 10 == 0 { Aabb::from_point(p) } else { b });
-        }
-        v
-    }
-
-    /// Box, radius and ray queries against brute force on a fixed scene.
-    pub(crate) fn sanity(index: &dyn SpatialIndex, items: &[(u32, Aabb)], probes: &[Vec3]) {
-        let brute = BruteForce::new(items);
-        assert_eq!(index.len(), items.len());
-        let boxes: std::collections::HashMap<u32, Aabb> = items.iter().copied().collect();
-        for (k, &p) in probes.iter().enumerate() {
-            let s = [0.0, 0.01, 1.0, 30.0, 300.0][k % 5];
-            let q = Aabb::new(p - Vec3::splat(s), p + Vec3::splat(s));
-            let (mut got, mut want) = (Vec::new(), Vec::new());
-            index.query_box(&q, &mut got);
-            brute.query_box(&q, &mut want);
-            got.sort_unstable();
-            want.sort_unstable();
-            assert_eq!(got, want, "{} box {q:?}", index.name());
-            let (mut got, mut want) = (Vec::new(), Vec::new());
-            index.query_radius(p, s, &mut got);
-            brute.query_radius(p, s, &mut want);
-            got.sort_unstable();
-            want.sort_unstable();
-            assert_eq!(got, want, "{} radius {p} {s}", index.name());
-            let dirs = [
-                Vec3::new(1.0, 0.3, -0.2),
-                -Vec3::X,
-                Vec3::Y,
-                Vec3::new(-0.5, -0.5, 0.7),
-            ];
-            let dir = dirs[k % dirs.len()];
-            let ray = Ray::new(p - dir * 500.0, dir).unwrap();
-            for t_max in [f32::INFINITY, 400.0] {
-                let mut entry = |id: u32| box_hit(&ray, &boxes[&id], t_max);
-                let got = index.first_hit(&ray, t_max, &mut entry);
-                let want = brute.first_hit(&ray, t_max, &mut entry);
-                assert_eq!(got, want, "{} ray {ray:?}", index.name());
-            }
-        }
-    }
-
-    pub(crate) fn probes(items: &[(u32, Aabb)], n: usize) -> Vec<Vec3> {
-        let step = (items.len() / n).max(1);
-        items
-            .iter()
-            .step_by(step)
-            .map(|(_, b)| b.center())
-            .chain([Vec3::ZERO, Vec3::splat(500.0), Vec3::new(3.0, 4.0, 1.0)])
-            .collect()
-    }
 
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(48))]
@@ -932,13 +840,7 @@ pub(crate) mod tests {
             .collect();
         let nan = [(0, Aabb::new(Vec3::ZERO, Vec3::new(f32::NAN, 1.0, 1.0)))];
         let inf = [(0, Aabb::new(Vec3::ZERO, Vec3::new(f32::INFINITY, 1.0, 1.0)))];
-        let inverted = [(
-            0,
-            Aabb {
-                min: Vec3::ONE,
-                max: Vec3::ZERO,
-            },
-        )];
+        let inverted = [(0, INVERTED)];
         for (build, children) in BUILDERS {
             let empty = build(&[], 4).unwrap();
             assert!(empty.is_empty() && empty.bounds().is_none() && empty.depth() == 0);

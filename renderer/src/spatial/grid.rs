@@ -14,7 +14,7 @@
 use glam::Vec3;
 
 use super::aabb::{Aabb, Ray};
-use super::query::{better, DynamicIndex, SpatialIndex};
+use super::query::{DynamicIndex, Hits, SpatialIndex};
 
 /// Most cells in one grid (or one level of a nested grid); larger requests are halved along
 /// their longest axis until they fit.
@@ -359,48 +359,6 @@ impl Lattice {
     }
 }
 
-/// Remembers recently tested objects of one ray query so that an object listed in several
-/// cells is usually tested once (a miss only costs a repeated test).
-struct Mailbox([u32; 32]);
-
-impl Mailbox {
-    fn new() -> Mailbox {
-        // Slot k only ever holds values ≡ k (mod 32); k ^ 1 is not one of them.
-        Mailbox(std::array::from_fn(|k| k as u32 ^ 1))
-    }
-
-    /// True if `slot` was seen before; records it otherwise.
-    fn seen(&mut self, slot: u32) -> bool {
-        let e = &mut self.0[(slot & 31) as usize];
-        let was = *e == slot;
-        *e = slot;
-        was
-    }
-}
-
-/// The running state of a first-hit query, with brute force's exact rules.
-struct Hits<'a> {
-    best: Option<(u32, f32)>,
-    t_max: f32,
-    mailbox: Mailbox,
-    exact: &'a mut dyn FnMut(u32) -> Option<f32>,
-}
-
-impl Hits<'_> {
-    fn limit(&self) -> f32 {
-        self.best.map_or(self.t_max, |(_, t)| t)
-    }
-
-    fn test(&mut self, slot: u32, ray: &Ray, (id, b): (u32, Aabb)) {
-        if self.mailbox.seen(slot) || b.ray_interval(ray, self.limit()).is_none() {
-            return;
-        }
-        if let Some(t) = (self.exact)(id).filter(|&t| t <= self.t_max) {
-            self.best = better(self.best, (id, t));
-        }
-    }
-}
-
 /// The cell range a radius query visits, widened for rounding in `p ± r`.
 fn radius_ranges(lat: &Lattice, p: Vec3, r: f32) -> Ranges {
     let r = r.abs();
@@ -649,12 +607,7 @@ impl SpatialIndex for Grid {
         t_max: f32,
         exact: &mut dyn FnMut(u32) -> Option<f32>,
     ) -> Option<(u32, f32)> {
-        let mut hits = Hits {
-            best: None,
-            t_max,
-            mailbox: Mailbox::new(),
-            exact,
-        };
+        let mut hits = Hits::new(t_max, exact);
         for (s, it) in self.overflow_items() {
             hits.test(s, ray, it);
         }
@@ -1013,12 +966,7 @@ impl SpatialIndex for NestedGrid {
         t_max: f32,
         exact: &mut dyn FnMut(u32) -> Option<f32>,
     ) -> Option<(u32, f32)> {
-        let mut hits = Hits {
-            best: None,
-            t_max,
-            mailbox: Mailbox::new(),
-            exact,
-        };
+        let mut hits = Hits::new(t_max, exact);
         if let Some((t0, t1)) = self.levels[0].lat.bounds.ray_interval(ray, t_max) {
             self.ray_level(0, ray, t0, t1, &mut hits);
         }
@@ -1028,130 +976,14 @@ impl SpatialIndex for NestedGrid {
 
 #[cfg(test)]
 mod tests {
-    use super::super::check::{assert_matches_brute_force, items, queries, Queries};
+    use super::super::check::{
+        self, assert_matches_brute_force, assert_queries_find_something, b, degenerate_scenes,
+        identical_boxes, items, lattice_4096, lattice_4096_queries, meeting_boxes, queries,
+        teapot_among_blocks, teapot_queries, INVERTED,
+    };
     use super::super::query::BruteForce;
     use super::*;
     use proptest::prelude::*;
-
-    fn b(min: [f32; 3], max: [f32; 3]) -> Aabb {
-        Aabb::new(Vec3::from(min), Vec3::from(max))
-    }
-
-    /// A deterministic pseudo-random stream in [0, 1).
-    fn lcg(seed: &mut u64) -> f32 {
-        *seed = seed
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (*seed >> 40) as f32 / (1u64 << 24) as f32
-    }
-
-    /// 300 tiny boxes within 0.01 of (3, 3, 3) plus six huge boxes far away.
-    fn teapot_in_stadium() -> Vec<(u32, Aabb)> {
-        let mut s = 7;
-        let mut v: Vec<(u32, Aabb)> = (0..300)
-            .map(|i| {
-                let p = Vec3::new(lcg(&mut s), lcg(&mut s), lcg(&mut s)) * 0.01 + 3.0;
-                (i, Aabb::new(p, p + Vec3::splat(lcg(&mut s) * 0.001)))
-            })
-            .collect();
-        for (i, c) in [
-            [1000.0, 0.0, 0.0],
-            [-1000.0, 0.0, 0.0],
-            [0.0, 1000.0, 0.0],
-            [0.0, -1000.0, 0.0],
-            [0.0, 0.0, 1000.0],
-            [0.0, 0.0, -1000.0],
-        ]
-        .into_iter()
-        .enumerate()
-        {
-            let c = Vec3::from(c);
-            v.push((300 + i as u32, Aabb::new(c - 100.0, c + 100.0)));
-        }
-        v
-    }
-
-    fn teapot_queries() -> Queries {
-        let t = Vec3::splat(3.005);
-        let rays = [
-            (Vec3::new(-2000.0, -1500.0, -1000.0), t),
-            (
-                Vec3::new(3.004, 3.006, -500.0),
-                Vec3::new(3.004, 3.006, 0.0),
-            ),
-            (Vec3::new(2000.0, 3.005, 3.005), t),
-            (t, Vec3::new(1000.0, 0.0, 0.0)),
-            (Vec3::ZERO, Vec3::new(0.0, 0.0, -1.0)),
-            (Vec3::new(-5.0, 3.002, 3.002), Vec3::new(1.0, 3.002, 3.002)),
-        ]
-        .iter()
-        .filter_map(|&(o, target)| Ray::new(o, target - o))
-        .collect();
-        Queries {
-            boxes: vec![
-                Aabb::new(Vec3::splat(3.0), Vec3::splat(3.004)),
-                Aabb::new(Vec3::splat(3.002), Vec3::splat(3.0021)),
-                Aabb::new(Vec3::splat(-950.0), Vec3::splat(950.0)),
-                Aabb::new(Vec3::new(900.0, -1.0, -1.0), Vec3::new(2000.0, 1.0, 1.0)),
-            ],
-            points: vec![(t, 0.003), (t, 0.0), (Vec3::ZERO, 905.0), (t, 2000.0)],
-            rays,
-        }
-    }
-
-    /// 4096 small boxes on a jittered 16³ lattice.
-    fn scene_4096() -> Vec<(u32, Aabb)> {
-        let mut s = 11;
-        (0..4096u32)
-            .map(|i| {
-                let c = Vec3::new((i % 16) as f32, (i / 16 % 16) as f32, (i / 256) as f32);
-                let p = c * 4.0 + Vec3::new(lcg(&mut s), lcg(&mut s), lcg(&mut s));
-                (i, Aabb::new(p, p + Vec3::splat(0.5 + lcg(&mut s) * 3.0)))
-            })
-            .collect()
-    }
-
-    fn scene_4096_queries() -> Queries {
-        let mut s = 5;
-        let mut pt =
-            |k: f32| Vec3::new(lcg(&mut s), lcg(&mut s), lcg(&mut s)) * k - Vec3::splat(k * 0.1);
-        Queries {
-            boxes: (0..6)
-                .map(|_| {
-                    let p = pt(70.0);
-                    Aabb::new(p, p + pt(10.0).abs())
-                })
-                .collect(),
-            points: (0..6).map(|i| (pt(70.0), i as f32 * 2.0)).collect(),
-            rays: (0..8)
-                .filter_map(|_| Ray::new(pt(200.0) - 50.0, pt(2.0)))
-                .collect(),
-        }
-    }
-
-    /// Eight boxes meeting at one point, and twenty slabs sharing one face.
-    fn meeting_boxes() -> [Vec<(u32, Aabb)>; 2] {
-        let p = 0.3;
-        let corner = (0..8u32)
-            .map(|i| {
-                let side = |bit: u32| if i & bit != 0 { (p, 1.0) } else { (-1.0, p) };
-                let (x, y, z) = (side(1), side(2), side(4));
-                (i, b([x.0, y.0, z.0], [x.1, y.1, z.1]))
-            })
-            .collect();
-        let face = (0..20)
-            .map(|i| {
-                (
-                    i,
-                    b(
-                        [0.3, 0.0, 0.0],
-                        [0.3 + 0.01 * i as f32, 1.0, 1.0 - 0.01 * i as f32],
-                    ),
-                )
-            })
-            .collect();
-        [corner, face]
-    }
 
     fn grids(items: &[(u32, Aabb)]) -> Vec<Grid> {
         [
@@ -1244,11 +1076,7 @@ mod tests {
     fn builders_reject_non_finite_or_inverted_boxes() {
         let nan = b([0.0; 3], [f32::NAN, 1.0, 1.0]);
         let inf = b([0.0; 3], [f32::INFINITY, 1.0, 1.0]);
-        let inverted = Aabb {
-            min: Vec3::ONE,
-            max: Vec3::ZERO,
-        };
-        for bad in [nan, inf, inverted] {
+        for bad in [nan, inf, INVERTED] {
             let items = [(0, b([0.0; 3], [1.0; 3])), (1, bad)];
             assert!(Grid::new(&items).is_none());
             assert!(NestedGrid::new(&items).is_none());
@@ -1273,10 +1101,7 @@ mod tests {
     #[test]
     fn degenerate_scenes_answer_like_brute_force() {
         let q = teapot_queries();
-        let empty: Vec<(u32, Aabb)> = Vec::new();
-        let same: Vec<(u32, Aabb)> = (0..50).map(|i| (i, b([1.0; 3], [2.0; 3]))).collect();
-        let points: Vec<(u32, Aabb)> = (0..50).map(|i| (i, b([3.005; 3], [3.005; 3]))).collect();
-        for items in [empty, same, points] {
+        for items in degenerate_scenes() {
             for g in grids(&items) {
                 assert_matches_brute_force(&g, &items, &q);
             }
@@ -1288,7 +1113,7 @@ mod tests {
 
     #[test]
     fn nested_grid_subdivides_crowded_cells_only() {
-        let items = teapot_in_stadium();
+        let items = teapot_among_blocks();
         let g = NestedGrid::new(&items).unwrap();
         assert!(g.depth() >= 2, "the cluster's cell gets a sub-grid");
         let plain = NestedGrid::build(
@@ -1300,22 +1125,15 @@ mod tests {
         )
         .unwrap();
         assert_eq!((plain.depth(), plain.grid_count()), (1, 1));
-        let same: Vec<(u32, Aabb)> = (0..100).map(|i| (i, b([1.0; 3], [2.0; 3]))).collect();
+        let same = identical_boxes(100);
         assert_eq!(NestedGrid::new(&same).unwrap().depth(), 1, "inseparable");
     }
 
     #[test]
     fn teapot_in_a_stadium_answers_like_brute_force() {
-        let items = teapot_in_stadium();
+        let items = teapot_among_blocks();
         let q = teapot_queries();
-        // The queries do find things.
-        let brute = BruteForce::new(&items);
-        let mut out = Vec::new();
-        brute.query_box(&q.boxes[0], &mut out);
-        assert!(!out.is_empty());
-        assert!(brute
-            .first_hit(&q.rays[0], f32::INFINITY, &mut |id| Some(id as f32))
-            .is_some());
+        assert_queries_find_something(&items, &q);
         for g in grids(&items) {
             assert_matches_brute_force(&g, &items, &q);
         }
@@ -1326,8 +1144,8 @@ mod tests {
 
     #[test]
     fn scene_of_4096_objects_answers_like_brute_force() {
-        let items = scene_4096();
-        let q = scene_4096_queries();
+        let items = lattice_4096();
+        let q = lattice_4096_queries();
         let g = Grid::new(&items).unwrap();
         let cells = g.cells().iter().product::<u32>();
         assert!((2048..=8192).contains(&cells), "{cells} cells");
@@ -1371,9 +1189,9 @@ mod tests {
 
     fn op() -> impl Strategy<Value = Op> {
         prop_oneof![
-            4 => super::super::check::aabb().prop_map(Op::Insert),
+            4 => check::aabb().prop_map(Op::Insert),
             // Far outside the initial grid: overflow, then rebuilds.
-            1 => super::super::check::aabb().prop_map(|b| Op::Insert(Aabb {
+            1 => check::aabb().prop_map(|b| Op::Insert(Aabb {
                 min: b.min * 4.0,
                 max: b.max * 4.0
             })),

@@ -501,8 +501,10 @@ impl SpatialIndex for Mixed {
 
 #[cfg(test)]
 mod tests {
-    use super::super::bvh::tests::{probes, random_scene, sanity, teapot_in_stadium};
-    use super::super::check::{assert_matches_brute_force, items, queries, Queries};
+    use super::super::check::{
+        assert_matches_brute_force, items, probes, queries, random_scene, sanity,
+        teapot_in_stadium, Queries, INVERTED,
+    };
     use super::super::query::box_hit;
     use super::*;
     use proptest::prelude::*;
@@ -715,13 +717,7 @@ mod tests {
         assert_eq!(hit, Some((0, 0.5)));
         let nan = [(0, Aabb::new(Vec3::ZERO, Vec3::new(f32::NAN, 1.0, 1.0)))];
         assert!(Mixed::new(&nan).is_none());
-        let inverted = [(
-            0,
-            Aabb {
-                min: Vec3::ONE,
-                max: Vec3::ZERO,
-            },
-        )];
+        let inverted = [(0, INVERTED)];
         assert!(Mixed::new(&inverted).is_none());
     }
 }

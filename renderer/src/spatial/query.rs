@@ -47,6 +47,59 @@ pub fn better(best: Option<(u32, f32)>, cand: (u32, f32)) -> Option<(u32, f32)> 
     }
 }
 
+/// Remembers recently tested object slots of one ray query, so an object stored in several
+/// cells or leaves is usually tested once (a miss only costs a repeated test).
+pub(crate) struct Mailbox([u32; 32]);
+
+impl Mailbox {
+    pub(crate) fn new() -> Mailbox {
+        // Slot k only ever holds values ≡ k (mod 32); k ^ 1 is not one of them.
+        Mailbox(std::array::from_fn(|k| k as u32 ^ 1))
+    }
+
+    /// True if `slot` was seen before; records it otherwise.
+    pub(crate) fn seen(&mut self, slot: u32) -> bool {
+        let e = &mut self.0[(slot & 31) as usize];
+        let was = *e == slot;
+        *e = slot;
+        was
+    }
+}
+
+/// The running state of a first-hit query, with brute force's exact rules.
+pub(crate) struct Hits<'a> {
+    pub(crate) best: Option<(u32, f32)>,
+    pub(crate) t_max: f32,
+    pub(crate) mailbox: Mailbox,
+    pub(crate) exact: &'a mut dyn FnMut(u32) -> Option<f32>,
+}
+
+impl<'a> Hits<'a> {
+    pub(crate) fn new(t_max: f32, exact: &'a mut dyn FnMut(u32) -> Option<f32>) -> Hits<'a> {
+        Hits {
+            best: None,
+            t_max,
+            mailbox: Mailbox::new(),
+            exact,
+        }
+    }
+
+    /// Objects entered beyond this cannot improve the result.
+    pub(crate) fn limit(&self) -> f32 {
+        self.best.map_or(self.t_max, |(_, t)| t)
+    }
+
+    /// Tests the object in storage slot `slot` unless it was tested already.
+    pub(crate) fn test(&mut self, slot: u32, ray: &Ray, (id, b): (u32, Aabb)) {
+        if self.mailbox.seen(slot) || b.ray_interval(ray, self.limit()).is_none() {
+            return;
+        }
+        if let Some(t) = (self.exact)(id).filter(|&t| t <= self.t_max) {
+            self.best = better(self.best, (id, t));
+        }
+    }
+}
+
 /// `exact` for objects that are their boxes: the ray's entry parameter.
 pub fn box_hit(ray: &Ray, b: &Aabb, t_max: f32) -> Option<f32> {
     b.ray_interval(ray, t_max).map(|(t0, _)| t0)

@@ -711,8 +711,10 @@ impl DynamicIndex for RTree {
 
 #[cfg(test)]
 mod tests {
-    use super::super::bvh::tests::{probes, random_scene, sanity, teapot_in_stadium};
-    use super::super::check::{assert_matches_brute_force, items, queries};
+    use super::super::check::{
+        assert_matches_brute_force, b, items, probes, queries, random_scene, sanity, sorted,
+        teapot_in_stadium, INVERTED,
+    };
     use super::super::query::BruteForce;
     use super::*;
     use proptest::prelude::*;
@@ -727,11 +729,6 @@ mod tests {
             Just((4, 8)),
             Just((8, 16)),
         ]
-    }
-
-    fn sorted(mut v: Vec<u32>) -> Vec<u32> {
-        v.sort_unstable();
-        v
     }
 
     proptest! {
@@ -799,10 +796,6 @@ mod tests {
             t.check_invariants().map_err(TestCaseError::fail)?;
             assert_matches_brute_force(&t, &items, &q);
         }
-    }
-
-    fn b(min: [f32; 3], max: [f32; 3]) -> Aabb {
-        Aabb::new(Vec3::from(min), Vec3::from(max))
     }
 
     /// The hand-made overflow: M = 4, five boxes.
@@ -922,13 +915,7 @@ mod tests {
         let bad = [(0, b([0.0; 3], [f32::NAN, 1.0, 1.0]))];
         assert!(RTree::from_items(&bad).is_none());
         assert!(RTree::bulk_load(&bad).is_none());
-        let inverted = [(
-            0,
-            Aabb {
-                min: Vec3::ONE,
-                max: Vec3::ZERO,
-            },
-        )];
+        let inverted = [(0, INVERTED)];
         assert!(RTree::from_items(&inverted).is_none());
         let mut t = RTree::new();
         assert!(!t.try_insert(1, b([0.0; 3], [f32::INFINITY, 1.0, 1.0])));

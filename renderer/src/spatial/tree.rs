@@ -11,7 +11,7 @@
 use glam::Vec3;
 
 use super::aabb::{Aabb, Ray};
-use super::query::{better, SpatialIndex};
+use super::query::{Hits, SpatialIndex};
 
 /// Deepest a tree may grow (below this a centre split no longer halves an f32 extent).
 pub const MAX_TREE_DEPTH: u32 = 24;
@@ -75,46 +75,6 @@ struct Node {
 
 fn valid(b: &Aabb) -> bool {
     b.min.is_finite() && b.max.is_finite() && b.min.cmple(b.max).all()
-}
-
-/// Remembers recently tested objects of one ray query, so an object stored in several leaves is
-/// usually tested once (a miss only costs a repeated test).
-struct Mailbox([u32; 32]);
-
-impl Mailbox {
-    fn new() -> Mailbox {
-        // Slot k only ever holds values ≡ k (mod 32); k ^ 1 is not one of them.
-        Mailbox(std::array::from_fn(|k| k as u32 ^ 1))
-    }
-
-    fn seen(&mut self, slot: u32) -> bool {
-        let e = &mut self.0[(slot & 31) as usize];
-        let was = *e == slot;
-        *e = slot;
-        was
-    }
-}
-
-struct Hits<'a> {
-    best: Option<(u32, f32)>,
-    t_max: f32,
-    mailbox: Mailbox,
-    exact: &'a mut dyn FnMut(u32) -> Option<f32>,
-}
-
-impl Hits<'_> {
-    fn limit(&self) -> f32 {
-        self.best.map_or(self.t_max, |(_, t)| t)
-    }
-
-    fn test(&mut self, slot: u32, ray: &Ray, (id, b): (u32, Aabb)) {
-        if self.mailbox.seen(slot) || b.ray_interval(ray, self.limit()).is_none() {
-            return;
-        }
-        if let Some(t) = (self.exact)(id).filter(|&t| t <= self.t_max) {
-            self.best = better(self.best, (id, t));
-        }
-    }
 }
 
 impl<const AXES: usize> SpaceTree<AXES> {
@@ -376,12 +336,7 @@ impl<const AXES: usize> SpatialIndex for SpaceTree<AXES> {
         t_max: f32,
         exact: &mut dyn FnMut(u32) -> Option<f32>,
     ) -> Option<(u32, f32)> {
-        let mut hits = Hits {
-            best: None,
-            t_max,
-            mailbox: Mailbox::new(),
-            exact,
-        };
+        let mut hits = Hits::new(t_max, exact);
         if self.nodes[0].bounds.ray_interval(ray, t_max).is_some() {
             self.ray_rec(0, ray, &mut hits);
         }
@@ -391,129 +346,13 @@ impl<const AXES: usize> SpatialIndex for SpaceTree<AXES> {
 
 #[cfg(test)]
 mod tests {
-    use super::super::check::{self, assert_matches_brute_force, items, queries, Queries};
-    use super::super::query::BruteForce;
+    use super::super::check::{
+        self, assert_matches_brute_force, assert_queries_find_something, b, coincident_points,
+        degenerate_scenes, identical_boxes, items, lattice_4096, lattice_4096_queries, lcg,
+        meeting_boxes, queries, teapot_among_blocks, teapot_queries, Queries, INVERTED,
+    };
     use super::*;
     use proptest::prelude::*;
-
-    fn b(min: [f32; 3], max: [f32; 3]) -> Aabb {
-        Aabb::new(Vec3::from(min), Vec3::from(max))
-    }
-
-    fn lcg(seed: &mut u64) -> f32 {
-        *seed = seed
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (*seed >> 40) as f32 / (1u64 << 24) as f32
-    }
-
-    /// 300 tiny boxes within 0.01 of (3, 3, 3) plus six huge boxes far away.
-    fn teapot_in_stadium() -> Vec<(u32, Aabb)> {
-        let mut s = 7;
-        let mut v: Vec<(u32, Aabb)> = (0..300)
-            .map(|i| {
-                let p = Vec3::new(lcg(&mut s), lcg(&mut s), lcg(&mut s)) * 0.01 + 3.0;
-                (i, Aabb::new(p, p + Vec3::splat(lcg(&mut s) * 0.001)))
-            })
-            .collect();
-        for (i, c) in [
-            [1000.0, 0.0, 0.0],
-            [-1000.0, 0.0, 0.0],
-            [0.0, 1000.0, 0.0],
-            [0.0, -1000.0, 0.0],
-            [0.0, 0.0, 1000.0],
-            [0.0, 0.0, -1000.0],
-        ]
-        .into_iter()
-        .enumerate()
-        {
-            let c = Vec3::from(c);
-            v.push((300 + i as u32, Aabb::new(c - 100.0, c + 100.0)));
-        }
-        v
-    }
-
-    fn teapot_queries() -> Queries {
-        let t = Vec3::splat(3.005);
-        let rays = [
-            (Vec3::new(-2000.0, -1500.0, -1000.0), t),
-            (
-                Vec3::new(3.004, 3.006, -500.0),
-                Vec3::new(3.004, 3.006, 0.0),
-            ),
-            (Vec3::new(2000.0, 3.005, 3.005), t),
-            (t, Vec3::new(1000.0, 0.0, 0.0)),
-            (Vec3::ZERO, Vec3::new(0.0, 0.0, -1.0)),
-            (Vec3::new(-5.0, 3.002, 3.002), Vec3::new(1.0, 3.002, 3.002)),
-        ]
-        .iter()
-        .filter_map(|&(o, target)| Ray::new(o, target - o))
-        .collect();
-        Queries {
-            boxes: vec![
-                Aabb::new(Vec3::splat(3.0), Vec3::splat(3.004)),
-                Aabb::new(Vec3::splat(3.002), Vec3::splat(3.0021)),
-                Aabb::new(Vec3::splat(-950.0), Vec3::splat(950.0)),
-                Aabb::new(Vec3::new(900.0, -1.0, -1.0), Vec3::new(2000.0, 1.0, 1.0)),
-            ],
-            points: vec![(t, 0.003), (t, 0.0), (Vec3::ZERO, 905.0), (t, 2000.0)],
-            rays,
-        }
-    }
-
-    /// 4096 small boxes on a jittered 16³ lattice.
-    fn scene_4096() -> Vec<(u32, Aabb)> {
-        let mut s = 11;
-        (0..4096u32)
-            .map(|i| {
-                let c = Vec3::new((i % 16) as f32, (i / 16 % 16) as f32, (i / 256) as f32);
-                let p = c * 4.0 + Vec3::new(lcg(&mut s), lcg(&mut s), lcg(&mut s));
-                (i, Aabb::new(p, p + Vec3::splat(0.5 + lcg(&mut s) * 3.0)))
-            })
-            .collect()
-    }
-
-    fn scene_4096_queries() -> Queries {
-        let mut s = 5;
-        let mut pt =
-            |k: f32| Vec3::new(lcg(&mut s), lcg(&mut s), lcg(&mut s)) * k - Vec3::splat(k * 0.1);
-        Queries {
-            boxes: (0..6)
-                .map(|_| {
-                    let p = pt(70.0);
-                    Aabb::new(p, p + pt(10.0).abs())
-                })
-                .collect(),
-            points: (0..6).map(|i| (pt(70.0), i as f32 * 2.0)).collect(),
-            rays: (0..8)
-                .filter_map(|_| Ray::new(pt(200.0) - 50.0, pt(2.0)))
-                .collect(),
-        }
-    }
-
-    /// Eight boxes meeting at one point, and twenty slabs sharing one face.
-    fn meeting_boxes() -> [Vec<(u32, Aabb)>; 2] {
-        let p = 0.3;
-        let corner = (0..8u32)
-            .map(|i| {
-                let side = |bit: u32| if i & bit != 0 { (p, 1.0) } else { (-1.0, p) };
-                let (x, y, z) = (side(1), side(2), side(4));
-                (i, b([x.0, y.0, z.0], [x.1, y.1, z.1]))
-            })
-            .collect();
-        let face = (0..20)
-            .map(|i| {
-                (
-                    i,
-                    b(
-                        [0.3, 0.0, 0.0],
-                        [0.3 + 0.01 * i as f32, 1.0, 1.0 - 0.01 * i as f32],
-                    ),
-                )
-            })
-            .collect();
-        [corner, face]
-    }
 
     fn param_sets() -> [TreeParams; 3] {
         [
@@ -592,15 +431,8 @@ mod tests {
 
     #[test]
     fn builders_reject_non_finite_or_inverted_boxes() {
-        let inverted = Aabb {
-            min: Vec3::ONE,
-            max: Vec3::ZERO,
-        };
-        let nan = Aabb {
-            min: Vec3::ZERO,
-            max: Vec3::new(f32::NAN, 1.0, 1.0),
-        };
-        for bad in [nan, inverted, b([0.0; 3], [f32::INFINITY; 3])] {
+        let nan = b([0.0; 3], [f32::NAN, 1.0, 1.0]);
+        for bad in [nan, INVERTED, b([0.0; 3], [f32::INFINITY; 3])] {
             let items = [(0, b([0.0; 3], [1.0; 3])), (1, bad)];
             assert!(Octree::new(&items).is_none());
             assert!(QuadTree::new(&items).is_none());
@@ -610,10 +442,9 @@ mod tests {
 
     #[test]
     fn identical_boxes_stay_in_one_leaf() {
-        let same: Vec<(u32, Aabb)> = (0..100).map(|i| (i, b([1.0; 3], [2.0; 3]))).collect();
-        let t = Octree::new(&same).unwrap();
+        let t = Octree::new(&identical_boxes(100)).unwrap();
         assert_eq!((t.node_count(), t.ref_count()), (1, 100));
-        let points: Vec<(u32, Aabb)> = (0..100).map(|i| (i, b([3.0; 3], [3.0; 3]))).collect();
+        let points = coincident_points(100, 3.0);
         assert_eq!(QuadTree::new(&points).unwrap().node_count(), 1);
     }
 
@@ -655,22 +486,16 @@ mod tests {
     #[test]
     fn degenerate_scenes_answer_like_brute_force() {
         let q = teapot_queries();
-        let empty: Vec<(u32, Aabb)> = Vec::new();
-        let same: Vec<(u32, Aabb)> = (0..50).map(|i| (i, b([1.0; 3], [2.0; 3]))).collect();
-        let points: Vec<(u32, Aabb)> = (0..50).map(|i| (i, b([3.005; 3], [3.005; 3]))).collect();
-        for items in [empty, same, points] {
+        for items in degenerate_scenes() {
             check_all(&items, &q);
         }
     }
 
     #[test]
     fn teapot_in_a_stadium_answers_like_brute_force() {
-        let items = teapot_in_stadium();
+        let items = teapot_among_blocks();
         let q = teapot_queries();
-        let brute = BruteForce::new(&items);
-        let mut out = Vec::new();
-        brute.query_box(&q.boxes[0], &mut out);
-        assert!(!out.is_empty());
+        assert_queries_find_something(&items, &q);
         check_all(&items, &q);
         // The cluster is resolved by depth, not left in one big leaf.
         assert!(Octree::new(&items).unwrap().depth() >= 8);
@@ -678,8 +503,8 @@ mod tests {
 
     #[test]
     fn scene_of_4096_objects_answers_like_brute_force() {
-        let items = scene_4096();
-        let q = scene_4096_queries();
+        let items = lattice_4096();
+        let q = lattice_4096_queries();
         let (o, t) = (Octree::new(&items).unwrap(), QuadTree::new(&items).unwrap());
         assert!(o.depth() >= 3 && t.depth() >= 3);
         assert_matches_brute_force(&o, &items, &q);
