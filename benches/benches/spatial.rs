@@ -3,6 +3,7 @@
 //!
 //! `ASHLAR_BENCH_SIZES=10000,100000` picks the scene sizes (default 10⁴ and 10⁵; 10⁶ builds
 //! take seconds per index on small machines). Brute force is measured up to 10⁵ only.
+use benches::Rng;
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use glam::Vec3;
 use renderer::spatial::bvh::{self, Bvh};
@@ -29,24 +30,6 @@ fn scene(n: usize) -> Vec<(u32, Aabb)> {
             (i as u32, Aabb::new(p, p + e))
         })
         .collect()
-}
-
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> u64 {
-        // splitmix64
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
-    }
-    fn f32(&mut self) -> f32 {
-        (self.next() >> 40) as f32 / (1u64 << 24) as f32
-    }
-    fn point(&mut self, s: f32) -> Vec3 {
-        Vec3::new(self.f32(), self.f32(), self.f32()) * s
-    }
 }
 
 struct Queries {

@@ -9,11 +9,13 @@ extern crate glslang_link;
 
 pub mod bench;
 pub mod capture;
+pub mod color;
 pub mod error;
 pub mod frames;
 pub mod geometry;
 pub mod math;
 pub mod mesh;
+pub mod raster;
 pub mod scene;
 pub mod spatial;
 pub mod technique;

@@ -6,6 +6,7 @@ use super::context::Context;
 use super::image::{format_aspect, format_texel_size, Image};
 use super::memory::MemoryLocation;
 use super::sync::{global_barrier, Access};
+use crate::color::srgb_encode;
 use crate::error::{Error, Result};
 use ash::vk;
 use std::path::Path;
@@ -313,7 +314,7 @@ pub fn save(pixels: &Pixels, path: &Path) -> Result<()> {
                 // Float target to PNG: encode linear to sRGB.
                 let enc = image::RgbaImage::from_fn(img.width(), img.height(), |x, y| {
                     let p = img.get_pixel(x, y).0;
-                    let e = |v: f32| (srgb_encode(v.clamp(0.0, 1.0)) * 255.0 + 0.5) as u8;
+                    let e = |v: f32| (srgb_encode(v) * 255.0 + 0.5) as u8;
                     image::Rgba([
                         e(p[0]),
                         e(p[1]),
@@ -362,24 +363,6 @@ pub fn encode_png<W: std::io::Write>(
     writer.finish()
 }
 
-/// The sRGB transfer function (IEC 61966-2-1), linear → encoded.
-pub fn srgb_encode(v: f32) -> f32 {
-    if v <= 0.003_130_8 {
-        12.92 * v
-    } else {
-        1.055 * v.powf(1.0 / 2.4) - 0.055
-    }
-}
-
-/// sRGB encoded → linear.
-pub fn srgb_decode(v: f32) -> f32 {
-    if v <= 0.040_45 {
-        v / 12.92
-    } else {
-        ((v + 0.055) / 1.055).powf(2.4)
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -390,13 +373,5 @@ mod tests {
         assert_eq!(half_to_f32(0x3800), 0.5);
         assert_eq!(half_to_f32(0x0000), 0.0);
         assert!(half_to_f32(0x7c00).is_infinite());
-    }
-    #[test]
-    fn srgb_round_trip() {
-        for i in 0..=100 {
-            let v = i as f32 / 100.0;
-            assert!((srgb_decode(srgb_encode(v)) - v).abs() < 1e-6);
-        }
-        assert!((srgb_encode(0.5) - 0.735_356_7).abs() < 1e-5);
     }
 }
