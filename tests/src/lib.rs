@@ -160,3 +160,25 @@ pub fn assert_golden(name: &str, actual: &image::RgbaImage) {
         );
     }
 }
+
+/// A frame loop over `name` at `n`×`n` (PNG colour format) that also reads depth back.
+pub fn depth_loop(ctx: &Context, name: &str, n: u32) -> renderer::frames::FrameLoop {
+    let info = find(name).unwrap_or_else(|e| panic!("{e}"));
+    let params = Params::new(info, &[]).unwrap_or_else(|e| panic!("{e}"));
+    let extent = vk::Extent2D {
+        width: n,
+        height: n,
+    };
+    let fl = renderer::frames::FrameLoop::new(
+        ctx,
+        info,
+        &params,
+        extent,
+        FileFormat::Png.color_format(),
+        Readout::Auto,
+        true,
+    )
+    .unwrap_or_else(|e| panic!("{name}: {e}"));
+    assert!(fl.has_depth(), "{name} has no depth buffer");
+    fl
+}

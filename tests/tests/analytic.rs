@@ -2,10 +2,9 @@
 //! geometry (pixel centres tested against the same triangles, barycentric interpolation, a CPU
 //! z-buffer).
 use glam::{Vec2, Vec3, Vec4};
-use renderer::frames::{FrameLoop, Readout};
 use renderer::techniques::{ch01, ch09, model_at};
 use renderer::vk::{AllocatorKind, FileFormat, Pixels};
-use tests::{assert_clean, context, render, rgba32f, rgba8};
+use tests::{assert_clean, context, depth_loop, render, rgba32f, rgba8};
 
 /// Signed doubled area of (a, b, p): the edge function.
 fn edge(a: Vec2, b: Vec2, p: Vec2) -> f32 {
@@ -184,23 +183,7 @@ fn torus_depth_matches_a_cpu_z_buffer() {
     let n = 64u32;
     let time = 0.3;
     let ctx = context(AllocatorKind::Gpu);
-    let info = renderer::technique::find("torus").unwrap();
-    let params = renderer::technique::Params::new(info, &[]).unwrap();
-    let extent = renderer::vk::vk::Extent2D {
-        width: n,
-        height: n,
-    };
-    let mut fl = FrameLoop::new(
-        &ctx,
-        info,
-        &params,
-        extent,
-        FileFormat::Png.color_format(),
-        Readout::Auto,
-        true,
-    )
-    .unwrap();
-    assert!(fl.has_depth());
+    let mut fl = depth_loop(&ctx, "torus", n);
     fl.submit(time).unwrap();
     let r = fl.finish().unwrap().pop().unwrap();
     drop(fl);

@@ -291,17 +291,15 @@ fn shader_dir_compiles_edited_glsl_at_run_time() {
         .replace("vec4(1.0, 0.0, 0.0, 1.0)", "vec4(0.0, 1.0, 0.0, 1.0)");
     std::fs::write(&frag, text).unwrap();
     let out = d.join("t.png");
-    let o = ashlar(&[
-        "--validation",
-        "--shader-dir",
-        dst.to_str().unwrap(),
-        "capture",
-        "triangle",
-        "--size",
-        "16x16",
-        "-o",
-        out.to_str().unwrap(),
-    ]);
+    let capture = |validation: bool| {
+        let mut args = vec!["--shader-dir", dst.to_str().unwrap(), "capture", "triangle"];
+        args.extend(["--size", "16x16", "-o", out.to_str().unwrap()]);
+        if validation {
+            args.insert(0, "--validation");
+        }
+        ashlar(&args)
+    };
+    let o = capture(true);
     assert!(o.status.success(), "{}", stderr(&o));
     let img = image::open(&out).unwrap().to_rgba8();
     assert_eq!(
@@ -311,17 +309,14 @@ fn shader_dir_compiles_edited_glsl_at_run_time() {
     );
     // A GLSL error is reported with file:line.
     std::fs::write(&frag, "#version 450\nvoid main() {\n  nope = 1;\n}\n").unwrap();
-    let o = ashlar(&[
-        "--shader-dir",
-        dst.to_str().unwrap(),
-        "capture",
-        "triangle",
-        "--size",
-        "16x16",
-        "-o",
-        out.to_str().unwrap(),
-    ]);
-    assert_error(&o, 1, "ch09/triangle.frag:3");
+    assert_error(&capture(false), 1, "ch09/triangle.frag:3");
+    // Non-ASCII source is refused with file:line (it would break SPIR-V reflection).
+    std::fs::write(
+        &frag,
+        "#version 450\nlayout(location = 0) out vec4 c;\n// caf\u{e9}\nvoid main() { c = vec4(1.0); }\n",
+    )
+    .unwrap();
+    assert_error(&capture(false), 1, "ch09/triangle.frag:3: error: non-ASCII");
 }
 
 #[test]

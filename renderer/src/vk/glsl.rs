@@ -27,6 +27,7 @@ pub fn compile_glsl(
     base_dir: &Path,
     include_dirs: &[PathBuf],
 ) -> Result<Vec<u32>, String> {
+    ascii_only(source, name)?;
     let mut options = shaderc::CompileOptions::new()
         .map_err(|e| format!("shaderc: cannot create compile options: {e}"))?;
     options.set_target_env(
@@ -50,6 +51,7 @@ pub fn compile_glsl(
         tries.extend(dirs.iter().map(|d| d.join(requested)));
         for p in &tries {
             if let Ok(content) = std::fs::read_to_string(p) {
+                ascii_only(&content, &p.to_string_lossy())?;
                 return Ok(shaderc::ResolvedInclude {
                     resolved_name: p.to_string_lossy().into_owned(),
                     content,
@@ -64,5 +66,17 @@ pub fn compile_glsl(
         Ok(artifact) => Ok(artifact.as_binary().to_vec()),
         Err(shaderc::Error::CompilationError(_, log)) => Err(log.trim_end().to_string()),
         Err(e) => Err(format!("{name}: {e}")),
+    }
+}
+
+/// Shader sources must be ASCII: glslang embeds the source as debug info and may split a
+/// multi-byte character across two SPIR-V instructions, which the reflection parser rejects.
+fn ascii_only(source: &str, name: &str) -> Result<(), String> {
+    match source.lines().position(|l| !l.is_ascii()) {
+        Some(i) => Err(format!(
+            "{name}:{}: error: non-ASCII character (shader sources must be ASCII: SPIR-V debug info would be unreadable)",
+            i + 1
+        )),
+        None => Ok(()),
     }
 }
