@@ -1,6 +1,7 @@
 //! One module per book chapter; each technique's module doc names its section and what the
 //! Vulkan code demonstrates.
 pub mod ch01;
+pub mod ch05;
 pub mod ch09;
 pub(crate) mod mesh_scene;
 
@@ -12,6 +13,7 @@ use crate::technique::TechniqueInfo;
 pub(crate) static ALL: &[TechniqueInfo] = &[
     ch01::TECHNIQUES[0],
     ch01::TECHNIQUES[1],
+    ch05::TECHNIQUES[0],
     ch09::TECHNIQUES[0],
     ch09::TECHNIQUES[1],
     ch09::TECHNIQUES[2],
