@@ -9,4 +9,6 @@ layout(location = 0) flat out vec4 vColor;
 void main() {
     vColor = color;
     gl_Position = vec4(position, 0.0, 1.0);
+    // Used by the POINT_LIST pipeline (one pixel per point); ignored for lines and triangles.
+    gl_PointSize = 1.0;
 }

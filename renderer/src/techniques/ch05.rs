@@ -1,14 +1,14 @@
 //! Chapter 5, "Raster algorithms": the GPU's rasterization next to ashlar's CPU algorithms.
 //!
-//! - `raster-lines` (5.2–5.4): the same lines (five octants/directions, a horizontal, a
-//!   vertical and a 45° one), a circle and two triangles sharing an edge, on a virtual raster of
+//! - `raster-lines` (5.2–5.4): the same points, lines (five octants/directions, a horizontal,
+//!   a vertical and a 45° one), a circle and two triangles sharing an edge, on a virtual raster of
 //!   `grid`×`grid` pixels. Left: what the GPU rasterizes; right: [`crate::raster::line8`]
 //!   (Bresenham, 5.2), [`crate::raster::circle`] (midpoint circle, 5.3) and
 //!   [`crate::raster::fill_triangle`] (edge functions with the top-left rule at pixel centres,
 //!   5.4). A virtual pixel where the two differ is magenta where it is lit, dark magenta where
 //!   it is not.
 //!
-//! The Vulkan code shows: line topology (`LINE_LIST`, `lineWidth` 1, Vulkan's default line
+//! The Vulkan code shows: point topology (`POINT_LIST`, `gl_PointSize` 1), line topology (`LINE_LIST`, `lineWidth` 1, Vulkan's default line
 //! rasterization, not `VK_EXT_line_rasterization`'s Bresenham mode) next to `TRIANGLE_LIST`
 //! from one vertex buffer; the circle is the GPU-native equivalent, a closed polyline through
 //! points on it; two passes in one frame: "gpu-raster" renders into a small offscreen
@@ -45,6 +45,8 @@ pub enum Shape {
     /// Centre and radius.
     Circle(Pixel, i32),
     Triangle([Pixel; 3]),
+    /// Single pixels: points on the GPU (`POINT_LIST`, size 1), plotted pixels on the CPU.
+    Points([Pixel; 5]),
 }
 
 /// A named primitive and its colour (RGBA8; alpha 255 marks a lit pixel).
@@ -56,7 +58,7 @@ pub struct Primitive {
 }
 
 /// The scene at grid 32, drawn in this order on both sides; no two primitives share a pixel.
-pub const SCENE: [Primitive; 8] = [
+pub const SCENE: [Primitive; 9] = [
     Primitive {
         name: "shallow line (+x, +y)",
         shape: Shape::Line((1, 1), (14, 5)),
@@ -97,6 +99,11 @@ pub const SCENE: [Primitive; 8] = [
         shape: Shape::Triangle([(13, 17), (12, 29), (4, 29)]),
         color: [64, 128, 255, 255],
     },
+    Primitive {
+        name: "points",
+        shape: Shape::Points([(30, 5), (30, 7), (30, 9), (30, 11), (31, 13)]),
+        color: [255, 96, 96, 255],
+    },
 ];
 
 /// A scene coordinate scaled from [`SCENE_GRID`] to `grid`, rounded, kept inside the raster.
@@ -117,6 +124,7 @@ pub fn scaled(shape: Shape, grid: i32) -> Shape {
             (2 * r * grid + SCENE_GRID).div_euclid(2 * SCENE_GRID),
         ),
         Shape::Triangle(t) => Shape::Triangle(t.map(|p| scale_pixel(p, grid))),
+        Shape::Points(ps) => Shape::Points(ps.map(|p| scale_pixel(p, grid))),
     }
 }
 
@@ -142,6 +150,7 @@ pub fn cpu_raster(grid: u32) -> image::RgbaImage {
             Shape::Triangle(t) => {
                 fill_triangle(centres(t), SamplePoint::PixelCenter, Some(bounds), put);
             }
+            Shape::Points(ps) => ps.iter().for_each(|&(x, y)| put(x, y)),
         }
     }
     img
@@ -155,13 +164,13 @@ struct RasterVertex {
     color: [f32; 4],
 }
 
-/// The GPU vertices of [`SCENE`] at `grid`: the line list (lines and circle segments) and the
-/// triangle list, each point at a pixel centre `(x + ½, y + ½)` except the circle's, which lie
-/// on the circle through the centre pixel's centre.
-fn gpu_vertices(grid: u32) -> (Vec<RasterVertex>, Vec<RasterVertex>) {
+/// The GPU vertices of [`SCENE`] at `grid`: the line list (lines and circle segments), the
+/// triangle list and the point list, each vertex at a pixel centre `(x + ½, y + ½)` except the
+/// circle's, which lie on the circle through the centre pixel's centre.
+fn gpu_vertices(grid: u32) -> [Vec<RasterVertex>; 3] {
     let g = i32::try_from(grid).unwrap_or(i32::MAX);
     let gf = grid as f32;
-    let (mut lines, mut triangles) = (Vec::new(), Vec::new());
+    let (mut lines, mut triangles, mut points) = (Vec::new(), Vec::new(), Vec::new());
     for p in &SCENE {
         let color = p.color.map(|c| c as f32 / 255.0);
         let v = |x: f32, y: f32| RasterVertex {
@@ -182,9 +191,10 @@ fn gpu_vertices(grid: u32) -> (Vec<RasterVertex>, Vec<RasterVertex>) {
                 }
             }
             Shape::Triangle(t) => triangles.extend(t.map(at)),
+            Shape::Points(ps) => points.extend(ps.map(at)),
         }
     }
-    (lines, triangles)
+    [lines, triangles, points]
 }
 
 struct RasterLines {
@@ -193,9 +203,11 @@ struct RasterLines {
     raster_image: Image,
     line_pipeline: Pipeline,
     triangle_pipeline: Pipeline,
+    point_pipeline: Pipeline,
     vertices: Buffer,
     line_vertices: u32,
     triangle_vertices: u32,
+    point_vertices: u32,
     compose_pass: RenderPass,
     compose_fbs: Vec<Framebuffer>,
     compose: Pipeline,
@@ -260,17 +272,26 @@ fn create_raster_lines(setup: &Setup) -> Result<Box<dyn Technique>> {
     let triangle_pipeline = Pipeline::graphics(
         ctx,
         &GraphicsPipelineDesc::new(&format!("{name}.triangles"), &shaders)
-            .vertex(layout)
+            .vertex(layout.clone())
             .topology(vk::PrimitiveTopology::TRIANGLE_LIST),
         raster_pass.raw,
         0,
     )?;
-    let (lines, triangles) = gpu_vertices(grid);
+    let point_pipeline = Pipeline::graphics(
+        ctx,
+        &GraphicsPipelineDesc::new(&format!("{name}.points"), &shaders)
+            .vertex(layout)
+            .topology(vk::PrimitiveTopology::POINT_LIST),
+        raster_pass.raw,
+        0,
+    )?;
+    let [lines, triangles, points] = gpu_vertices(grid);
     let count = |v: &[RasterVertex]| {
         u32::try_from(v.len()).map_err(|_| Error::Parameter(format!("{name}: too many vertices")))
     };
-    let (line_vertices, triangle_vertices) = (count(&lines)?, count(&triangles)?);
-    let all: Vec<RasterVertex> = lines.into_iter().chain(triangles).collect();
+    let (line_vertices, triangle_vertices, point_vertices) =
+        (count(&lines)?, count(&triangles)?, count(&points)?);
+    let all: Vec<RasterVertex> = lines.into_iter().chain(triangles).chain(points).collect();
     let vertices = Buffer::with_data(
         ctx,
         bytemuck::cast_slice(&all),
@@ -333,9 +354,11 @@ fn create_raster_lines(setup: &Setup) -> Result<Box<dyn Technique>> {
         raster_image,
         line_pipeline,
         triangle_pipeline,
+        point_pipeline,
         vertices,
         line_vertices,
         triangle_vertices,
+        point_vertices,
         compose_pass,
         compose_fbs,
         compose,
@@ -371,6 +394,10 @@ impl Technique for RasterLines {
         self.triangle_pipeline.bind(frame.cmd, &[]);
         // SAFETY: as above.
         unsafe { d.cmd_draw(frame.cmd, self.triangle_vertices, 1, self.line_vertices, 0) };
+        self.point_pipeline.bind(frame.cmd, &[]);
+        let first = self.line_vertices + self.triangle_vertices;
+        // SAFETY: as above.
+        unsafe { d.cmd_draw(frame.cmd, self.point_vertices, 1, first, 0) };
         self.raster_pass.end(frame.cmd);
         frame.end_pass();
 
@@ -396,7 +423,7 @@ impl Technique for RasterLines {
 pub(crate) const TECHNIQUES: [TechniqueInfo; 1] = [TechniqueInfo {
     name: "raster-lines",
     section: "5.2-5.4",
-    description: "GPU rasterization of lines, a circle and two triangles (left) next to Bresenham, the midpoint circle and top-left fill on the CPU (right); differences in magenta",
+    description: "GPU rasterization of points, lines, a circle and two triangles (left) next to Bresenham, the midpoint circle and top-left fill on the CPU (right); differences in magenta",
     params: &[ParamSpec {
         name: "grid",
         kind: ParamKind::Int { min: 8, max: 64 },
@@ -423,6 +450,7 @@ mod tests {
                         pixels.push((x, y))
                     });
                 }
+                Shape::Points(ps) => pixels = ps.to_vec(),
             }
             for (x, y) in pixels {
                 assert!((0..SCENE_GRID).contains(&x) && (0..SCENE_GRID).contains(&y));
