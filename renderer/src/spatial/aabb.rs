@@ -42,6 +42,20 @@ impl Aabb {
         self.min.cmpgt(self.max).any()
     }
 
+    /// Finite and not inverted: what every index accepts.
+    pub fn is_valid(&self) -> bool {
+        self.min.is_finite() && self.max.is_finite() && !self.is_empty()
+    }
+
+    /// The union of the items' boxes; a point at the origin for no items.
+    pub fn of_items(items: &[(u32, Aabb)]) -> Aabb {
+        if items.is_empty() {
+            Aabb::from_point(Vec3::ZERO)
+        } else {
+            items.iter().fold(Aabb::EMPTY, |acc, (_, b)| acc.merge(*b))
+        }
+    }
+
     pub fn grow(self, p: Vec3) -> Aabb {
         Aabb {
             min: self.min.min(p),

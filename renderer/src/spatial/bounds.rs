@@ -544,7 +544,7 @@ impl Obb {
 
     /// The same box as an OBB with the world axes; `None` for an empty or non-finite box.
     pub fn from_aabb(b: &Aabb) -> Option<Obb> {
-        if b.is_empty() || !(b.min.is_finite() && b.max.is_finite()) {
+        if !b.is_valid() {
             return None;
         }
         let center = b.min * 0.5 + b.max * 0.5;

@@ -260,7 +260,7 @@ fn prepare(items: &[(u32, Aabb)]) -> Option<Vec<Work>> {
     items
         .iter()
         .map(|&(id, b)| {
-            (b.min.is_finite() && b.max.is_finite() && !b.is_empty()).then(|| Work {
+            b.is_valid().then(|| Work {
                 id,
                 b,
                 c: std::array::from_fn(|a| (b.min[a] as f64 + b.max[a] as f64) * 0.5),

@@ -107,19 +107,6 @@ fn cells_for_count(e: [f64; 3], target: f64) -> [f64; 3] {
     }
 }
 
-fn valid(b: &Aabb) -> bool {
-    b.min.is_finite() && b.max.is_finite() && b.min.cmple(b.max).all()
-}
-
-/// The union of the boxes; a point at the origin for no items.
-fn bounds_of(items: &[(u32, Aabb)]) -> Aabb {
-    if items.is_empty() {
-        Aabb::from_point(Vec3::ZERO)
-    } else {
-        items.iter().fold(Aabb::EMPTY, |acc, (_, b)| acc.merge(*b))
-    }
-}
-
 type Ranges = [(u32, u32); 3];
 
 fn range_len(r: &Ranges) -> u64 {
@@ -399,10 +386,10 @@ impl Grid {
     /// `None` if a box is not finite or has `min > max`, or if the cell lists would exceed
     /// 2³² entries.
     pub fn build(items: &[(u32, Aabb)], resolution: GridResolution) -> Option<Grid> {
-        if !items.iter().all(|(_, b)| valid(b)) {
+        if !items.iter().all(|(_, b)| b.is_valid()) {
             return None;
         }
-        let bounds = bounds_of(items);
+        let bounds = Aabb::of_items(items);
         let lat = Lattice::new(bounds, resolution.cells(&bounds, items.len()));
         let ranges: Vec<Ranges> = items
             .iter()
@@ -503,7 +490,7 @@ impl Grid {
     }
 
     fn find(&self, id: u32, b: &Aabb) -> Option<u32> {
-        if valid(b) && self.lat.bounds.contains(b) {
+        if b.is_valid() && self.lat.bounds.contains(b) {
             let cell = self.lat.linear(self.lat.point_cell(b.min));
             let mut found = None;
             self.for_each_slot(cell, |s| {
@@ -538,7 +525,7 @@ impl Grid {
         let (good, bad): (Items, Items) = (0..self.items.len())
             .filter(|&s| self.live[s])
             .map(|s| self.items[s])
-            .partition(|(_, b)| valid(b));
+            .partition(|(_, b)| b.is_valid());
         if let Some(mut g) = Grid::build(&good, self.resolution) {
             for it in bad {
                 g.overflow.push(g.items.len() as u32);
@@ -629,7 +616,7 @@ impl DynamicIndex for Grid {
         self.items.push((id, b));
         self.live.push(true);
         self.n_live += 1;
-        if valid(&b) && self.lat.bounds.contains(&b) {
+        if b.is_valid() && self.lat.bounds.contains(&b) {
             if self.head.is_empty() {
                 self.head = vec![NONE; self.lat.count()];
             }
@@ -640,7 +627,7 @@ impl DynamicIndex for Grid {
             });
         } else {
             self.overflow.push(slot);
-            if valid(&b) {
+            if b.is_valid() {
                 self.n_overflow_finite += 1;
             }
         }
@@ -660,7 +647,7 @@ impl DynamicIndex for Grid {
         self.n_dead += 1;
         if let Some(k) = self.overflow.iter().position(|&s| s == slot) {
             self.overflow.swap_remove(k);
-            if valid(&self.items[slot as usize].1) {
+            if self.items[slot as usize].1.is_valid() {
                 self.n_overflow_finite = self.n_overflow_finite.saturating_sub(1);
             }
         }
@@ -735,7 +722,7 @@ impl NestedGrid {
     /// `None` if a box is not finite or has `min > max`, or if the cell lists would exceed
     /// 2³² entries.
     pub fn build(items: &[(u32, Aabb)], params: NestedGridParams) -> Option<NestedGrid> {
-        if !items.iter().all(|(_, b)| valid(b)) {
+        if !items.iter().all(|(_, b)| b.is_valid()) {
             return None;
         }
         let params = NestedGridParams {
@@ -749,7 +736,7 @@ impl NestedGrid {
             items: items.to_vec(),
         };
         let slots: Vec<u32> = (0..items.len() as u32).collect();
-        g.build_level(bounds_of(items), &slots, 1, &params)?;
+        g.build_level(Aabb::of_items(items), &slots, 1, &params)?;
         Some(g)
     }
 

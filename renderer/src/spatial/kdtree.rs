@@ -86,10 +86,6 @@ pub struct KdTree {
     split: KdSplit,
 }
 
-fn valid(b: &Aabb) -> bool {
-    b.min.is_finite() && b.max.is_finite() && b.min.cmple(b.max).all()
-}
-
 /// The book's usual plane: the longest axis of `b`, at its middle.
 pub fn split_middle(b: &Aabb) -> (usize, f32) {
     let a = b.longest_axis();
@@ -135,14 +131,10 @@ impl KdTree {
 
     /// `None` if a box is not finite or has `min > max`.
     pub fn build(items: &[(u32, Aabb)], params: KdParams) -> Option<KdTree> {
-        if !items.iter().all(|(_, b)| valid(b)) {
+        if !items.iter().all(|(_, b)| b.is_valid()) {
             return None;
         }
-        let bounds = if items.is_empty() {
-            Aabb::from_point(Vec3::ZERO)
-        } else {
-            items.iter().fold(Aabb::EMPTY, |acc, (_, b)| acc.merge(*b))
-        };
+        let bounds = Aabb::of_items(items);
         let params = KdParams {
             threshold: params.threshold.max(1),
             max_depth: params.max_depth.min(MAX_KD_DEPTH),

@@ -142,8 +142,7 @@ impl Mixed {
     }
 
     pub fn with_params(items: &[(u32, Aabb)], p: MixedParams) -> Option<Mixed> {
-        let ok = |b: &Aabb| b.min.is_finite() && b.max.is_finite() && !b.is_empty();
-        if !items.iter().all(|(_, b)| ok(b)) || items.len() >= u32::MAX as usize / 2 {
+        if !items.iter().all(|(_, b)| b.is_valid()) || items.len() >= u32::MAX as usize / 2 {
             return None;
         }
         let all = items.iter().fold(Aabb::EMPTY, |acc, it| acc.merge(it.1));

@@ -56,10 +56,6 @@ struct Meta {
     level: u32,
 }
 
-fn valid(b: &Aabb) -> bool {
-    b.min.is_finite() && b.max.is_finite() && !b.is_empty()
-}
-
 /// Growth of `group` when `b` is added: (volume, surface area), the second breaking exact
 /// ties of the first.
 fn enlargement(group: &Aabb, b: &Aabb) -> [f64; 2] {
@@ -211,7 +207,7 @@ impl RTree {
 
     pub fn from_items_with_order(items: &[(u32, Aabb)], min: usize, max: usize) -> Option<RTree> {
         let mut t = RTree::with_order(min, max)?;
-        if !items.iter().all(|(_, b)| valid(b)) {
+        if !items.iter().all(|(_, b)| b.is_valid()) {
             return None;
         }
         for &(id, b) in items {
@@ -231,7 +227,7 @@ impl RTree {
     pub fn bulk_load_with_order(items: &[(u32, Aabb)], min: usize, max: usize) -> Option<RTree> {
         let mut t = RTree::with_order(min, max)?;
         t.name = "rtree-str";
-        if !items.iter().all(|(_, b)| valid(b)) || items.len() >= u32::MAX as usize {
+        if !items.iter().all(|(_, b)| b.is_valid()) || items.len() >= u32::MAX as usize {
             return None;
         }
         let mut level_entries: Vec<Entry> = items
@@ -281,7 +277,7 @@ impl RTree {
 
     /// Inserts an object; false (and nothing stored) when its box is not finite or inverted.
     pub fn try_insert(&mut self, id: u32, b: Aabb) -> bool {
-        if !valid(&b) {
+        if !b.is_valid() {
             return false;
         }
         self.insert_at_level(Entry { bounds: b, ptr: id }, 0);

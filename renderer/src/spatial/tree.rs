@@ -73,10 +73,6 @@ struct Node {
     open: u8,
 }
 
-fn valid(b: &Aabb) -> bool {
-    b.min.is_finite() && b.max.is_finite() && b.min.cmple(b.max).all()
-}
-
 impl<const AXES: usize> SpaceTree<AXES> {
     /// Children per inner node: 4 or 8.
     pub const CHILDREN: usize = 1 << AXES;
@@ -89,14 +85,10 @@ impl<const AXES: usize> SpaceTree<AXES> {
 
     /// `None` if `AXES` is not 2 or 3, or if a box is not finite or has `min > max`.
     pub fn build(items: &[(u32, Aabb)], params: TreeParams) -> Option<Self> {
-        if !(AXES == 2 || AXES == 3) || !items.iter().all(|(_, b)| valid(b)) {
+        if !(AXES == 2 || AXES == 3) || !items.iter().all(|(_, b)| b.is_valid()) {
             return None;
         }
-        let bounds = if items.is_empty() {
-            Aabb::from_point(Vec3::ZERO)
-        } else {
-            items.iter().fold(Aabb::EMPTY, |acc, (_, b)| acc.merge(*b))
-        };
+        let bounds = Aabb::of_items(items);
         let params = TreeParams {
             threshold: params.threshold.max(1),
             max_depth: params.max_depth.min(MAX_TREE_DEPTH),
