@@ -152,6 +152,16 @@ fn background_priority() {
     }
 }
 
+/// One encoder per core, and no more than the in-place loop lets the host hold frames.
+/// Measured on lavapipe with 2 cores (torus-lit, 1080p): two encoders kept the cores 97-98 %
+/// busy during the capture and finished 4-5 % sooner than four (89-90 % busy) or one.
+fn encoder_threads() -> usize {
+    std::thread::available_parallelism()
+        .map(|n| n.get())
+        .unwrap_or(2)
+        .clamp(1, SLOTS_IN_PLACE - 2)
+}
+
 type Job = (FrameImage, PathBuf);
 
 /// Frames sent to the encoders and not yet written.
@@ -301,22 +311,23 @@ pub fn capture(
     let mut done = 0u64;
     let errors: Mutex<Vec<Error>> = Mutex::new(Vec::new());
     let outstanding = Outstanding::default();
-    // As many encoders as frames the in-place loop lets the host hold; they run at idle
-    // priority, so more of them than cores only fills the renderer's idle moments sooner.
-    let workers = SLOTS_IN_PLACE - 2;
+    let workers = encoder_threads();
     let mut records = Vec::new();
     // Bounded: rendering may run at most a few frames ahead of encoding.
     let (tx, rx) = mpsc::sync_channel::<Job>(workers * 2);
     let rx = Mutex::new(rx);
     std::thread::scope(|scope| -> Result<()> {
-        for _ in 0..workers {
+        for i in 0..workers {
             let rx = &rx;
             let errors = &errors;
             let outstanding = &outstanding;
-            scope.spawn(move || {
-                background_priority();
-                encoder_loop(rx, errors, outstanding)
-            });
+            std::thread::Builder::new()
+                .name(format!("ashlar-encode{i}"))
+                .spawn_scoped(scope, move || {
+                    background_priority();
+                    encoder_loop(rx, errors, outstanding)
+                })
+                .map_err(|e| Error::Pipeline(format!("cannot start an encoder thread: {e}")))?;
         }
         let result = (|| {
             for (info, params) in techniques.iter().zip(&params) {
