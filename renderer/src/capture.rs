@@ -153,8 +153,9 @@ fn background_priority() {
 }
 
 /// One encoder per core, and no more than the in-place loop lets the host hold frames.
-/// Measured on lavapipe with 2 cores (torus-lit, 1080p): two encoders kept the cores 97-98 %
-/// busy during the capture and finished 4-5 % sooner than four (89-90 % busy) or one.
+/// Measured on lavapipe with 2 cores (torus-lit, 1080p): two encoders kept the cores 98-99 %
+/// busy during the capture and finished 4-5 % sooner than four (94-95 % busy), and 12-20 %
+/// sooner than one.
 fn encoder_threads() -> usize {
     std::thread::available_parallelism()
         .map(|n| n.get())
