@@ -1,6 +1,7 @@
 //! GPU benchmark: each technique is rendered `warmup + frames` times with frames in flight and
 //! no readback; per pass the GPU time from timestamps (median, p95) and pipeline statistics,
-//! the CPU recording time, whole-frame wall time and frames/s.
+//! the CPU recording time, whole-frame wall time and frames/s. The timed frames are always at
+//! t = i/60 s ([`frame_times`]).
 use crate::error::{Error, Result};
 use crate::frames::{FrameLoop, FrameResult, Readout};
 use crate::technique::{Params, TechniqueInfo};
@@ -70,6 +71,20 @@ pub struct BenchReport {
     pub fps: f64,
 }
 
+/// The times bench renders: the warm-up frames, then the timed frames. The timed frames are
+/// t = i/60 s whatever `--warmup` is, because an animated technique costs more or less at
+/// different times and the measured workload must not depend on the warm-up. They are the
+/// sequence `capture --frames N` renders at its defaults, so the two can be compared frame for
+/// frame. Warm-up frames repeat the first timed frames' times.
+pub fn frame_times(opts: &BenchOptions) -> (Vec<f32>, Vec<f32>) {
+    let t = |i: u32| i as f32 / 60.0;
+    let timed: Vec<f32> = (0..opts.frames).map(t).collect();
+    let warmup = (0..opts.warmup)
+        .map(|i| t(i % opts.frames.max(1)))
+        .collect();
+    (warmup, timed)
+}
+
 pub fn bench(
     ctx: &Context,
     info: &TechniqueInfo,
@@ -88,15 +103,15 @@ pub fn bench(
         Readout::Off,
         false,
     )?;
-    let time_of = |i: u32| i as f32 / 60.0;
-    for i in 0..opts.warmup {
-        fl.submit(time_of(i))?;
+    let (warmup, timed) = frame_times(opts);
+    for &t in &warmup {
+        fl.submit(t)?;
     }
     fl.finish()?;
     let mut results: Vec<FrameResult> = Vec::new();
     let start = Instant::now();
-    for i in 0..opts.frames {
-        if let Some(r) = fl.submit(time_of(opts.warmup + i))? {
+    for &t in &timed {
+        if let Some(r) = fl.submit(t)? {
             results.push(r);
         }
     }
@@ -146,7 +161,7 @@ pub fn bench(
 
 #[cfg(test)]
 mod tests {
-    use super::Summary;
+    use super::{frame_times, BenchOptions, Summary};
     #[test]
     fn percentiles() {
         let v: Vec<f64> = (1..=100).map(f64::from).collect();
@@ -156,5 +171,28 @@ mod tests {
             "{s:?}"
         );
         assert_eq!(Summary::of(&[]), Summary::default());
+    }
+
+    #[test]
+    fn timed_frames_are_the_capture_sequence_whatever_the_warmup() {
+        use crate::capture::{frame_time, CaptureOptions};
+        for frames in [1, 7, 60] {
+            let capture = CaptureOptions {
+                frames,
+                ..CaptureOptions::default()
+            };
+            let expected: Vec<f32> = (0..frames).map(|f| frame_time(&capture, f)).collect();
+            for warmup in [0, 1, 5, 100] {
+                let opts = BenchOptions {
+                    frames,
+                    warmup,
+                    ..BenchOptions::default()
+                };
+                let (w, timed) = frame_times(&opts);
+                assert_eq!(timed, expected, "frames {frames}, warm-up {warmup}");
+                assert_eq!(w.len(), warmup as usize);
+                assert!(w.iter().all(|t| expected.contains(t)));
+            }
+        }
     }
 }

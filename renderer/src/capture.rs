@@ -120,6 +120,11 @@ pub fn params_for(
     }
 }
 
+/// The time of frame `f` (0-based) of a capture.
+pub fn frame_time(opts: &CaptureOptions, f: u32) -> f32 {
+    opts.time + f as f32 / opts.fps
+}
+
 fn frame_path(opts: &CaptureOptions, name: &str, frame: u32) -> PathBuf {
     let ext = opts.format.extension();
     let seq = opts.frames > 1;
@@ -394,7 +399,7 @@ pub fn capture(
                     Ok(())
                 };
                 for f in 0..opts.frames {
-                    let t = opts.time + f as f32 / opts.fps;
+                    let t = frame_time(opts, f);
                     if let Some(r) = fl.submit(t)? {
                         handle(r)?;
                     }
