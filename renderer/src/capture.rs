@@ -2,8 +2,9 @@
 //! Read-back and file encoding run on worker threads while the GPU renders the next frame.
 use crate::error::{Error, Result};
 use crate::frames::{FrameImage, FrameLoop, Readout, SLOTS_IN_PLACE};
-use crate::technique::{find, registry, Params, TechniqueInfo};
-use crate::vk::context::lock;
+use crate::technique::{Params, TechniqueInfo};
+use crate::techniques::{find, registry};
+use crate::util::lock;
 use crate::vk::{readback, Context, FileFormat};
 use ash::vk;
 use std::path::{Path, PathBuf};

@@ -12,7 +12,7 @@
 //!   slot is not rendered into again until the [`HostFrame`] handed out for it is dropped.
 use crate::error::{Error, Result, VkCall};
 use crate::technique::{Frame, Params, Setup, Technique, TechniqueInfo};
-use crate::vk::context::lock;
+use crate::util::lock;
 use crate::vk::readback::pixels_from_bytes;
 use crate::vk::{Access, Context, GpuTimer, Image, ImageDesc, PassTiming, Pixels, Readback};
 use ash::vk;

@@ -1,7 +1,8 @@
 //! Shared helpers of the GPU integration tests: a validated context, rendering one frame, and
 //! the golden-image harness.
 use renderer::frames::{render_once, Readout};
-use renderer::technique::{find, Params};
+use renderer::technique::Params;
+use renderer::techniques::find;
 use renderer::vk::{vk, AllocatorKind, Context, ContextOptions, FileFormat, Pixels};
 use std::path::PathBuf;
 

@@ -2,7 +2,7 @@
 //! geometry (pixel centres tested against the same triangles, barycentric interpolation, a CPU
 //! z-buffer).
 use glam::{Vec2, Vec3, Vec4};
-use renderer::techniques::{ch01, ch09, model_at};
+use renderer::techniques::{ch09, kit, model_at};
 use renderer::vk::{AllocatorKind, FileFormat, Pixels};
 use tests::{assert_clean, context, depth_loop, render, rgba32f, rgba8};
 
@@ -107,8 +107,8 @@ fn torus_silhouette_matches_a_cpu_projection_of_its_vertices() {
         FileFormat::Png,
         time,
     ));
-    let mesh = ch01::book_torus();
-    let cam = ch01::torus_camera();
+    let mesh = kit::book_torus();
+    let cam = kit::torus_camera();
     let mvp = cam.projection_vulkan(1.0) * cam.view() * model_at(time);
     let screen: Vec<Vec2> = mesh
         .vertices
@@ -193,8 +193,8 @@ fn torus_depth_matches_a_cpu_z_buffer() {
     };
     let color = rgba8(r.image.unwrap().into_pixels().unwrap());
 
-    let mesh = ch01::book_torus();
-    let cam = ch01::torus_camera();
+    let mesh = kit::book_torus();
+    let cam = kit::torus_camera();
     let mvp = cam.projection_vulkan(1.0) * cam.view() * model_at(time);
     let win: Vec<Vec3> = mesh
         .vertices

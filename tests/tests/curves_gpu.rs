@@ -143,7 +143,7 @@ fn curves_are_drawn_where_the_cpu_evaluates_them() {
 #[test]
 fn a_sequence_equals_single_frames_at_the_same_times() {
     let ctx = context(AllocatorKind::Gpu);
-    let info = renderer::technique::find("curves").unwrap();
+    let info = renderer::techniques::find("curves").unwrap();
     let params = renderer::technique::Params::new(info, &[]).unwrap();
     let n = 64u32;
     let extent = vk::Extent2D {

@@ -1,7 +1,7 @@
 //! Same technique, size, time and parameters give identical bytes: across two contexts, with
 //! either allocator backend, and whether the frame is copied out or read in place.
 use renderer::frames::Readout;
-use renderer::technique::registry;
+use renderer::techniques::registry;
 use renderer::vk::{AllocatorKind, FileFormat};
 use tests::{context, render, render_with, rgba32f, rgba8};
 

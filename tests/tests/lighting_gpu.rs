@@ -7,9 +7,10 @@ use renderer::frames::{render_once, Readout};
 use renderer::lighting::env::{cubemap_from_fn, sky};
 use renderer::lighting::models::{shade_model, Model};
 use renderer::lighting::sh::project_cubemap;
-use renderer::technique::{find, Params};
+use renderer::technique::Params;
 use renderer::techniques::ch13::{brdf_grid_cell, brdf_grid_light, brdf_grid_pixel};
-use renderer::techniques::environment::Environment;
+use renderer::techniques::find;
+use renderer::techniques::kit::environment::Environment;
 use renderer::vk::{vk, AllocatorKind, FileFormat, Pixels};
 use tests::{assert_clean, context};
 

@@ -10,7 +10,7 @@
 //! there may be only a few of them.
 use glam::Vec4;
 use renderer::raster::{CullMode, DepthFormat, FrontFace, Rasterizer, Vertex};
-use renderer::techniques::{ch01, ch09, model_at};
+use renderer::techniques::{ch09, kit, model_at};
 use renderer::vk::{AllocatorKind, FileFormat, Pixels};
 use tests::{assert_clean, context, depth_loop, render, rgba8};
 
@@ -114,8 +114,8 @@ fn gpu_torus(n: u32, times: &[f32]) -> Vec<(f32, Vec<f32>, Vec<bool>)> {
 /// culled with counter-clockwise front faces (GraphicsPipelineDesc's default front face and
 /// mesh_scene's CullModeFlags::BACK), strict less depth test into a float depth buffer.
 fn cpu_torus(n: u32, time: f32) -> Rasterizer {
-    let mesh = ch01::book_torus();
-    let cam = ch01::torus_camera();
+    let mesh = kit::book_torus();
+    let cam = kit::torus_camera();
     let mvp = cam.projection_vulkan(1.0) * cam.view() * model_at(time);
     let verts: Vec<Vertex<0>> = mesh
         .vertices

@@ -1,7 +1,8 @@
 //! The validation hook catches a deliberately invalid call, and a multi-frame run with frames in
 //! flight (synchronization validation on) stays clean.
 use renderer::frames::{render_once, FrameLoop, FrameResult, Readout};
-use renderer::technique::{find, Params};
+use renderer::technique::Params;
+use renderer::techniques::find;
 use renderer::vk::{vk, AllocatorKind, FileFormat};
 use tests::{assert_clean, context, rgba8};
 

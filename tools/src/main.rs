@@ -3,7 +3,8 @@
 use clap::{Parser, Subcommand};
 use renderer::capture::{self, CaptureOptions, Output};
 use renderer::frames::Readout;
-use renderer::technique::{parse_set, registry, ParamKind};
+use renderer::technique::{parse_set, ParamKind};
+use renderer::techniques::registry;
 use renderer::vk::{vk, AllocatorKind, Context, ContextOptions, FileFormat};
 use renderer::Error;
 use serde_json::json;

@@ -5,11 +5,12 @@
 //! the submission that may still use them has finished (see [`Context::defer`]).
 use super::memory::{AllocatorBackend, AllocatorKind};
 use crate::error::{Error, Result, VkCall};
+use crate::util::lock;
 use ash::vk;
 use std::ffi::{c_char, c_void, CStr, CString};
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicU64, Ordering};
-use std::sync::{Arc, Mutex, MutexGuard};
+use std::sync::{Arc, Mutex};
 
 const VALIDATION_LAYER: &CStr = c"VK_LAYER_KHRONOS_validation";
 
@@ -933,10 +934,6 @@ impl Context {
             let _ = std::fs::rename(&tmp, path);
         }
     }
-}
-
-pub(crate) fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
-    m.lock().unwrap_or_else(|p| p.into_inner())
 }
 
 impl Shared {

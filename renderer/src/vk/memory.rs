@@ -1,6 +1,7 @@
 //! One allocator interface, two real backends: `gpu-allocator` (default) and AMD's VMA through
 //! `vk-mem`, chosen at run time. Buffers and images are created and freed through it.
 use crate::error::{Error, Result};
+use crate::util::lock;
 use ash::vk;
 use std::sync::Mutex;
 
@@ -170,16 +171,13 @@ impl AllocatorBackend {
                     }
                 })?;
                 let req = unsafe { device.get_buffer_memory_requirements(buffer) };
-                let alloc = super::context::lock(a).allocate(
-                    &gpu_allocator::vulkan::AllocationCreateDesc {
-                        name,
-                        requirements: req,
-                        location: gpu_location(location),
-                        linear: true,
-                        allocation_scheme:
-                            gpu_allocator::vulkan::AllocationScheme::GpuAllocatorManaged,
-                    },
-                );
+                let alloc = lock(a).allocate(&gpu_allocator::vulkan::AllocationCreateDesc {
+                    name,
+                    requirements: req,
+                    location: gpu_location(location),
+                    linear: true,
+                    allocation_scheme: gpu_allocator::vulkan::AllocationScheme::GpuAllocatorManaged,
+                });
                 let alloc = match alloc {
                     Ok(x) => x,
                     Err(e) => {
@@ -191,7 +189,7 @@ impl AllocatorBackend {
                     unsafe { device.bind_buffer_memory(buffer, alloc.memory(), alloc.offset()) }
                 {
                     unsafe { device.destroy_buffer(buffer, None) };
-                    let _ = super::context::lock(a).free(alloc);
+                    let _ = lock(a).free(alloc);
                     return Err(Error::Vulkan {
                         call: "vkBindBufferMemory",
                         result,
@@ -230,16 +228,13 @@ impl AllocatorBackend {
                         result,
                     })?;
                 let req = unsafe { device.get_image_memory_requirements(image) };
-                let alloc = super::context::lock(a).allocate(
-                    &gpu_allocator::vulkan::AllocationCreateDesc {
-                        name,
-                        requirements: req,
-                        location: gpu_location(location),
-                        linear: info.tiling == vk::ImageTiling::LINEAR,
-                        allocation_scheme:
-                            gpu_allocator::vulkan::AllocationScheme::GpuAllocatorManaged,
-                    },
-                );
+                let alloc = lock(a).allocate(&gpu_allocator::vulkan::AllocationCreateDesc {
+                    name,
+                    requirements: req,
+                    location: gpu_location(location),
+                    linear: info.tiling == vk::ImageTiling::LINEAR,
+                    allocation_scheme: gpu_allocator::vulkan::AllocationScheme::GpuAllocatorManaged,
+                });
                 let alloc = match alloc {
                     Ok(x) => x,
                     Err(e) => {
@@ -251,7 +246,7 @@ impl AllocatorBackend {
                     unsafe { device.bind_image_memory(image, alloc.memory(), alloc.offset()) }
                 {
                     unsafe { device.destroy_image(image, None) };
-                    let _ = super::context::lock(a).free(alloc);
+                    let _ = lock(a).free(alloc);
                     return Err(Error::Vulkan {
                         call: "vkBindImageMemory",
                         result,
@@ -280,7 +275,7 @@ impl AllocatorBackend {
         match (self, a) {
             (Self::Gpu(al), Allocation::Gpu(x)) => {
                 device.destroy_buffer(b, None);
-                let _ = super::context::lock(al).free(x);
+                let _ = lock(al).free(x);
             }
             (Self::Vma(al), Allocation::Vma(mut x, _)) => al.destroy_buffer(b, &mut x),
             _ => device.destroy_buffer(b, None),
@@ -293,7 +288,7 @@ impl AllocatorBackend {
         match (self, a) {
             (Self::Gpu(al), Allocation::Gpu(x)) => {
                 device.destroy_image(i, None);
-                let _ = super::context::lock(al).free(x);
+                let _ = lock(al).free(x);
             }
             (Self::Vma(al), Allocation::Vma(mut x, _)) => al.destroy_image(i, &mut x),
             _ => device.destroy_image(i, None),

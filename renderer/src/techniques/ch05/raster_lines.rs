@@ -1,6 +1,4 @@
-//! Chapter 5, "Raster algorithms": the GPU's rasterization next to ashlar's CPU algorithms.
-//!
-//! - `raster-lines` (5.2–5.4): the same points, lines (five octants/directions, a horizontal,
+//! `raster-lines` (5.2–5.4): the same points, lines (five octants/directions, a horizontal,
 //!   a vertical and a 45° one), a circle and two triangles sharing an edge, on a virtual raster of
 //!   `grid`×`grid` pixels. Left: what the GPU rasterizes; right: [`crate::raster::line8`]
 //!   (Bresenham, 5.2), [`crate::raster::circle`] (midpoint circle, 5.3) and
@@ -329,7 +327,7 @@ fn create_raster_lines(setup: &Setup) -> Result<Box<dyn Technique>> {
         ctx,
         &GraphicsPipelineDesc::new(
             &format!("{name}.compose"),
-            &["ch05/fullscreen.vert", "ch05/compose.frag"],
+            &["common/fullscreen.vert", "ch05/compose.frag"],
         ),
         compose_pass.raw,
         0,
@@ -420,7 +418,7 @@ impl Technique for RasterLines {
     }
 }
 
-pub(crate) const TECHNIQUES: [TechniqueInfo; 1] = [TechniqueInfo {
+pub(crate) const INFO: TechniqueInfo = TechniqueInfo {
     name: "raster-lines",
     section: "5.2-5.4",
     description: "GPU rasterization of points, lines, a circle and two triangles (left) next to Bresenham, the midpoint circle and top-left fill on the CPU (right); differences in magenta",
@@ -431,7 +429,7 @@ pub(crate) const TECHNIQUES: [TechniqueInfo; 1] = [TechniqueInfo {
         help: "size of the virtual raster in pixels (the scene is given for 32 and scaled)",
     }],
     create: create_raster_lines,
-}];
+};
 
 #[cfg(test)]
 mod tests {

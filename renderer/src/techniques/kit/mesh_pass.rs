@@ -1,61 +1,32 @@
-//! Shared machinery of the mesh techniques: one render pass (output + depth), one pipeline,
+//! The mesh pass of the kit, shared by the mesh techniques: one render pass (output + depth), one pipeline,
 //! the mesh's vertex and index buffers, a material uniform buffer and optional texture;
 //! optionally a per-slot uniform buffer the technique rewrites each frame (bone matrices) and
 //! a line overlay drawn in the same pass over the depth-tested surface (wireframes, paths).
+use super::fixtures::model_at;
+use super::targets::{depth_attachment, depth_image, slot_framebuffers};
 use crate::error::{Error, Result};
 use crate::mesh::Mesh;
 use crate::scene::Camera;
 use crate::technique::{Frame, Setup, Technique};
 use crate::texture::Texture;
 use crate::vk::{
-    Access, Attachment, Buffer, Framebuffer, GraphicsPipelineDesc, Image, ImageDesc, Pipeline,
-    RenderPass, RenderPassDesc, Sampler, SamplerDesc, VertexLayout,
+    Buffer, Framebuffer, GraphicsPipelineDesc, Image, Pipeline, RenderPass, RenderPassDesc,
+    Sampler, SamplerDesc, VertexLayout,
 };
 use ash::vk;
 use glam::Mat4;
 
-pub(crate) const DEPTH_FORMAT: vk::Format = vk::Format::D32_SFLOAT;
-
 /// Push constants of ch09/mesh.vert (common/transform.glsl).
 #[repr(C)]
 #[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
-pub(crate) struct Transform {
+pub struct Transform {
     pub mvp: Mat4,
     pub mv: Mat4,
 }
 
-/// The mesh a technique draws: `--set mesh=file.obj` replaces the built-in one.
-pub(crate) fn mesh_or_obj(setup: &Setup, builtin: impl FnOnce() -> Mesh) -> Result<Mesh> {
-    let path = setup.params.text("mesh");
-    let mesh = if path.is_empty() {
-        builtin()
-    } else {
-        Mesh::from_obj(std::path::Path::new(path))?
-    };
-    mesh.validate()?;
-    Ok(mesh)
-}
-
-/// The texture a technique samples: `--set texture=file` replaces the procedural fieldstone.
-pub(crate) fn texture_or_file(setup: &Setup) -> Result<Texture> {
-    let path = setup.params.text("texture");
-    if path.is_empty() {
-        let img = crate::texture::procedural::fieldstone(256, 256, 7);
-        Texture::from_rgba8(setup.ctx, &img, true, "fieldstone")
-    } else {
-        Texture::load(setup.ctx, std::path::Path::new(path), true)
-    }
-}
-
-/// The object's rotation at `time` seconds: 1 rad/s about x (as 9.12's rotateX(getTime())),
-/// and 0.5 rad/s about z so every side comes into view.
-pub fn model_at(time: f32) -> Mat4 {
-    Mat4::from_rotation_z(0.5 * time) * Mat4::from_rotation_x(time)
-}
-
-/// The material block of ch11/lit.frag: eye-space light, (k_a, k_d, k_s, p), front and back
+/// The material block of common/lit.frag: eye-space light, (k_a, k_d, k_s, p), front and back
 /// colours.
-pub(crate) fn lit_material(
+pub fn lit_material(
     camera: &Camera,
     light_world: glam::Vec3,
     coeffs: [f32; 4],
@@ -71,30 +42,16 @@ pub(crate) fn lit_material(
     ]
 }
 
-/// The depth buffer: discarded after the pass, or stored and left for the frame loop's copy
-/// when depth is read back. Either way the previous frame's use (its depth writes, or the copy)
-/// must finish before this frame's clear.
-pub(crate) fn depth_attachment(setup: &Setup) -> Attachment {
-    let a = Attachment::depth("depth", DEPTH_FORMAT);
-    if setup.depth_output {
-        a.store(vk::AttachmentStoreOp::STORE)
-            .before(Access::TransferRead)
-            .after(Access::TransferRead)
-    } else {
-        a.before(Access::DepthAttachmentWrite)
-    }
-}
-
 /// A line-list vertex of the overlay (ch11/lines3d.vert): object-space position and color.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
-pub(crate) struct LineVertex {
+pub struct LineVertex {
     pub pos: [f32; 3],
     pub color: [f32; 3],
 }
 
 /// What the vertex stage draws: the book's mesh by default, or other vertex data and shader.
-pub(crate) struct Geometry<'a> {
+pub struct Geometry<'a> {
     pub label: &'a str,
     pub vertices: &'a [u8],
     pub indices: &'a [u32],
@@ -109,13 +66,13 @@ impl<'a> From<&'a Mesh> for Geometry<'a> {
             vertices: m.vertex_bytes(),
             indices: &m.indices,
             layout: VertexLayout::mesh(),
-            vert: "ch09/mesh.vert",
+            vert: "common/mesh.vert",
         }
     }
 }
 
 /// The choices a mesh technique makes beyond its mesh, camera and material.
-pub(crate) struct SceneOptions {
+pub struct SceneOptions {
     pub cull: vk::CullModeFlags,
     /// The model matrix at `time`.
     pub model: fn(f32) -> Mat4,
@@ -146,40 +103,7 @@ struct Overlay {
     count: u32,
 }
 
-/// The depth image of a pass over the whole output (a copy source when depth is read back).
-pub(crate) fn depth_image(setup: &Setup, name: &str) -> Result<Image> {
-    Image::new(
-        setup.ctx,
-        ImageDesc::new_2d(
-            setup.extent.width,
-            setup.extent.height,
-            DEPTH_FORMAT,
-            vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC,
-        ),
-        &format!("{name}.depth"),
-    )
-}
-
-/// One framebuffer per output slot: the slot's output image, then `depth` if any.
-pub(crate) fn slot_framebuffers(
-    setup: &Setup,
-    render_pass: &RenderPass,
-    depth: Option<&Image>,
-    name: &str,
-) -> Result<Vec<Framebuffer>> {
-    setup
-        .outputs
-        .iter()
-        .enumerate()
-        .map(|(i, out)| {
-            let mut views = vec![out.view()];
-            views.extend(depth.map(|d| d.view()));
-            render_pass.framebuffer(&views, setup.extent, &format!("{name}.fb{i}"))
-        })
-        .collect()
-}
-
-pub(crate) struct MeshScene {
+pub struct MeshScene {
     pub name: &'static str,
     pub camera: Camera,
     model: fn(f32) -> Mat4,
@@ -279,7 +203,7 @@ impl MeshScene {
                 ctx,
                 &GraphicsPipelineDesc::new(
                     &format!("{name}.overlay"),
-                    &["ch11/lines3d.vert", "ch11/lines.frag"],
+                    &["common/lines3d.vert", "common/lines.frag"],
                 )
                 .vertex(layout)
                 .topology(vk::PrimitiveTopology::LINE_LIST)

@@ -1,35 +1,25 @@
-//! Chapter 11, curves and surfaces, on the GPU:
 //! - `curves` (11.3–11.5): a Bezier curve with its de Casteljau construction, clamped and
 //!   uniform B-splines, the exact NURBS circle and a NURBS curve with one weight varied
 //!   (Fig. 11.19), and a Catmull–Rom spline through its points, each over its control polygon.
 //!   The curves are evaluated on the CPU (`renderer::curves`) and drawn as `LINE_STRIP`s: one
 //!   vertex buffer, one pipeline, one `vkCmdDraw` per strip with its `firstVertex`.
-//! - `teapot` (11.3.3): the Utah teapot's 32 bicubic Bezier patches tessellated on the CPU
-//!   (`level` samples per patch side), lit on both sides (back faces flip the normal in the
-//!   fragment shader, culling off: the patches are not a closed solid).
-//! - `subdivision` (11.7.2): a cube refined by Catmull–Clark `level` times, shaded, with the
-//!   refined mesh's edges and the original cage drawn over it as a `LINE_LIST` overlay in the
-//!   same render pass (depth test `LESS_OR_EQUAL`, no depth writes; the surface carries a
-//!   depth bias so its own edges pass).
-use super::mesh_scene::{lit_material, slot_framebuffers, LineVertex, MeshScene, SceneOptions};
-
-/// (k_a, k_d, k_s, p) of the ch. 11 surfaces.
-const SHINY: [f32; 4] = [0.12, 0.8, 0.45, 48.0];
+//!
+//! The Vulkan code: `LINE_STRIP` topology; the strips that move (the de Casteljau construction)
+//! are rewritten each frame in this frame slot's region of one host-visible vertex buffer, so no
+//! frame in flight sees its vertices change.
 use crate::curves::bezier::Bezier;
 use crate::curves::bspline::BSpline;
 use crate::curves::catmull_rom::CatmullRom;
 use crate::curves::nurbs::Nurbs;
-use crate::curves::subdivision::{self, PolyMesh};
 use crate::curves::Curve;
 use crate::error::{Error, Result};
-use crate::mesh::Mesh;
-use crate::scene::Camera;
 use crate::technique::{Frame, ParamKind, ParamSpec, Setup, Technique, TechniqueInfo};
+use crate::techniques::kit::slot_framebuffers;
 use crate::vk::{
     Buffer, Framebuffer, GraphicsPipelineDesc, Pipeline, RenderPass, RenderPassDesc, VertexLayout,
 };
 use ash::vk;
-use glam::{DVec2, Mat4, Vec3};
+use glam::DVec2;
 
 /// What a strip of the `curves` technique shows.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -287,7 +277,7 @@ fn create_curves(setup: &Setup) -> Result<Box<dyn Technique>> {
     };
     let pipeline = Pipeline::graphics(
         ctx,
-        &GraphicsPipelineDesc::new(name, &["ch11/lines.vert", "ch11/lines.frag"])
+        &GraphicsPipelineDesc::new(name, &["ch11/lines.vert", "common/lines.frag"])
             .vertex(layout)
             .topology(vk::PrimitiveTopology::LINE_STRIP),
         render_pass.raw,
@@ -369,182 +359,32 @@ impl Technique for Curves {
     }
 }
 
-/// The cube refined `level` times by Catmull–Clark, as drawn by `subdivision`.
-pub fn subdivided_cube(level: u32) -> Result<(PolyMesh, Mesh)> {
-    let refined = subdivision::subdivide(&PolyMesh::cube(), level)
-        .map_err(|e| Error::Model(format!("subdivision: {e}")))?;
-    let mesh = subdivision::to_mesh(&refined, "catmull-clark cube", true)
-        .map_err(|e| Error::Model(format!("subdivision: {e}")))?;
-    Ok((refined, mesh))
-}
-
-fn edge_lines(mesh: &PolyMesh, color: [f32; 3], out: &mut Vec<LineVertex>) {
-    let p = mesh.positions();
-    for [a, b] in subdivision::wireframe_edges(mesh) {
-        for i in [a, b] {
-            out.push(LineVertex {
-                pos: p[i as usize].as_vec3().to_array(),
-                color,
-            });
-        }
-    }
-}
-
-/// The cube turns slowly about z and x so its corners come into view.
-fn turn(time: f32) -> Mat4 {
-    Mat4::from_rotation_z(0.4 * time + 0.5) * Mat4::from_rotation_x(0.25 * time + 0.3)
-}
-
-fn create_subdivision(setup: &Setup) -> Result<Box<dyn Technique>> {
-    let level = u32::try_from(setup.params.int("level"))
-        .ok()
-        .filter(|l| *l <= 4)
-        .ok_or_else(|| Error::Parameter("subdivision: level must be 0..=4".into()))?;
-    let (refined, mesh) = subdivided_cube(level)?;
-    let mut overlay = Vec::new();
-    if setup.params.bool("wireframe") {
-        edge_lines(&refined, [0.05, 0.05, 0.08], &mut overlay);
-    }
-    if setup.params.bool("cage") {
-        edge_lines(&PolyMesh::cube(), [1.0, 0.6, 0.1], &mut overlay);
-    }
-    let camera = Camera::book(1.35, 0.2, 10.0);
-    let material = lit_material(
-        &camera,
-        Vec3::new(2.0, 1.0, 3.0),
-        SHINY,
-        [0.45, 0.6, 0.85],
-        [0.3; 3],
-    );
-    Ok(Box::new(MeshScene::with_options(
-        "subdivision",
-        setup,
-        (&mesh).into(),
-        camera,
-        "ch11/lit.frag",
-        bytemuck::cast_slice(&material),
-        None,
-        SceneOptions {
-            model: turn,
-            overlay,
-            depth_bias: Some((1.0, 1.0)),
-            ..SceneOptions::default()
+pub(crate) const INFO: TechniqueInfo = TechniqueInfo {
+    name: "curves",
+    section: "11.3-11.5",
+    description: "Bezier (with its de Casteljau construction), clamped and uniform B-splines, the NURBS circle and a NURBS weight varied (Fig. 11.19), Catmull-Rom; each over its control polygon",
+    params: &[
+        ParamSpec {
+            name: "samples",
+            kind: ParamKind::Int { min: 2, max: 4096 },
+            default: "256",
+            help: "line segments per curve",
         },
-    )?))
-}
-
-/// The teapot stands on the xy plane (the data is z-up, like the book's camera) and turns
-/// about its axis.
-fn spin(time: f32) -> Mat4 {
-    Mat4::from_rotation_z(0.5 * time) * Mat4::from_translation(Vec3::new(-0.2, 0.0, -1.4))
-}
-
-fn create_teapot(setup: &Setup) -> Result<Box<dyn Technique>> {
-    let level = usize::try_from(setup.params.int("level"))
-        .ok()
-        .filter(|l| (1..=64).contains(l))
-        .ok_or_else(|| Error::Parameter("teapot: level must be 1..=64".into()))?;
-    let mesh = crate::curves::teapot::teapot_mesh(level)
-        .map_err(|e| Error::Model(format!("teapot: {e}")))?;
-    mesh.validate()?;
-    let camera = Camera {
-        eye: Vec3::new(6.0, -5.0, 4.0),
-        center: Vec3::ZERO,
-        up: Vec3::Z,
-        fovy_degrees: 45.0,
-        near: 1.0,
-        far: 30.0,
-    };
-    let material = lit_material(
-        &camera,
-        Vec3::new(4.0, -8.0, 10.0),
-        SHINY,
-        [0.8, 0.75, 0.65],
-        [0.35, 0.2, 0.15],
-    );
-    Ok(Box::new(MeshScene::with_options(
-        "teapot",
-        setup,
-        (&mesh).into(),
-        camera,
-        "ch11/lit.frag",
-        bytemuck::cast_slice(&material),
-        None,
-        SceneOptions {
-            // Open patches (rim, spout tip): both sides are visible.
-            cull: vk::CullModeFlags::NONE,
-            model: spin,
-            ..SceneOptions::default()
+        ParamSpec {
+            name: "tension",
+            kind: ParamKind::Float { min: 0.0, max: 1.0 },
+            default: "0.5",
+            help: "Catmull-Rom tension",
         },
-    )?))
-}
-
-pub(crate) const TECHNIQUES: [TechniqueInfo; 3] = [
-    TechniqueInfo {
-        name: "curves",
-        section: "11.3-11.5",
-        description: "Bezier (with its de Casteljau construction), clamped and uniform B-splines, the NURBS circle and a NURBS weight varied (Fig. 11.19), Catmull-Rom; each over its control polygon",
-        params: &[
-            ParamSpec {
-                name: "samples",
-                kind: ParamKind::Int { min: 2, max: 4096 },
-                default: "256",
-                help: "line segments per curve",
+        ParamSpec {
+            name: "weight",
+            kind: ParamKind::Float {
+                min: 0.01,
+                max: 100.0,
             },
-            ParamSpec {
-                name: "tension",
-                kind: ParamKind::Float { min: 0.0, max: 1.0 },
-                default: "0.5",
-                help: "Catmull-Rom tension",
-            },
-            ParamSpec {
-                name: "weight",
-                kind: ParamKind::Float {
-                    min: 0.01,
-                    max: 100.0,
-                },
-                default: "4",
-                help: "the varied NURBS weight (the other curves use 0.25 and 1)",
-            },
-        ],
-        create: create_curves,
-    },
-    TechniqueInfo {
-        name: "teapot",
-        section: "11.3.3",
-        description: "the Utah teapot from its 32 bicubic Bezier patches, tessellated on the CPU and lit on both sides; time turns it",
-        params: &[ParamSpec {
-            name: "level",
-            kind: ParamKind::Int { min: 1, max: 64 },
-            default: "12",
-            help: "samples per patch side (each patch becomes 2*level^2 triangles)",
-        }],
-        create: create_teapot,
-    },
-    TechniqueInfo {
-        name: "subdivision",
-        section: "11.7.2",
-        description: "a cube refined by Catmull-Clark subdivision, shaded, with its edges and the original cage overlaid; time turns it",
-        params: &[
-            ParamSpec {
-                name: "level",
-                kind: ParamKind::Int { min: 0, max: 4 },
-                default: "2",
-                help: "subdivision steps",
-            },
-            ParamSpec {
-                name: "wireframe",
-                kind: ParamKind::Bool,
-                default: "true",
-                help: "draw the refined mesh's edges",
-            },
-            ParamSpec {
-                name: "cage",
-                kind: ParamKind::Bool,
-                default: "true",
-                help: "draw the original cube's edges",
-            },
-        ],
-        create: create_subdivision,
-    },
-];
+            default: "4",
+            help: "the varied NURBS weight (the other curves use 0.25 and 1)",
+        },
+    ],
+    create: create_curves,
+};

@@ -1,0 +1,14 @@
+//! Shared scaffolding of the techniques: the mesh pass, per-slot targets, the environment
+//! precompute of ch. 13 and the book fixtures (the torus, the knot and their cameras). Kit pieces
+//! know nothing of chapters; a chapter uses the kit and never another chapter.
+pub mod environment;
+pub mod fixtures;
+pub mod mesh_pass;
+pub mod targets;
+
+pub use fixtures::{
+    book_knot, book_torus, knot_camera, mesh_or_obj, model_at, texture_or_file, torus_camera,
+    MESH_PARAM, MESH_TEXTURE_PARAMS, TEXTURE_PARAM,
+};
+pub use mesh_pass::{lit_material, Geometry, LineVertex, MeshScene, SceneOptions, Transform};
+pub use targets::{depth_attachment, depth_image, slot_framebuffers, DEPTH_FORMAT};
