@@ -14,7 +14,9 @@ use crate::error::{Error, Result, VkCall};
 use crate::technique::{Frame, Params, Setup, Technique, TechniqueInfo};
 use crate::util::lock;
 use crate::vk::readback::pixels_from_bytes;
-use crate::vk::{Access, Context, GpuTimer, Image, ImageDesc, PassTiming, Pixels, Readback};
+use crate::vk::{
+    Access, Context, GpuTimer, Image, ImageDesc, PassTiming, Pixels, Readback, Seam, Tracker,
+};
 use ash::vk;
 use std::sync::{Arc, Condvar, Mutex};
 use std::time::Instant;
@@ -192,6 +194,8 @@ pub struct FrameLoop {
     readout: Readout,
     extent: vk::Extent2D,
     next_index: u64,
+    /// Every resource's last state, across frames (the outputs start in the readout's state).
+    tracker: Tracker,
 }
 
 impl FrameLoop {
@@ -309,6 +313,10 @@ impl FrameLoop {
                 pending: None,
             });
         }
+        let mut tracker = Tracker::new();
+        for o in &outputs {
+            tracker.assume_image(o, output_state);
+        }
         Ok(FrameLoop {
             ctx: ctx.clone(),
             technique,
@@ -317,6 +325,7 @@ impl FrameLoop {
             readout,
             extent,
             next_index: 0,
+            tracker,
         })
     }
 
@@ -334,8 +343,14 @@ impl FrameLoop {
         let Some((value, index, time, record_ns)) = self.slots[slot].pending.take() else {
             return Ok(None);
         };
-        self.ctx.wait(value)?;
         let s = &self.slots[slot];
+        // A lost device names the pass the GPU had reached (the slot's crash markers).
+        self.ctx.wait(value).map_err(|e| match e {
+            Error::DeviceLost { .. } => Error::DeviceLost {
+                pass: format!("{} of frame {index}", s.timer.running_pass()),
+            },
+            e => e,
+        })?;
         let image = match (&s.readback, self.readout) {
             (Some(r), _) => Some(FrameImage::Pixels(r.pixels()?)),
             (None, Readout::InPlace) => {
@@ -393,9 +408,12 @@ impl FrameLoop {
             slot,
             time,
             extent: self.extent,
+            output: &self.outputs[slot],
             timer: &mut s.timer,
+            tracker: &mut self.tracker,
         };
         self.technique.record(&mut frame)?;
+        self.tracker.next_frame();
         let depth = self.technique.depth();
         if s.readback.is_some() || s.depth_readback.is_some() {
             // Timed like any pass, so captures show what the copy to the host costs.
@@ -417,6 +435,25 @@ impl FrameLoop {
             return Ok(None);
         }
         self.harvest(((index - 1) % n) as usize)
+    }
+
+    /// Renders `frames` frames (t = i/60) recording what the tracker derives at every seam:
+    /// the first frame (layouts from UNDEFINED) and the steady state after it.
+    /// Also returns every pass name of the last frame (passes that declared nothing have no
+    /// seam: they record their own barriers).
+    pub fn explain(&mut self, frames: u32) -> Result<(Vec<Seam>, Vec<String>)> {
+        self.tracker.start_log();
+        let mut last = None;
+        for i in 0..frames {
+            if let Some(r) = self.submit(i as f32 / 60.0)? {
+                last = Some(r);
+            }
+        }
+        last = self.finish()?.pop().or(last);
+        let names = last
+            .map(|r| r.passes.into_iter().map(|p| p.name).collect())
+            .unwrap_or_default();
+        Ok((self.tracker.take_log(), names))
     }
 
     /// The technique's [`Technique::report`]; call after [`FrameLoop::finish`].

@@ -2,7 +2,7 @@
 //! at creation ([`Setup`]) and per frame ([`Frame`]), and typed parameters (`--set key=value`,
 //! like glmark2's scene options).
 use crate::error::{Error, Result};
-use crate::vk::{Access, Attachment, Context, GpuTimer, Image};
+use crate::vk::{Access, Attachment, Context, GpuTimer, Image, Pass, Tracker};
 use ash::vk;
 use std::collections::BTreeMap;
 
@@ -212,16 +212,34 @@ pub struct Frame<'a> {
     /// Seconds; drives animation deterministically.
     pub time: f32,
     pub extent: vk::Extent2D,
+    /// This slot's output image (`Setup::outputs[slot]`), for declaring passes that write it.
+    pub output: &'a Image,
     pub(crate) timer: &'a mut GpuTimer,
+    pub(crate) tracker: &'a mut Tracker,
 }
 
 impl Frame<'_> {
-    /// Opens a named pass: a debug label region, two timestamps and a statistics query.
+    /// Opens a declared pass: a debug label region, two timestamps, a statistics query and a
+    /// crash marker, then the one batched barrier the tracker derives from what `pass` declares
+    /// against the state each resource was left in (an error names the pass and the image when
+    /// a render pass's attachment states disagree with the tracker).
+    pub fn begin(&mut self, pass: Pass) -> Result<()> {
+        self.timer.begin(self.cmd, pass.name)?;
+        self.tracker.seam(self.ctx, self.cmd, &pass)
+    }
+
+    /// Opens a pass that declares nothing: its barriers are recorded by the technique itself
+    /// (label, timestamps, statistics and crash marker as for [`Frame::begin`]).
     pub fn begin_pass(&mut self, name: &str) -> Result<()> {
         self.timer.begin(self.cmd, name)
     }
     pub fn end_pass(&mut self) {
         self.timer.end(self.cmd);
+    }
+
+    /// The tracker, to declare the state of resources made outside the frame (uploads).
+    pub fn tracker(&mut self) -> &mut Tracker {
+        self.tracker
     }
 }
 

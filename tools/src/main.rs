@@ -82,6 +82,15 @@ enum Command {
         #[arg(long)]
         depth: bool,
     },
+    /// The passes of a technique and the barriers the tracker derived at each seam (stages,
+    /// access masks, layouts), for the first frame and the steady state after it.
+    Explain {
+        name: String,
+        #[arg(long, default_value = "256x256")]
+        size: String,
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        sets: Vec<String>,
+    },
     /// GPU benchmark: per-pass GPU time (median, p95), CPU recording time, frame time, frames/s.
     Bench {
         names: Vec<String>,
@@ -371,6 +380,43 @@ fn run(cli: &Cli) -> Result<(), Failure> {
                 }
             }
             ctx.check_validation_if_enabled()?;
+            Ok(())
+        }
+        Command::Explain {
+            name,
+            size,
+            sets: raw,
+        } => {
+            let info = renderer::techniques::find(name)?;
+            let extent = parse_size(size)?;
+            let params = renderer::technique::Params::new(info, &sets(raw)?)?;
+            let ctx = context(cli)?;
+            let mut fl = renderer::frames::FrameLoop::new(
+                &ctx,
+                info,
+                &params,
+                extent,
+                vk::Format::R8G8B8A8_SRGB,
+                Readout::Off,
+                false,
+            )?;
+            let (seams, passes) = fl.explain(2)?;
+            drop(fl);
+            ctx.check_validation_if_enabled()?;
+            println!("{} ({}): {}", info.name, info.section, info.description);
+            println!("passes of one frame: {}", passes.join(", "));
+            let hand: Vec<&str> = passes
+                .iter()
+                .filter(|p| !seams.iter().any(|s| &s.pass == *p))
+                .map(String::as_str)
+                .collect();
+            if !hand.is_empty() {
+                println!(
+                    "declared nothing to the tracker (barriers written in the technique): {}",
+                    hand.join(", ")
+                );
+            }
+            print!("{}", renderer::vk::passes::explain(&seams));
             Ok(())
         }
         Command::Bench {

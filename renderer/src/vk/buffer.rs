@@ -35,6 +35,7 @@ pub struct Buffer {
     raw: vk::Buffer,
     allocation: Option<Allocation>,
     desc: BufferDesc,
+    name: String,
 }
 
 impl Buffer {
@@ -56,6 +57,7 @@ impl Buffer {
             raw,
             allocation: Some(allocation),
             desc,
+            name: name.to_string(),
         })
     }
 
@@ -110,6 +112,10 @@ impl Buffer {
         Ok(b)
     }
 
+    /// The debug name given at creation.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
     pub fn raw(&self) -> vk::Buffer {
         self.raw
     }

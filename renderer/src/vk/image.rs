@@ -251,6 +251,10 @@ impl Image {
         self.extra_view(view_type, range, &format!("level{level}"))
     }
 
+    /// The debug name given at creation.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
     pub fn raw(&self) -> vk::Image {
         self.raw
     }

@@ -234,6 +234,8 @@ pub enum Blend {
     /// src·α + dst·(1−α)
     Alpha,
     Additive,
+    /// No color writes (a stencil-only pass).
+    NoColor,
 }
 
 /// Everything a graphics pipeline is made of, as plain data.
@@ -257,6 +259,8 @@ pub struct GraphicsPipelineDesc {
     pub depth_bias: Option<(f32, f32)>,
     /// Discard primitives before rasterization (vertex work only, e.g. capturing its results).
     pub rasterizer_discard: bool,
+    /// Stencil test and ops for (front, back) faces; None disables the stencil test.
+    pub stencil: Option<(vk::StencilOpState, vk::StencilOpState)>,
 }
 
 impl GraphicsPipelineDesc {
@@ -277,7 +281,13 @@ impl GraphicsPipelineDesc {
             patch_control_points: 0,
             depth_bias: None,
             rasterizer_discard: false,
+            stencil: None,
         }
+    }
+    /// Enables the stencil test with these (front, back) states.
+    pub fn stencil(mut self, front: vk::StencilOpState, back: vk::StencilOpState) -> Self {
+        self.stencil = Some((front, back));
+        self
     }
     pub fn vertex(mut self, v: VertexLayout) -> Self {
         self.vertex = v;
@@ -355,6 +365,7 @@ fn blend_state(b: Blend) -> vk::PipelineColorBlendAttachmentState {
             .src_alpha_blend_factor(vk::BlendFactor::ONE)
             .dst_alpha_blend_factor(vk::BlendFactor::ONE_MINUS_SRC_ALPHA)
             .alpha_blend_op(vk::BlendOp::ADD),
+        Blend::NoColor => s.color_write_mask(vk::ColorComponentFlags::empty()),
         Blend::Additive => s
             .blend_enable(true)
             .src_color_blend_factor(vk::BlendFactor::ONE)
@@ -472,10 +483,13 @@ impl Pipeline {
         }
         let multisample = vk::PipelineMultisampleStateCreateInfo::default()
             .rasterization_samples(vk::SampleCountFlags::TYPE_1);
-        let depth = vk::PipelineDepthStencilStateCreateInfo::default()
+        let mut depth = vk::PipelineDepthStencilStateCreateInfo::default()
             .depth_test_enable(desc.depth_test)
             .depth_write_enable(desc.depth_write)
             .depth_compare_op(desc.depth_compare);
+        if let Some((front, back)) = desc.stencil {
+            depth = depth.stencil_test_enable(true).front(front).back(back);
+        }
         let attachments: Vec<_> = desc.blend.iter().map(|&b| blend_state(b)).collect();
         let blend = vk::PipelineColorBlendStateCreateInfo::default().attachments(&attachments);
         let dynamic_states = [vk::DynamicState::VIEWPORT, vk::DynamicState::SCISSOR];

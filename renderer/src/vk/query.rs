@@ -57,6 +57,10 @@ pub struct GpuTimer {
     open: Option<u32>,
     resolved: bool,
     period_ns: f64,
+    /// Crash markers: per pass, (begun, ended) words the GPU sets to `stamp` with
+    /// `vkCmdFillBuffer` as it reaches the start and the end of the pass (see `running_pass`).
+    markers: Buffer,
+    stamp: u32,
 }
 
 const STATS_OFFSET: u64 = MAX_PASSES as u64 * 2 * 8;
@@ -85,11 +89,25 @@ impl GpuTimer {
                 return Err(e);
             }
         };
+        let markers = match Buffer::new(
+            ctx,
+            BufferDesc::new(MAX_PASSES as u64 * 8, vk::BufferUsageFlags::TRANSFER_DST)
+                .location(MemoryLocation::GpuToCpu),
+            &format!("{name}.crash-markers"),
+        ) {
+            Ok(b) => b,
+            Err(e) => {
+                ctx.defer(Deferred::QueryPool(timestamps));
+                return Err(e);
+            }
+        };
         let mut timer = GpuTimer {
             ctx: ctx.clone(),
             timestamps,
             stats: None,
             results,
+            markers,
+            stamp: 0,
             names: Vec::new(),
             open: None,
             resolved: false,
@@ -120,6 +138,50 @@ impl GpuTimer {
         self.names.clear();
         self.open = None;
         self.resolved = false;
+        // A new stamp per frame: no reset of the markers is needed (and none races them).
+        self.stamp = self.stamp.wrapping_add(1).max(1);
+    }
+
+    fn mark(&self, cmd: vk::CommandBuffer, word: u32) {
+        // SAFETY: outside a render pass; the buffer holds two words per pass.
+        unsafe {
+            self.ctx.device().cmd_fill_buffer(
+                cmd,
+                self.markers.raw(),
+                u64::from(word) * 4,
+                4,
+                self.stamp,
+            )
+        };
+    }
+
+    /// After a lost device: the pass of the last recorded frame that the GPU began but did not
+    /// finish, read from the crash markers. The markers are written by transfer commands that
+    /// are not ordered with the pass's own work, so this names where the GPU had got to, not a
+    /// proof of which command faulted.
+    pub fn running_pass(&self) -> String {
+        let Some(bytes) = self.markers.mapped() else {
+            return "unknown (crash markers not mapped)".into();
+        };
+        let word = |i: usize| {
+            let mut b = [0u8; 4];
+            b.copy_from_slice(&bytes[4 * i..4 * i + 4]);
+            u32::from_le_bytes(b)
+        };
+        let mut last_done = None;
+        for (i, name) in self.names.iter().enumerate() {
+            let (begun, ended) = (word(2 * i) == self.stamp, word(2 * i + 1) == self.stamp);
+            if begun && !ended {
+                return name.clone();
+            }
+            if ended {
+                last_done = Some(name.as_str());
+            }
+        }
+        match last_done {
+            Some(n) => format!("after '{n}'"),
+            None => "before the first pass".into(),
+        }
     }
 
     /// Records the copy of this frame's query results into the host-visible buffer; the last
@@ -176,6 +238,7 @@ impl GpuTimer {
         self.names.push(name.to_string());
         self.open = Some(i);
         self.ctx.begin_label(cmd, name);
+        self.mark(cmd, 2 * i);
         let d = self.ctx.device();
         // SAFETY: queries were reset this frame.
         unsafe {
@@ -207,6 +270,7 @@ impl GpuTimer {
                 2 * i + 1,
             );
         }
+        self.mark(cmd, 2 * i + 1);
         self.ctx.end_label(cmd);
     }
 

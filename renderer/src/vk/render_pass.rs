@@ -18,6 +18,9 @@ pub struct Attachment {
     /// The state the pass leaves it in (its final layout and the outgoing dependency).
     pub after: Access,
     pub clear: vk::ClearValue,
+    /// Load/store of the stencil aspect (formats with stencil only).
+    pub stencil_load: vk::AttachmentLoadOp,
+    pub stencil_store: vk::AttachmentStoreOp,
 }
 
 impl Attachment {
@@ -33,6 +36,8 @@ impl Attachment {
             clear: vk::ClearValue {
                 color: vk::ClearColorValue { float32: rgba },
             },
+            stencil_load: vk::AttachmentLoadOp::DONT_CARE,
+            stencil_store: vk::AttachmentStoreOp::DONT_CARE,
         }
     }
     /// A depth buffer cleared to 1 (far) and discarded after the pass.
@@ -50,6 +55,8 @@ impl Attachment {
                     stencil: 0,
                 },
             },
+            stencil_load: vk::AttachmentLoadOp::DONT_CARE,
+            stencil_store: vk::AttachmentStoreOp::DONT_CARE,
         }
     }
     pub fn before(mut self, a: Access) -> Self {
@@ -62,6 +69,16 @@ impl Attachment {
     }
     pub fn store(mut self, s: vk::AttachmentStoreOp) -> Self {
         self.store = s;
+        self
+    }
+    pub fn load(mut self, l: vk::AttachmentLoadOp) -> Self {
+        self.load = l;
+        self
+    }
+    /// Load/store ops of the stencil aspect.
+    pub fn stencil(mut self, load: vk::AttachmentLoadOp, store: vk::AttachmentStoreOp) -> Self {
+        self.stencil_load = load;
+        self.stencil_store = store;
         self
     }
     fn is_depth(&self) -> bool {
@@ -150,7 +167,9 @@ impl RenderPass {
             .iter()
             .map(|a| {
                 // Cleared or don't-care contents: the old layout may be discarded.
-                let initial = if a.load == vk::AttachmentLoadOp::LOAD {
+                let initial = if a.load == vk::AttachmentLoadOp::LOAD
+                    || a.stencil_load == vk::AttachmentLoadOp::LOAD
+                {
                     a.before.layout()
                 } else {
                     vk::ImageLayout::UNDEFINED
@@ -160,8 +179,8 @@ impl RenderPass {
                     .samples(vk::SampleCountFlags::TYPE_1)
                     .load_op(a.load)
                     .store_op(a.store)
-                    .stencil_load_op(vk::AttachmentLoadOp::DONT_CARE)
-                    .stencil_store_op(vk::AttachmentStoreOp::DONT_CARE)
+                    .stencil_load_op(a.stencil_load)
+                    .stencil_store_op(a.stencil_store)
                     .initial_layout(initial)
                     .final_layout(a.after.layout())
             })
@@ -218,52 +237,56 @@ impl RenderPass {
                 Access::ColorAttachmentWrite
             }
         };
-        let mut deps = Vec::new();
-        let last = desc.subpasses.len() as u32 - 1;
-        type Masks = (
+        // External dependencies from the attachments' before/after states, one into the first
+        // subpass that uses each attachment and one out of the last (their layout transitions
+        // happen there).
+        let uses = |i: usize, s: &Subpass| {
+            s.colors.contains(&i) || s.inputs.contains(&i) || s.depth == Some(i)
+        };
+        let mut deps: Vec<vk::SubpassDependency> = Vec::new();
+        let mut merge = |src: u32,
+                         dst: u32,
+                         m: (
             vk::PipelineStageFlags,
             vk::AccessFlags,
             vk::PipelineStageFlags,
             vk::AccessFlags,
-        );
-        let (mut in_src_s, mut in_src_a, mut in_dst_s, mut in_dst_a): Masks = Default::default();
-        let (mut out_src_s, mut out_src_a, mut out_dst_s, mut out_dst_a): Masks =
-            Default::default();
-        for a in &desc.attachments {
+        )| {
+            if let Some(d) = deps
+                .iter_mut()
+                .find(|d| d.src_subpass == src && d.dst_subpass == dst)
+            {
+                d.src_stage_mask |= m.0;
+                d.src_access_mask |= m.1;
+                d.dst_stage_mask |= m.2;
+                d.dst_access_mask |= m.3;
+            } else {
+                deps.push(
+                    vk::SubpassDependency::default()
+                        .src_subpass(src)
+                        .dst_subpass(dst)
+                        .src_stage_mask(m.0)
+                        .src_access_mask(m.1)
+                        .dst_stage_mask(m.2)
+                        .dst_access_mask(m.3),
+                );
+            }
+        };
+        for (i, a) in desc.attachments.iter().enumerate() {
+            let first = desc.subpasses.iter().position(|s| uses(i, s)).unwrap_or(0) as u32;
+            let last = desc
+                .subpasses
+                .iter()
+                .rposition(|s| uses(i, s))
+                .unwrap_or(desc.subpasses.len() - 1) as u32;
+            // The full source stage also orders earlier reads before the new writes
+            // (write-after-read).
             let (s, ac) = src_masks(a.before);
-            // The full source stage also orders earlier reads before the new writes (write-after-read).
-            in_src_s |= s;
-            in_src_a |= ac;
             let (ds, da) = dst_masks(use_state(a));
-            in_dst_s |= ds;
-            in_dst_a |= da;
+            merge(vk::SUBPASS_EXTERNAL, first, (s, ac, ds, da));
             let (s, ac) = src_masks(use_state(a));
-            out_src_s |= s;
-            out_src_a |= ac;
             let (ds, da) = dst_masks(a.after);
-            out_dst_s |= ds;
-            out_dst_a |= da;
-        }
-        // A pass without attachments (vertex work only) has nothing to order externally.
-        if !desc.attachments.is_empty() {
-            deps.push(
-                vk::SubpassDependency::default()
-                    .src_subpass(vk::SUBPASS_EXTERNAL)
-                    .dst_subpass(0)
-                    .src_stage_mask(in_src_s)
-                    .src_access_mask(in_src_a)
-                    .dst_stage_mask(in_dst_s)
-                    .dst_access_mask(in_dst_a),
-            );
-            deps.push(
-                vk::SubpassDependency::default()
-                    .src_subpass(last)
-                    .dst_subpass(vk::SUBPASS_EXTERNAL)
-                    .src_stage_mask(out_src_s)
-                    .src_access_mask(out_src_a)
-                    .dst_stage_mask(out_dst_s)
-                    .dst_access_mask(out_dst_a),
-            );
+            merge(last, vk::SUBPASS_EXTERNAL, (s, ac, ds, da));
         }
         for d in &desc.dependencies {
             let (ss, sa) = src_masks(d.from);

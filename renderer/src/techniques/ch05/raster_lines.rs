@@ -21,8 +21,8 @@ use crate::technique::{Frame, ParamKind, ParamSpec, Setup, Technique, TechniqueI
 use crate::texture::Texture;
 use crate::vk::pipeline::DescriptorSets;
 use crate::vk::{
-    Access, Attachment, Buffer, Framebuffer, GraphicsPipelineDesc, Image, ImageDesc, Pipeline,
-    RenderPass, RenderPassDesc, Sampler, SamplerDesc, VertexLayout,
+    Access, Attachment, Buffer, Framebuffer, GraphicsPipelineDesc, Image, ImageDesc, Pass,
+    Pipeline, RenderPass, RenderPassDesc, Sampler, SamplerDesc, VertexLayout,
 };
 use ash::vk;
 use glam::Vec2;
@@ -382,7 +382,10 @@ impl Technique for RasterLines {
         })?;
         let d = frame.ctx.device();
 
-        frame.begin_pass("gpu-raster")?;
+        // The tracker checks the attachment's before state (the previous frame's compose read
+        // it) against what it knows, and derives the barrier into compose below.
+        frame
+            .begin(Pass::new("gpu-raster").render_pass(&self.raster_pass, &[&self.raster_image]))?;
         self.raster_pass.begin(frame.cmd, &self.raster_fb);
         // SAFETY: inside the render pass; the buffer lives as long as self.
         unsafe { d.cmd_bind_vertex_buffers(frame.cmd, 0, &[self.vertices.raw()], &[0]) };
@@ -399,14 +402,15 @@ impl Technique for RasterLines {
         self.raster_pass.end(frame.cmd);
         frame.end_pass();
 
-        // The offscreen target becomes a sampled image for the next pass.
-        self.raster_image.barrier(
-            frame.cmd,
-            Access::ColorAttachmentWrite,
-            Access::FragmentShaderRead,
-        );
-
-        frame.begin_pass("compose")?;
+        // The offscreen target becomes a sampled image: the tracker derives that barrier
+        // (ColorAttachmentWrite -> FragmentShaderRead, COLOR_ATTACHMENT_OPTIMAL ->
+        // SHADER_READ_ONLY_OPTIMAL) from this declaration.
+        let output = frame.output;
+        frame.begin(
+            Pass::new("compose")
+                .image(&self.raster_image, Access::FragmentShaderRead)
+                .render_pass(&self.compose_pass, &[output]),
+        )?;
         self.compose_pass.begin(frame.cmd, fb);
         self.compose.bind(frame.cmd, &self.sets.sets);
         self.compose.push(frame.cmd, &self.extent)?;

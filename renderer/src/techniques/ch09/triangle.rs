@@ -3,6 +3,7 @@
 //! whole technique; `interpolation` (9.6) reuses it with another vertex layout.
 use crate::error::{Error, Result};
 use crate::technique::{Frame, Setup, Technique, TechniqueInfo};
+use crate::vk::Pass;
 use crate::vk::{
     Buffer, Framebuffer, GraphicsPipelineDesc, Pipeline, RenderPass, RenderPassDesc, VertexLayout,
 };
@@ -71,7 +72,8 @@ impl Technique for Flat {
                 self.name, frame.slot
             ))
         })?;
-        frame.begin_pass("draw")?;
+        let output = frame.output;
+        frame.begin(Pass::new("draw").render_pass(&self.render_pass, &[output]))?;
         self.render_pass.begin(frame.cmd, fb);
         self.pipeline.bind(frame.cmd, &[]);
         // SAFETY: inside the render pass; the buffer lives as long as self.

@@ -15,6 +15,7 @@ use crate::curves::Curve;
 use crate::error::{Error, Result};
 use crate::technique::{Frame, ParamKind, ParamSpec, Setup, Technique, TechniqueInfo};
 use crate::techniques::kit::slot_framebuffers;
+use crate::vk::Pass;
 use crate::vk::{
     Buffer, Framebuffer, GraphicsPipelineDesc, Pipeline, RenderPass, RenderPassDesc, VertexLayout,
 };
@@ -342,7 +343,8 @@ impl Technique for Curves {
                 .write((first * stride) as u64, bytemuck::cast_slice(&data))?;
         }
         let d = frame.ctx.device();
-        frame.begin_pass("curves")?;
+        let output = frame.output;
+        frame.begin(Pass::new("curves").render_pass(&self.render_pass, &[output]))?;
         self.render_pass.begin(frame.cmd, fb);
         self.pipeline.bind(frame.cmd, &[]);
         // SAFETY: inside the render pass; the buffer lives as long as self and each draw

@@ -8,6 +8,7 @@ use crate::error::{Error, Result};
 use crate::lighting::models::{Model, ModelParams};
 use crate::technique::{Frame, ParamKind, ParamSpec, Setup, Technique, TechniqueInfo};
 use crate::techniques::kit::slot_framebuffers;
+use crate::vk::Pass;
 use crate::vk::{Buffer, Framebuffer, GraphicsPipelineDesc, Pipeline, RenderPass, RenderPassDesc};
 use ash::vk;
 use glam::{Vec3, Vec4};
@@ -170,7 +171,8 @@ impl Technique for BrdfGrid {
         let fb = self.framebuffers.get(frame.slot).ok_or_else(|| {
             Error::Parameter(format!("brdf-grid: no framebuffer for slot {}", frame.slot))
         })?;
-        frame.begin_pass("spheres")?;
+        let output = frame.output;
+        frame.begin(Pass::new("spheres").render_pass(&self.render_pass, &[output]))?;
         self.render_pass.begin(frame.cmd, fb);
         self.pipeline.bind(frame.cmd, &self.sets.sets);
         self.pipeline.push(frame.cmd, &self.push)?;

@@ -7,6 +7,7 @@ use crate::scene::Camera;
 use crate::technique::{Frame, ParamKind, ParamSpec, Setup, Technique, TechniqueInfo};
 use crate::techniques::kit::environment::Environment;
 use crate::techniques::kit::{depth_attachment, depth_image, slot_framebuffers};
+use crate::vk::Pass;
 use crate::vk::{
     Buffer, Framebuffer, GraphicsPipelineDesc, Image, Pipeline, RenderPass, RenderPassDesc,
 };
@@ -202,7 +203,8 @@ impl Technique for Ibl {
             exposure: Vec4::new(s.exposure, 0.0, 0.0, 0.0),
         };
         let d = frame.ctx.device();
-        frame.begin_pass("shade")?;
+        let output = frame.output;
+        frame.begin(Pass::new("shade").render_pass(&s.render_pass, &[output, &s.depth]))?;
         s.render_pass.begin(frame.cmd, fb);
         s.mesh_pipeline.bind(frame.cmd, &s.mesh_sets.sets);
         s.mesh_pipeline.push(frame.cmd, &transform)?;

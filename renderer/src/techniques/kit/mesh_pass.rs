@@ -9,6 +9,7 @@ use crate::mesh::Mesh;
 use crate::scene::Camera;
 use crate::technique::{Frame, Setup, Technique};
 use crate::texture::Texture;
+use crate::vk::Pass;
 use crate::vk::{
     Buffer, Framebuffer, GraphicsPipelineDesc, Image, Pipeline, RenderPass, RenderPassDesc,
     Sampler, SamplerDesc, VertexLayout,
@@ -333,7 +334,8 @@ impl MeshScene {
                 self.name, frame.slot
             ))
         })?;
-        frame.begin_pass("shade")?;
+        let output = frame.output;
+        frame.begin(Pass::new("shade").render_pass(&self.render_pass, &[output, &self.depth]))?;
         self.render_pass.begin(frame.cmd, fb);
         let set = if self.slot_uniforms.is_empty() {
             self.sets.first()?
