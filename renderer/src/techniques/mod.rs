@@ -10,6 +10,7 @@ pub mod ch09;
 pub mod ch11;
 pub mod ch12;
 pub mod ch13;
+pub mod ch16;
 pub mod kit;
 
 pub use kit::model_at;
@@ -26,6 +27,7 @@ const CHAPTERS: &[&[TechniqueInfo]] = &[
     ch11::TECHNIQUES,
     ch12::TECHNIQUES,
     ch13::TECHNIQUES,
+    ch16::TECHNIQUES,
 ];
 
 static ALL: LazyLock<Vec<TechniqueInfo>> =

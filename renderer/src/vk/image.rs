@@ -369,6 +369,10 @@ impl SamplerDesc {
         self.filter = f;
         self
     }
+    pub fn mipmap(mut self, m: vk::SamplerMipmapMode) -> Self {
+        self.mipmap = m;
+        self
+    }
     pub fn anisotropy(mut self, n: u32) -> Self {
         self.max_anisotropy = n;
         self

@@ -135,6 +135,8 @@ pub struct Seam {
     pub declared: Vec<(String, Access)>,
     /// Render-pass attachments: (image, before, after), checked against the tracker.
     pub attachments: Vec<(String, Access, Access)>,
+    /// The render pass's description, the first time it is seen.
+    pub render_pass: Option<String>,
     pub barriers: Vec<DerivedBarrier>,
 }
 
@@ -419,11 +421,17 @@ impl Tracker {
             }
         }
         if let Some(log) = &mut self.log {
+            let render_pass = pass
+                .attachments
+                .as_ref()
+                .map(|(rp, _)| rp.desc.describe())
+                .filter(|d| !log.iter().any(|s| s.render_pass.as_ref() == Some(d)));
             log.push(Seam {
                 frame: self.frame,
                 pass: pass.name.to_string(),
                 declared,
                 attachments,
+                render_pass,
                 barriers: derived,
             });
         }
@@ -450,6 +458,11 @@ pub fn explain(seams: &[Seam]) -> String {
             );
         }
         let _ = writeln!(out, "  pass '{}'", s.pass);
+        if let Some(rp) = &s.render_pass {
+            for line in rp.lines() {
+                let _ = writeln!(out, "    {line}");
+            }
+        }
         for (name, a) in &s.declared {
             let _ = writeln!(out, "    uses {name}: {a:?}");
         }

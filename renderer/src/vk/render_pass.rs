@@ -131,6 +131,43 @@ impl RenderPassDesc {
     }
 }
 
+impl RenderPassDesc {
+    /// The attachments, subpasses and dependencies as text (for `ashlar explain`).
+    pub fn describe(&self) -> String {
+        use std::fmt::Write as _;
+        let mut out = String::new();
+        let _ = writeln!(out, "render pass '{}':", self.name);
+        for (i, a) in self.attachments.iter().enumerate() {
+            let _ = writeln!(
+                out,
+                "  attachment {i} {}: {:?}, load {:?} store {:?}, {:?} -> {:?} (final layout {:?})",
+                a.name,
+                a.format,
+                a.load,
+                a.store,
+                a.before,
+                a.after,
+                a.after.layout()
+            );
+        }
+        for (i, sp) in self.subpasses.iter().enumerate() {
+            let _ = writeln!(
+                out,
+                "  subpass {i}: colors {:?}, depth {:?}, inputs {:?}",
+                sp.colors, sp.depth, sp.inputs
+            );
+        }
+        for d in &self.dependencies {
+            let _ = writeln!(
+                out,
+                "  dependency subpass {} -> {}: {:?} -> {:?} (BY_REGION)",
+                d.src, d.dst, d.from, d.to
+            );
+        }
+        out
+    }
+}
+
 pub struct RenderPass {
     ctx: Context,
     pub raw: vk::RenderPass,

@@ -1,0 +1,897 @@
+//! `deferred` (16.13): deferred shading of many point lights.
+//!
+//! A geometry pass writes the book's G-buffer — layout A (Fig. 16.31: eye-space position and
+//! normal), B (Fig. 16.32: + diffuse colour and specular power) or C (Fig. 16.34: z_eye, the
+//! two-component normal and k_s, then colour and power) — and a lighting pass reads it back and
+//! shades every pixel with `lights` point lights (`renderer::lighting::deferred` is the CPU twin
+//! of common/deferred.glsl). Layout C rebuilds the eye-space point from the ray through the pixel
+//! (Fig. 16.33): from the depth buffer by (16.31) with a full-screen lighting pass, from its
+//! stored z_eye with light volumes (there the depth buffer is the stencil pass's attachment).
+//!
+//! What the Vulkan code shows, switched at run time (`--set path=...`, as Vulkan-Samples'
+//! subpasses sample):
+//! - `subpasses`: ONE render pass with two subpasses. The G-buffer images are color attachments
+//!   of subpass 0 and input attachments (`subpassLoad`) of subpass 1, joined by a BY_REGION
+//!   subpass dependency; they are never stored (STORE_OP_DONT_CARE), which is what lets a tiler
+//!   keep them on chip.
+//! - `passes`: two render passes. The G-buffer is stored, then sampled (`texelFetch`); the
+//!   barrier between them (color-attachment write -> fragment-shader read, with the layout
+//!   change) is derived by the pass tracker from the lighting pass's declared reads
+//!   (`ashlar explain deferred --set path=passes` prints it).
+//!
+//! Lighting (`--set lighting=...`): `fullscreen` draws one triangle whose fragment shader loops
+//! over every light (a storage buffer); `volumes` draws, per light, a sphere circumscribing its
+//! radius twice — a stencil-only pass (no colour, no depth writes) counting back faces that fail
+//! the depth test up and front faces down (Fig. 16.35), then the lit pass on back faces where
+//! the stencil is non-zero, adding by blending and zeroing the stencil for the next light. The
+//! light's falloff is exactly zero at its radius, so both give the same image.
+use crate::error::{Error, Result};
+use crate::lighting::deferred::{book_lights, light_sphere_scale, lights_to_gpu, GpuLight};
+use crate::mesh::Mesh;
+use crate::scene::Camera;
+use crate::technique::{Frame, ParamKind, ParamSpec, Setup, Technique, TechniqueInfo};
+use crate::vk::pipeline::DescriptorSets;
+use crate::vk::{
+    Access, Attachment, Blend, Buffer, Framebuffer, GraphicsPipelineDesc, Image, ImageDesc, Pass,
+    Pipeline, RenderPass, RenderPassDesc, Sampler, SamplerDesc, Subpass, SubpassDependency,
+    VertexLayout,
+};
+use ash::vk;
+use glam::{Mat4, Vec3};
+
+/// Segments of the light-volume sphere.
+const SPHERE_SLICES: u32 = 16;
+const SPHERE_STACKS: u32 = 8;
+/// The ground plane's height and half-size (world units, y up).
+pub const GROUND_Y: f32 = -1.3;
+const GROUND_HALF: f32 = 6.0;
+/// Seed of the deterministic lights.
+pub const LIGHT_SEED: u32 = 16;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Layout {
+    A,
+    B,
+    C,
+}
+
+/// The camera: y up, looking down at the knot on the ground.
+pub fn deferred_camera() -> Camera {
+    Camera {
+        eye: Vec3::new(0.0, 3.6, 6.4),
+        center: Vec3::new(0.0, -0.4, 0.0),
+        up: Vec3::Y,
+        fovy_degrees: 50.0,
+        near: 0.5,
+        far: 30.0,
+    }
+}
+
+/// The knot's model matrix at `time`: lying on its side (z up -> y up), turning about y.
+pub fn knot_model(time: f32) -> Mat4 {
+    Mat4::from_rotation_y(0.3 * time)
+        * Mat4::from_rotation_x(-std::f32::consts::FRAC_PI_2)
+        * Mat4::from_scale(Vec3::splat(0.5))
+}
+
+/// The ground: a square at y = GROUND_Y whose texcoords are world (x, z), so the G-buffer's
+/// checkerboard is in world units.
+pub fn ground_mesh() -> Mesh {
+    let mut m = Mesh::quad();
+    for v in &mut m.vertices {
+        let (x, y) = (v.pos[0] * GROUND_HALF, v.pos[1] * GROUND_HALF);
+        // quad() lies in z = 0 facing +z: map (x, y) to world (x, -y) at height GROUND_Y.
+        v.pos = [x, GROUND_Y, -y];
+        v.tex = [x, -y];
+        v.normal = [0.0, 1.0, 0.0];
+        v.tangent = [1.0, 0.0, 0.0];
+        v.binormal = [0.0, 0.0, -1.0];
+    }
+    m.name = "ground".into();
+    m
+}
+
+/// The ground's albedo at world (x, z): the twin of ch16/gbuffer.glsl's checkerboard.
+pub fn ground_albedo(x: f32, z: f32) -> Vec3 {
+    if (x.floor() as i32 + z.floor() as i32) & 1 == 0 {
+        Vec3::splat(0.75)
+    } else {
+        Vec3::splat(0.35)
+    }
+}
+
+/// The ground's (k_s, power) in ch16/gbuffer.glsl.
+pub const GROUND_SPECULAR: (f32, f32) = (0.3, 20.0);
+
+/// Push constants of ch16/light-common.glsl.
+#[repr(C)]
+#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+struct LightPush {
+    proj: Mat4,
+    mode: u32,
+    light: u32,
+    count: u32,
+    pad: f32,
+}
+
+/// Uniform block `View` of ch16/light.glsl.
+#[repr(C)]
+#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+struct ViewBlock {
+    inv_proj: Mat4,
+    params: [f32; 4],
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+struct Transform {
+    mvp: Mat4,
+    mv: Mat4,
+}
+
+/// The lighting pipelines: one full-screen pass, or the volumes' three.
+enum Lighting {
+    Fullscreen {
+        pipeline: Pipeline,
+        sets: DescriptorSets,
+    },
+    Volumes(Box<Volumes>),
+}
+
+/// The light-volume pipelines: ambient base, stencil marking, lit sphere (Fig. 16.35).
+struct Volumes {
+    base: Pipeline,
+    base_sets: DescriptorSets,
+    stencil: Pipeline,
+    stencil_sets: DescriptorSets,
+    light: Pipeline,
+    light_sets: DescriptorSets,
+    sphere_vertices: Buffer,
+    sphere_indices: Buffer,
+    sphere_index_count: u32,
+}
+
+struct Deferred {
+    subpasses: bool,
+    gbuffer: Vec<Image>,
+    depth: Image,
+    /// subpasses: the one render pass; passes: the G-buffer pass.
+    main_pass: RenderPass,
+    /// passes: the lighting pass.
+    light_pass: Option<RenderPass>,
+    /// subpasses: one per slot; passes: one (no output in it).
+    main_fbs: Vec<Framebuffer>,
+    light_fbs: Vec<Framebuffer>,
+    geometry: Pipeline,
+    lighting: Lighting,
+    _lights: Buffer,
+    light_count: u32,
+    _view: Buffer,
+    _sampler: Option<Sampler>,
+    vertices: Buffer,
+    indices: Buffer,
+    knot_indices: u32,
+    ground_indices: u32,
+    camera: Camera,
+    aspect: f32,
+}
+
+fn stencil_depth_format(setup: &Setup) -> Result<vk::Format> {
+    for f in [
+        vk::Format::D32_SFLOAT_S8_UINT,
+        vk::Format::D24_UNORM_S8_UINT,
+    ] {
+        // SAFETY: a plain query on a valid physical device.
+        let props = unsafe {
+            setup
+                .ctx
+                .instance()
+                .get_physical_device_format_properties(setup.ctx.physical_device(), f)
+        };
+        if props
+            .optimal_tiling_features
+            .contains(vk::FormatFeatureFlags::DEPTH_STENCIL_ATTACHMENT)
+        {
+            return Ok(f);
+        }
+    }
+    Err(Error::Unsupported(
+        "deferred: lighting=volumes needs a depth/stencil format (D32_SFLOAT_S8_UINT or D24_UNORM_S8_UINT)".into(),
+    ))
+}
+
+fn stencil_op(
+    depth_fail: vk::StencilOp,
+    pass: vk::StencilOp,
+    compare: vk::CompareOp,
+) -> vk::StencilOpState {
+    vk::StencilOpState {
+        fail_op: vk::StencilOp::KEEP,
+        pass_op: pass,
+        depth_fail_op: depth_fail,
+        compare_op: compare,
+        compare_mask: 0xff,
+        write_mask: 0xff,
+        reference: 0,
+    }
+}
+
+fn create_deferred(setup: &Setup) -> Result<Box<dyn Technique>> {
+    let name = "deferred";
+    let ctx = setup.ctx;
+    let p = setup.params;
+    let layout = match p.text("layout") {
+        "a" => Layout::A,
+        "b" => Layout::B,
+        _ => Layout::C,
+    };
+    let volumes = p.text("lighting") == "volumes";
+    let subpasses = p.text("path") != "passes";
+    let light_count = u32::try_from(p.int("lights"))
+        .ok()
+        .filter(|n| (1..=1024).contains(n))
+        .ok_or_else(|| Error::Parameter(format!("{name}: lights must be 1..=1024")))?;
+    // Layout C with a full-screen pass reads z from the depth buffer (16.31).
+    let depth_z = layout == Layout::C && !volumes;
+
+    // --- Images: the G-buffer targets and the depth (+ stencil) buffer.
+    let gformat = if p.text("gbuffer") == "32f" {
+        vk::Format::R32G32B32A32_SFLOAT
+    } else {
+        vk::Format::R16G16B16A16_SFLOAT
+    };
+    let targets = match layout {
+        Layout::A | Layout::C => 2,
+        Layout::B => 3,
+    };
+    let read_usage = if subpasses {
+        vk::ImageUsageFlags::INPUT_ATTACHMENT
+    } else {
+        vk::ImageUsageFlags::SAMPLED
+    };
+    let (w, h) = (setup.extent.width, setup.extent.height);
+    let gbuffer = (0..targets)
+        .map(|i| {
+            Image::new(
+                ctx,
+                ImageDesc::new_2d(
+                    w,
+                    h,
+                    gformat,
+                    vk::ImageUsageFlags::COLOR_ATTACHMENT | read_usage,
+                ),
+                &format!("{name}.gbuffer{i}"),
+            )
+        })
+        .collect::<Result<Vec<_>>>()?;
+    let depth_format = if volumes {
+        stencil_depth_format(setup)?
+    } else {
+        vk::Format::D32_SFLOAT
+    };
+    let mut depth_usage = vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT;
+    if depth_z {
+        depth_usage |= read_usage;
+    }
+    let depth = Image::new(
+        ctx,
+        ImageDesc::new_2d(w, h, depth_format, depth_usage),
+        &format!("{name}.depth"),
+    )?;
+
+    // --- Render passes. The G-buffer's state between frames: read by the lighting (input
+    // attachment or sampled); the depth's: the lighting's depth/stencil use, or its read.
+    let g_read = if subpasses {
+        Access::InputAttachmentRead
+    } else {
+        Access::FragmentShaderRead
+    };
+    let depth_state = if depth_z {
+        g_read
+    } else {
+        Access::DepthAttachmentWrite
+    };
+    let gbuffer_attachment = |i: usize| {
+        let a = Attachment::color(["gbuffer0", "gbuffer1", "gbuffer2"][i], gformat, [0.0; 4])
+            .before(g_read);
+        if subpasses {
+            // Never leaves the render pass: a tiler keeps it on chip.
+            a.store(vk::AttachmentStoreOp::DONT_CARE).after(g_read)
+        } else {
+            a
+        }
+    };
+    let depth_attachment = {
+        let a = Attachment::depth("depth", depth_format).before(depth_state);
+        let a = if volumes {
+            a.stencil(
+                vk::AttachmentLoadOp::CLEAR,
+                vk::AttachmentStoreOp::DONT_CARE,
+            )
+        } else {
+            a
+        };
+        if subpasses {
+            a.after(depth_state)
+        } else {
+            // Stored for the lighting pass (its depth test, or its read of z).
+            a.store(vk::AttachmentStoreOp::STORE)
+                .after(Access::DepthAttachmentWrite)
+        }
+    };
+    let clear = [0.02, 0.025, 0.04, 1.0];
+    let (main_pass, light_pass) = if subpasses {
+        // Attachments: 0 output, 1.. G-buffer, last depth.
+        let mut attachments = vec![setup.output_attachment(clear)];
+        attachments.extend((0..targets).map(gbuffer_attachment));
+        attachments.push(depth_attachment);
+        let d = targets + 1;
+        let mut inputs: Vec<usize> = (1..=targets).collect();
+        if depth_z {
+            inputs.push(d);
+        }
+        let mut dependencies = vec![SubpassDependency {
+            src: 0,
+            dst: 1,
+            from: Access::ColorAttachmentWrite,
+            to: Access::InputAttachmentRead,
+        }];
+        if depth_z {
+            dependencies.push(SubpassDependency {
+                src: 0,
+                dst: 1,
+                from: Access::DepthAttachmentWrite,
+                to: Access::InputAttachmentRead,
+            });
+        }
+        if volumes {
+            dependencies.push(SubpassDependency {
+                src: 0,
+                dst: 1,
+                from: Access::DepthAttachmentWrite,
+                to: Access::DepthAttachmentWrite,
+            });
+        }
+        let desc = RenderPassDesc {
+            name: format!("{name}.subpasses"),
+            attachments,
+            subpasses: vec![
+                Subpass {
+                    colors: (1..=targets).collect(),
+                    depth: Some(d),
+                    inputs: Vec::new(),
+                },
+                Subpass {
+                    colors: vec![0],
+                    depth: volumes.then_some(d),
+                    inputs,
+                },
+            ],
+            dependencies,
+        };
+        (RenderPass::new(ctx, desc)?, None)
+    } else {
+        let mut attachments: Vec<Attachment> = (0..targets)
+            .map(gbuffer_attachment)
+            .map(|a| a.after(Access::ColorAttachmentWrite))
+            .collect();
+        attachments.push(depth_attachment);
+        let g = RenderPass::new(
+            ctx,
+            RenderPassDesc::single(&format!("{name}.gbuffer"), attachments),
+        )?;
+        let mut attachments = vec![setup.output_attachment(clear)];
+        if volumes {
+            attachments.push(
+                Attachment::depth("depth", depth_format)
+                    .load(vk::AttachmentLoadOp::LOAD)
+                    .stencil(
+                        vk::AttachmentLoadOp::CLEAR,
+                        vk::AttachmentStoreOp::DONT_CARE,
+                    )
+                    .before(Access::DepthAttachmentWrite)
+                    .after(Access::DepthAttachmentWrite),
+            );
+        }
+        let l = RenderPass::new(
+            ctx,
+            RenderPassDesc::single(&format!("{name}.lighting"), attachments),
+        )?;
+        (g, Some(l))
+    };
+    let light_subpass = u32::from(subpasses);
+
+    // --- Framebuffers.
+    let gviews: Vec<vk::ImageView> = gbuffer.iter().map(|g| g.view()).collect();
+    let (main_fbs, light_fbs) = if subpasses {
+        let fbs = setup
+            .outputs
+            .iter()
+            .enumerate()
+            .map(|(i, o)| {
+                let mut views = vec![o.view()];
+                views.extend(&gviews);
+                views.push(depth.view());
+                main_pass.framebuffer(&views, setup.extent, &format!("{name}.fb{i}"))
+            })
+            .collect::<Result<Vec<_>>>()?;
+        (fbs, Vec::new())
+    } else {
+        let mut views = gviews.clone();
+        views.push(depth.view());
+        let g = main_pass.framebuffer(&views, setup.extent, &format!("{name}.gbuffer.fb"))?;
+        let lp = light_pass
+            .as_ref()
+            .ok_or_else(|| Error::Pipeline(format!("{name}: no lighting pass")))?;
+        let fbs = setup
+            .outputs
+            .iter()
+            .enumerate()
+            .map(|(i, o)| {
+                let mut views = vec![o.view()];
+                if volumes {
+                    views.push(depth.view());
+                }
+                lp.framebuffer(&views, setup.extent, &format!("{name}.lighting.fb{i}"))
+            })
+            .collect::<Result<Vec<_>>>()?;
+        (vec![g], fbs)
+    };
+
+    // --- The geometry pass's pipeline and the scene (knot, then ground) in one buffer pair.
+    let layout_name = match layout {
+        Layout::A => "a",
+        Layout::B => "b",
+        Layout::C => "c",
+    };
+    let geometry = Pipeline::graphics(
+        ctx,
+        &GraphicsPipelineDesc::new(
+            &format!("{name}.geometry"),
+            &[
+                "ch16/gbuffer.vert",
+                &format!("ch16/gbuffer-{layout_name}.frag"),
+            ],
+        )
+        .vertex(VertexLayout::mesh())
+        .cull(vk::CullModeFlags::BACK)
+        .depth()
+        .blend(vec![Blend::Opaque; targets]),
+        main_pass.raw,
+        0,
+    )?;
+    let knot = Mesh::knot(1.0, 4.0, 120, 30);
+    let ground = ground_mesh();
+    let mut vertices = knot.vertices.clone();
+    let mut indices = knot.indices.clone();
+    let base = u32::try_from(vertices.len())
+        .map_err(|_| Error::Parameter(format!("{name}: mesh too large")))?;
+    vertices.extend_from_slice(&ground.vertices);
+    indices.extend(ground.indices.iter().map(|i| i + base));
+    let scene = Mesh {
+        name: "deferred-scene".into(),
+        vertices,
+        indices,
+    };
+    scene.validate()?;
+    let vertices = Buffer::with_data(
+        ctx,
+        scene.vertex_bytes(),
+        vk::BufferUsageFlags::VERTEX_BUFFER,
+        &format!("{name}.vertices"),
+    )?;
+    let indices = Buffer::with_data(
+        ctx,
+        bytemuck::cast_slice(&scene.indices),
+        vk::BufferUsageFlags::INDEX_BUFFER,
+        &format!("{name}.indices"),
+    )?;
+
+    // --- Lights (eye space: the camera and the lights are fixed) and the view block.
+    let camera = deferred_camera();
+    let aspect = setup.aspect();
+    let gpu_lights: Vec<GpuLight> = lights_to_gpu(
+        &book_lights(light_count as usize, LIGHT_SEED),
+        camera.view(),
+    );
+    let lights = Buffer::with_data(
+        ctx,
+        bytemuck::cast_slice(&gpu_lights),
+        vk::BufferUsageFlags::STORAGE_BUFFER,
+        &format!("{name}.lights"),
+    )?;
+    let proj = camera.projection_vulkan(aspect);
+    let view_block = ViewBlock {
+        inv_proj: proj.inverse(),
+        params: [camera.near, camera.far, w as f32, h as f32],
+    };
+    let view = Buffer::with_data(
+        ctx,
+        bytemuck::bytes_of(&view_block),
+        vk::BufferUsageFlags::UNIFORM_BUFFER,
+        &format!("{name}.view"),
+    )?;
+
+    // --- The lighting pipelines and their descriptor sets.
+    let path_name = if subpasses { "subpass" } else { "sampled" };
+    let frag = match layout {
+        Layout::C if depth_z => format!("ch16/light-c-depth-{path_name}.frag"),
+        Layout::C => format!("ch16/light-c-stored-{path_name}.frag"),
+        _ => format!("ch16/light-{layout_name}-{path_name}.frag"),
+    };
+    let sampler = (!subpasses)
+        .then(|| {
+            Sampler::new(
+                ctx,
+                // texelFetch ignores filtering, but the depth format need not support LINEAR.
+                SamplerDesc::default()
+                    .filter(vk::Filter::NEAREST)
+                    .mipmap(vk::SamplerMipmapMode::NEAREST)
+                    .address(vk::SamplerAddressMode::CLAMP_TO_EDGE),
+                &format!("{name}.sampler"),
+            )
+        })
+        .transpose()?;
+    let rp = light_pass.as_ref().unwrap_or(&main_pass);
+    let write_sets = |pipeline: &Pipeline, label: &str| -> Result<DescriptorSets> {
+        let sets = pipeline
+            .layout
+            .allocate_sets(0, 1, &format!("{name}.{label}.set0"))?;
+        let ds = sets.first()?;
+        let has = |b: u32| {
+            pipeline
+                .layout
+                .interface
+                .sets
+                .get(&0)
+                .is_some_and(|set| set.iter().any(|x| x.binding == b))
+        };
+        for (i, g) in gbuffer.iter().enumerate() {
+            if has(i as u32) {
+                pipeline.layout.write_image(
+                    ds,
+                    0,
+                    i as u32,
+                    g.view(),
+                    sampler.as_ref(),
+                    vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
+                )?;
+            }
+        }
+        if has(3) {
+            pipeline.layout.write_image(
+                ds,
+                0,
+                3,
+                depth.view(),
+                sampler.as_ref(),
+                vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
+            )?;
+        }
+        if has(4) {
+            pipeline.layout.write_buffer(ds, 0, 4, &lights)?;
+        }
+        if has(5) {
+            pipeline.layout.write_buffer(ds, 0, 5, &view)?;
+        }
+        Ok(sets)
+    };
+    let lighting = if volumes {
+        let base = Pipeline::graphics(
+            ctx,
+            &GraphicsPipelineDesc::new(
+                &format!("{name}.ambient"),
+                &["common/fullscreen.vert", &frag],
+            ),
+            rp.raw,
+            light_subpass,
+        )?;
+        let sphere = Mesh::sphere(
+            light_sphere_scale(1.0, SPHERE_SLICES, SPHERE_STACKS),
+            SPHERE_SLICES,
+            SPHERE_STACKS,
+        );
+        // Fig. 16.35: back faces behind the surface count up, front faces behind it down;
+        // the pixels left non-zero are inside the light's sphere.
+        let stencil = Pipeline::graphics(
+            ctx,
+            &GraphicsPipelineDesc::new(&format!("{name}.stencil"), &["ch16/volume.vert"])
+                .vertex(VertexLayout::mesh())
+                .depth_test_only(vk::CompareOp::LESS)
+                .blend(vec![Blend::NoColor])
+                .stencil(
+                    stencil_op(
+                        vk::StencilOp::DECREMENT_AND_WRAP,
+                        vk::StencilOp::KEEP,
+                        vk::CompareOp::ALWAYS,
+                    ),
+                    stencil_op(
+                        vk::StencilOp::INCREMENT_AND_WRAP,
+                        vk::StencilOp::KEEP,
+                        vk::CompareOp::ALWAYS,
+                    ),
+                ),
+            rp.raw,
+            light_subpass,
+        )?;
+        // The lit pass: back faces (never clipped by the near plane), where the stencil is set;
+        // passing zeroes it for the next light.
+        let lit = stencil_op(
+            vk::StencilOp::KEEP,
+            vk::StencilOp::ZERO,
+            vk::CompareOp::NOT_EQUAL,
+        );
+        let light = Pipeline::graphics(
+            ctx,
+            &GraphicsPipelineDesc::new(&format!("{name}.light"), &["ch16/volume.vert", &frag])
+                .vertex(VertexLayout::mesh())
+                .cull(vk::CullModeFlags::FRONT)
+                .blend(vec![Blend::Additive])
+                .stencil(lit, lit),
+            rp.raw,
+            light_subpass,
+        )?;
+        let sphere_index_count = u32::try_from(sphere.indices.len())
+            .map_err(|_| Error::Parameter(format!("{name}: sphere too large")))?;
+        Lighting::Volumes(Box::new(Volumes {
+            base_sets: write_sets(&base, "ambient")?,
+            stencil_sets: write_sets(&stencil, "stencil")?,
+            light_sets: write_sets(&light, "light")?,
+            base,
+            stencil,
+            light,
+            sphere_vertices: Buffer::with_data(
+                ctx,
+                sphere.vertex_bytes(),
+                vk::BufferUsageFlags::VERTEX_BUFFER,
+                &format!("{name}.sphere.vertices"),
+            )?,
+            sphere_indices: Buffer::with_data(
+                ctx,
+                bytemuck::cast_slice(&sphere.indices),
+                vk::BufferUsageFlags::INDEX_BUFFER,
+                &format!("{name}.sphere.indices"),
+            )?,
+            sphere_index_count,
+        }))
+    } else {
+        let pipeline = Pipeline::graphics(
+            ctx,
+            &GraphicsPipelineDesc::new(
+                &format!("{name}.lighting"),
+                &["common/fullscreen.vert", &frag],
+            ),
+            rp.raw,
+            light_subpass,
+        )?;
+        Lighting::Fullscreen {
+            sets: write_sets(&pipeline, "lighting")?,
+            pipeline,
+        }
+    };
+    let count = |n: usize| {
+        u32::try_from(n).map_err(|_| Error::Parameter(format!("{name}: mesh too large")))
+    };
+    Ok(Box::new(Deferred {
+        subpasses,
+        gbuffer,
+        depth,
+        main_pass,
+        light_pass,
+        main_fbs,
+        light_fbs,
+        geometry,
+        lighting,
+        _lights: lights,
+        light_count,
+        _view: view,
+        _sampler: sampler,
+        vertices,
+        indices,
+        knot_indices: count(knot.indices.len())?,
+        ground_indices: count(ground.indices.len())?,
+        camera,
+        aspect,
+    }))
+}
+
+impl Deferred {
+    /// The geometry pass's draws: the knot (material 0) and the ground (material 1).
+    fn draw_scene(&self, frame: &Frame) -> Result<()> {
+        let d = frame.ctx.device();
+        let view = self.camera.view();
+        let proj = self.camera.projection_vulkan(self.aspect);
+        self.geometry.bind(frame.cmd, &[]);
+        // SAFETY: inside the geometry (sub)pass; the buffers live as long as self.
+        unsafe {
+            d.cmd_bind_vertex_buffers(frame.cmd, 0, &[self.vertices.raw()], &[0]);
+            d.cmd_bind_index_buffer(frame.cmd, self.indices.raw(), 0, vk::IndexType::UINT32);
+        }
+        for (model, first, count, material) in [
+            (knot_model(frame.time), 0, self.knot_indices, 0),
+            (Mat4::IDENTITY, self.knot_indices, self.ground_indices, 1),
+        ] {
+            let mv = view * model;
+            self.geometry
+                .push(frame.cmd, &Transform { mvp: proj * mv, mv })?;
+            // SAFETY: as above; firstInstance carries the material index.
+            unsafe { d.cmd_draw_indexed(frame.cmd, count, 1, first, 0, material) };
+        }
+        Ok(())
+    }
+
+    /// The lighting (sub)pass's draws.
+    fn draw_lighting(&self, frame: &Frame) -> Result<()> {
+        let d = frame.ctx.device();
+        let mut push = LightPush {
+            proj: self.camera.projection_vulkan(self.aspect),
+            mode: 0,
+            light: 0,
+            count: self.light_count,
+            pad: 0.0,
+        };
+        match &self.lighting {
+            Lighting::Fullscreen { pipeline, sets } => {
+                pipeline.bind(frame.cmd, &sets.sets);
+                pipeline.push(frame.cmd, &push)?;
+                // SAFETY: inside the lighting (sub)pass; three vertices from gl_VertexIndex.
+                unsafe { d.cmd_draw(frame.cmd, 3, 1, 0, 0) };
+            }
+            Lighting::Volumes(v) => {
+                let Volumes {
+                    base,
+                    base_sets,
+                    stencil,
+                    stencil_sets,
+                    light,
+                    light_sets,
+                    sphere_vertices,
+                    sphere_indices,
+                    sphere_index_count,
+                } = v.as_ref();
+                push.mode = 1;
+                base.bind(frame.cmd, &base_sets.sets);
+                base.push(frame.cmd, &push)?;
+                // SAFETY: as above; the ambient base (or the background) under every pixel.
+                unsafe {
+                    d.cmd_draw(frame.cmd, 3, 1, 0, 0);
+                    d.cmd_bind_vertex_buffers(frame.cmd, 0, &[sphere_vertices.raw()], &[0]);
+                    d.cmd_bind_index_buffer(
+                        frame.cmd,
+                        sphere_indices.raw(),
+                        0,
+                        vk::IndexType::UINT32,
+                    );
+                }
+                push.mode = 2;
+                for i in 0..self.light_count {
+                    push.light = i;
+                    stencil.bind(frame.cmd, &stencil_sets.sets);
+                    stencil.push(frame.cmd, &push)?;
+                    // SAFETY: as above; the sphere buffers live as long as self.
+                    unsafe { d.cmd_draw_indexed(frame.cmd, *sphere_index_count, 1, 0, 0, 0) };
+                    light.bind(frame.cmd, &light_sets.sets);
+                    light.push(frame.cmd, &push)?;
+                    // SAFETY: as above.
+                    unsafe { d.cmd_draw_indexed(frame.cmd, *sphere_index_count, 1, 0, 0, 0) };
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+impl Technique for Deferred {
+    fn record(&mut self, frame: &mut Frame) -> Result<()> {
+        let output = frame.output;
+        let g: Vec<&Image> = self.gbuffer.iter().collect();
+        if self.subpasses {
+            let fb = self.main_fbs.get(frame.slot).ok_or_else(|| {
+                Error::Parameter(format!("deferred: no framebuffer for slot {}", frame.slot))
+            })?;
+            let mut images = vec![output];
+            images.extend(&g);
+            images.push(&self.depth);
+            frame.begin(Pass::new("gbuffer+lighting").render_pass(&self.main_pass, &images))?;
+            self.main_pass.begin(frame.cmd, fb);
+            self.draw_scene(frame)?;
+            // SAFETY: subpass 0 is done; subpass 1 reads its results as input attachments.
+            unsafe {
+                frame
+                    .ctx
+                    .device()
+                    .cmd_next_subpass(frame.cmd, vk::SubpassContents::INLINE)
+            };
+            self.draw_lighting(frame)?;
+            self.main_pass.end(frame.cmd);
+            frame.end_pass();
+            return Ok(());
+        }
+        let light_pass = self
+            .light_pass
+            .as_ref()
+            .ok_or_else(|| Error::Pipeline("deferred: no lighting pass".into()))?;
+        let fb = self.light_fbs.get(frame.slot).ok_or_else(|| {
+            Error::Parameter(format!("deferred: no framebuffer for slot {}", frame.slot))
+        })?;
+        let mut images = g.clone();
+        images.push(&self.depth);
+        frame.begin(Pass::new("gbuffer").render_pass(&self.main_pass, &images))?;
+        self.main_pass.begin(frame.cmd, &self.main_fbs[0]);
+        self.draw_scene(frame)?;
+        self.main_pass.end(frame.cmd);
+        frame.end_pass();
+
+        // The lighting pass declares what it reads; the tracker derives the barrier.
+        let mut pass = Pass::new("lighting");
+        for gi in &g {
+            pass = pass.image(gi, Access::FragmentShaderRead);
+        }
+        let volumes = matches!(self.lighting, Lighting::Volumes(_));
+        let mut attachments = vec![output];
+        if volumes {
+            attachments.push(&self.depth);
+        } else if self
+            .depth
+            .desc()
+            .usage
+            .contains(vk::ImageUsageFlags::SAMPLED)
+        {
+            pass = pass.image(&self.depth, Access::FragmentShaderRead);
+        }
+        frame.begin(pass.render_pass(light_pass, &attachments))?;
+        light_pass.begin(frame.cmd, fb);
+        self.draw_lighting(frame)?;
+        light_pass.end(frame.cmd);
+        frame.end_pass();
+        Ok(())
+    }
+}
+
+const fn choice(
+    name: &'static str,
+    choices: &'static [&'static str],
+    default: &'static str,
+    help: &'static str,
+) -> ParamSpec {
+    ParamSpec {
+        name,
+        kind: ParamKind::Choice(choices),
+        default,
+        help,
+    }
+}
+
+pub(crate) const INFO: TechniqueInfo = TechniqueInfo {
+    name: "deferred",
+    section: "16.13",
+    description: "deferred shading: the book's G-buffer layouts A, B, C written by a geometry pass, many point lights by a full-screen pass or light volumes with the stencil pass of Fig. 16.35, as subpasses of one render pass or as separate passes; time turns the knot",
+    params: &[
+        choice("layout", &["a", "b", "c"], "c", "G-buffer layout (Figs. 16.31, 16.32, 16.34)"),
+        ParamSpec {
+            name: "lights",
+            kind: ParamKind::Int { min: 1, max: 1024 },
+            default: "64",
+            help: "point lights (deterministic positions and colours)",
+        },
+        choice(
+            "lighting",
+            &["fullscreen", "volumes"],
+            "fullscreen",
+            "one full-screen pass over every light, or a stencil-marked sphere per light",
+        ),
+        choice(
+            "path",
+            &["subpasses", "passes"],
+            "subpasses",
+            "one render pass with input attachments, or two render passes with a derived barrier",
+        ),
+        choice(
+            "gbuffer",
+            &["16f", "32f"],
+            "16f",
+            "G-buffer precision: RGBA16F (the book's) or RGBA32F",
+        ),
+    ],
+    create: create_deferred,
+};
