@@ -210,6 +210,7 @@ impl FrameLoop {
         readout: Readout,
         depth: bool,
     ) -> Result<FrameLoop> {
+        info.check_device(ctx)?;
         let max = ctx
             .limits()
             .max_image_dimension2_d

@@ -2,7 +2,7 @@
 //! at creation ([`Setup`]) and per frame ([`Frame`]), and typed parameters (`--set key=value`,
 //! like glmark2's scene options).
 use crate::error::{Error, Result};
-use crate::vk::{Access, Attachment, Context, GpuTimer, Image, Pass, Tracker};
+use crate::vk::{Access, Attachment, Context, Feature, GpuTimer, Image, Pass, Tracker};
 use ash::vk;
 use std::collections::BTreeMap;
 
@@ -272,5 +272,72 @@ pub struct TechniqueInfo {
     pub section: &'static str,
     pub description: &'static str,
     pub params: &'static [ParamSpec],
+    /// Optional device features it cannot run without: on a device that lacks one it is
+    /// listed as unavailable, naming the feature, and the tests skip it saying so.
+    pub features: &'static [Feature],
     pub create: fn(&Setup) -> Result<Box<dyn Technique>>,
+}
+
+impl TechniqueInfo {
+    /// The declared features `ctx`'s device lacks.
+    pub fn missing_features(&self, ctx: &Context) -> Vec<Feature> {
+        self.missing_from(&ctx.features())
+    }
+
+    /// The declared features a device with `features` lacks.
+    pub fn missing_from(&self, features: &crate::vk::Features) -> Vec<Feature> {
+        self.features
+            .iter()
+            .copied()
+            .filter(|f| !features.has(*f))
+            .collect()
+    }
+
+    /// `Err` naming the missing features when the device cannot run this technique.
+    pub fn check_device(&self, ctx: &Context) -> Result<()> {
+        let missing = self.missing_features(ctx);
+        if missing.is_empty() {
+            return Ok(());
+        }
+        let names: Vec<&str> = missing.iter().map(|f| f.name()).collect();
+        Err(Error::Unsupported(format!(
+            "technique '{}' needs {}, which this device ({}) lacks",
+            self.name,
+            names.join(", "),
+            ctx.device_name()
+        )))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::vk::Features;
+
+    fn never(_: &Setup) -> Result<Box<dyn Technique>> {
+        Err(Error::Unsupported("not created in this test".into()))
+    }
+
+    #[test]
+    fn declared_features_a_device_lacks_are_named() {
+        let t = TechniqueInfo {
+            name: "needs-gs",
+            section: "14.2",
+            description: "test",
+            params: &[],
+            features: &[Feature::GeometryShader, Feature::TransformFeedback],
+            create: never,
+        };
+        let none = Features::default();
+        assert_eq!(
+            t.missing_from(&none),
+            vec![Feature::GeometryShader, Feature::TransformFeedback]
+        );
+        let some = Features {
+            geometry_shader: true,
+            ..Features::default()
+        };
+        assert_eq!(t.missing_from(&some), vec![Feature::TransformFeedback]);
+        assert_eq!(Feature::TransformFeedback.name(), "VK_EXT_transform_feedback");
+    }
 }

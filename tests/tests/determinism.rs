@@ -65,6 +65,11 @@ fn in_place_and_copied_frames_are_identical() {
         return;
     }
     for t in registry() {
+        // A device without a declared feature skips the technique, saying why.
+        if let Err(e) = t.check_device(&ctx) {
+            eprintln!("skipped: {e}");
+            continue;
+        }
         let copy = |f| render_with(&ctx, t.name, &[], 75, f, 0.5, Readout::Copy);
         let auto = |f| render_with(&ctx, t.name, &[], 75, f, 0.5, Readout::InPlace);
         assert!(

@@ -8,6 +8,11 @@ use tests::{assert_golden, context, render, rgba8};
 fn every_technique_matches_its_golden() {
     let ctx = context(AllocatorKind::Gpu);
     for t in registry() {
+        // A device without a declared feature skips the technique, saying why.
+        if let Err(e) = t.check_device(&ctx) {
+            eprintln!("skipped: {e}");
+            continue;
+        }
         let img = rgba8(render(&ctx, t.name, &[], 256, FileFormat::Png, 0.5));
         assert_golden(t.name, &img);
     }

@@ -188,6 +188,7 @@ fn list(as_json: bool) {
                 json!({
                     "name": t.name, "section": t.section, "description": t.description,
                     "params": t.params.iter().map(|p| json!({"name": p.name, "default": p.default, "help": p.help, "kind": kind_json(p.kind)})).collect::<Vec<_>>(),
+                    "features": t.features.iter().map(|f| f.name()).collect::<Vec<_>>(),
                 })
             })
             .collect();
@@ -196,6 +197,10 @@ fn list(as_json: bool) {
     }
     for t in registry() {
         println!("{:<16} §{:<12} {}", t.name, t.section, t.description);
+        if !t.features.is_empty() {
+            let n: Vec<&str> = t.features.iter().map(|f| f.name()).collect();
+            println!("    needs device features: {}", n.join(", "));
+        }
         for p in t.params {
             let d = if p.default.is_empty() {
                 "(built-in)"
@@ -248,6 +253,19 @@ fn info(cli: &Cli, as_json: bool) -> Result<(), Failure> {
             .map(|(n, on)| format!("{n}{}", if *on { "" } else { " (no)" }))
             .collect();
         println!("    features: {}", f.join(", "));
+        let unavailable: Vec<String> = registry()
+            .iter()
+            .filter_map(|t| {
+                let m = t.missing_from(&d.features);
+                (!m.is_empty()).then(|| {
+                    let n: Vec<&str> = m.iter().map(|f| f.name()).collect();
+                    format!("{} (needs {})", t.name, n.join(", "))
+                })
+            })
+            .collect();
+        if !unavailable.is_empty() {
+            println!("    techniques unavailable: {}", unavailable.join("; "));
+        }
         for (n, v) in &d.limits {
             println!("    {n}: {v}");
         }

@@ -43,7 +43,53 @@ pub struct Features {
     pub vertex_pipeline_stores: bool,
 }
 
+/// One optional device feature, as a technique declares it needs it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Feature {
+    GeometryShader,
+    TessellationShader,
+    FillModeNonSolid,
+    SamplerAnisotropy,
+    PipelineStatisticsQuery,
+    MultiDrawIndirect,
+    WideLines,
+    TransformFeedback,
+    VertexPipelineStores,
+}
+
+impl Feature {
+    /// The name Vulkan gives it (a feature bit or an extension).
+    pub fn name(self) -> &'static str {
+        match self {
+            Feature::GeometryShader => "geometryShader",
+            Feature::TessellationShader => "tessellationShader",
+            Feature::FillModeNonSolid => "fillModeNonSolid",
+            Feature::SamplerAnisotropy => "samplerAnisotropy",
+            Feature::PipelineStatisticsQuery => "pipelineStatisticsQuery",
+            Feature::MultiDrawIndirect => "multiDrawIndirect",
+            Feature::WideLines => "wideLines",
+            Feature::TransformFeedback => "VK_EXT_transform_feedback",
+            Feature::VertexPipelineStores => "vertexPipelineStoresAndAtomics",
+        }
+    }
+}
+
 impl Features {
+    /// Whether the device has `f` (and the context enabled it).
+    pub fn has(&self, f: Feature) -> bool {
+        match f {
+            Feature::GeometryShader => self.geometry_shader,
+            Feature::TessellationShader => self.tessellation_shader,
+            Feature::FillModeNonSolid => self.fill_mode_non_solid,
+            Feature::SamplerAnisotropy => self.sampler_anisotropy,
+            Feature::PipelineStatisticsQuery => self.pipeline_statistics_query,
+            Feature::MultiDrawIndirect => self.multi_draw_indirect,
+            Feature::WideLines => self.wide_lines,
+            Feature::TransformFeedback => self.transform_feedback,
+            Feature::VertexPipelineStores => self.vertex_pipeline_stores,
+        }
+    }
+
     pub fn list(&self) -> [(&'static str, bool); 9] {
         [
             ("geometryShader", self.geometry_shader),

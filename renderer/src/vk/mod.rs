@@ -15,7 +15,7 @@ pub mod sync;
 
 pub use ash::vk;
 pub use buffer::{Buffer, BufferDesc};
-pub use context::{enumerate_devices, Context, ContextOptions, DeviceReport, Features};
+pub use context::{enumerate_devices, Context, ContextOptions, DeviceReport, Feature, Features};
 pub use image::{Image, ImageDesc, Sampler, SamplerDesc};
 pub use memory::{AllocatorKind, MemoryLocation};
 pub use passes::{Pass, Seam, Tracker};

@@ -33,5 +33,6 @@ pub(crate) const INFO: TechniqueInfo = TechniqueInfo {
         unit("g", "0.55", "green of the color"),
         unit("b", "0.1", "blue of the color"),
     ],
+    features: &[],
     create: create_torus,
 };

@@ -62,5 +62,6 @@ pub(crate) const INFO: TechniqueInfo = TechniqueInfo {
             help: "Blinn-Phong exponent p",
         },
     ],
+    features: &[],
     create: create_torus_lit,
 };

@@ -432,6 +432,7 @@ pub(crate) const INFO: TechniqueInfo = TechniqueInfo {
         default: "32",
         help: "size of the virtual raster in pixels (the scene is given for 32 and scaled)",
     }],
+    features: &[],
     create: create_raster_lines,
 };
 

@@ -37,5 +37,6 @@ pub(crate) const INFO: TechniqueInfo = TechniqueInfo {
     description:
         "RGB triangle: per-vertex colors from an interleaved buffer, interpolated by the rasterizer",
     params: &[],
+    features: &[],
     create: create_interpolation,
 };

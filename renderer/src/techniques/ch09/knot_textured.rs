@@ -65,5 +65,6 @@ pub(crate) const INFO: TechniqueInfo = TechniqueInfo {
             help: "texture repeat around the tube",
         },
     ],
+    features: &[],
     create: create_knot_textured,
 };

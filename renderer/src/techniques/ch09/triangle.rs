@@ -109,5 +109,6 @@ pub(crate) const INFO: TechniqueInfo = TechniqueInfo {
     section: "9.4",
     description: "the first program: a red triangle given in normalized device coordinates",
     params: &[],
+    features: &[],
     create: create_triangle,
 };

@@ -388,5 +388,6 @@ pub(crate) const INFO: TechniqueInfo = TechniqueInfo {
             help: "the varied NURBS weight (the other curves use 0.25 and 1)",
         },
     ],
+    features: &[],
     create: create_curves,
 };

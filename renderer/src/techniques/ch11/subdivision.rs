@@ -99,5 +99,6 @@ pub(crate) const INFO: TechniqueInfo = TechniqueInfo {
             help: "draw the original cube's edges",
         },
     ],
+    features: &[],
     create: create_subdivision,
 };

@@ -65,5 +65,6 @@ pub(crate) const INFO: TechniqueInfo = TechniqueInfo {
         default: "12",
         help: "samples per patch side (each patch becomes 2*level^2 triangles)",
     }],
+    features: &[],
     create: create_teapot,
 };

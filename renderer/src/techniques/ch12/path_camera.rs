@@ -246,5 +246,6 @@ pub(crate) const INFO: TechniqueInfo = TechniqueInfo {
         },
         crate::techniques::kit::MESH_TEXTURE_PARAMS[1],
     ],
+    features: &[],
     create: create_path_camera,
 };

@@ -236,5 +236,6 @@ pub(crate) const INFO: TechniqueInfo = TechniqueInfo {
         default: "6",
         help: "bones in the chain",
     }],
+    features: &[],
     create: create_skinning,
 };

@@ -77,5 +77,6 @@ pub(crate) const INFO: TechniqueInfo = TechniqueInfo {
         default: "faces",
         help: "six study colours, or the procedural sky projected onto the cube",
     }],
+    features: &[],
     create: create_ambient_cube,
 };

@@ -197,6 +197,7 @@ pub(crate) const INFO: TechniqueInfo = TechniqueInfo {
         default: "5",
         help: "parameter values per row",
     }],
+    features: &[],
     create: create_brdf_grid,
 };
 

@@ -262,5 +262,6 @@ pub(crate) const INFO: TechniqueInfo = TechniqueInfo {
         ENV_SIZE,
         EXPOSURE,
     ],
+    features: &[],
     create: create_ibl,
 };

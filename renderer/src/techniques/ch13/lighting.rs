@@ -108,6 +108,7 @@ pub(crate) const INFO: TechniqueInfo = TechniqueInfo {
     section: "14.1 (13.1-13.15)",
     description: "the book's knot lit by one lighting model of ch. 13 (--set model=...), each with its own parameters; time rotates it",
     params: LIGHTING_PARAMS,
+    features: &[],
     create: create_lighting,
 };
 

@@ -103,5 +103,6 @@ pub(crate) const INFO: TechniqueInfo = TechniqueInfo {
         ENV_SIZE,
         EXPOSURE,
     ],
+    features: &[],
     create: create_sh_lighting,
 };

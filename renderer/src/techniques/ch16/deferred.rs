@@ -893,5 +893,6 @@ pub(crate) const INFO: TechniqueInfo = TechniqueInfo {
             "G-buffer precision: RGBA16F (the book's) or RGBA32F",
         ),
     ],
+    features: &[],
     create: create_deferred,
 };
