@@ -5,7 +5,7 @@
 use crate::error::{Error, Result};
 use crate::frames::{FrameLoop, FrameResult, Readout};
 use crate::technique::{Params, TechniqueInfo};
-use crate::vk::{Context, FileFormat, PipelineStats};
+use crate::vk::{Context, FileFormat, PassTiming, PipelineStats};
 use ash::vk;
 use std::time::Instant;
 
@@ -69,6 +69,9 @@ pub struct BenchReport {
     pub cpu_record_ms: Summary,
     pub wall_ms_per_frame: f64,
     pub fps: f64,
+    /// The technique's set-up work (`Technique::prepare`), run once before the frames: GPU
+    /// time of each of its passes.
+    pub setup: Vec<PassTiming>,
 }
 
 /// The times bench renders: the warm-up frames, then the timed frames. The timed frames are
@@ -103,6 +106,7 @@ pub fn bench(
         Readout::Off,
         false,
     )?;
+    let setup = fl.setup_passes().to_vec();
     let (warmup, timed) = frame_times(opts);
     for &t in &warmup {
         fl.submit(t)?;
@@ -156,6 +160,7 @@ pub fn bench(
         cpu_record_ms: Summary::of(&record),
         wall_ms_per_frame: wall * 1e3 / opts.frames as f64,
         fps: opts.frames as f64 / wall,
+        setup,
     })
 }
 

@@ -259,7 +259,11 @@ fn report_path(first_image: &Path, sequence: bool) -> PathBuf {
 
 /// Writes `text` through a temporary file and a rename: no half-written report is left.
 fn write_atomic_text(path: &Path, text: &str) -> Result<()> {
-    let tmp = path.with_extension("txt.tmp");
+    let ext = path
+        .extension()
+        .map(|e| e.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let tmp = path.with_extension(format!("{ext}.tmp"));
     std::fs::write(&tmp, text).map_err(|e| Error::io(&tmp, e))?;
     std::fs::rename(&tmp, path).map_err(|e| {
         let _ = std::fs::remove_file(&tmp);
@@ -409,10 +413,25 @@ pub fn capture(
                     handle(r)?;
                 }
                 let report = fl.report();
+                let results = fl.results();
                 drop(fl);
                 if let (Some(text), Some(first)) = (&report, files.first()) {
                     let path = report_path(first, opts.frames > 1);
                     write_atomic_text(&path, text)?;
+                    files.push(path);
+                }
+                // A kernel's results, as data: NAME.json beside NAME.txt.
+                if let (Some(value), Some(first)) = (&results, files.first()) {
+                    let path = report_path(first, opts.frames > 1).with_extension("json");
+                    let doc = serde_json::json!({
+                        "technique": info.name,
+                        "section": info.section,
+                        "results": value,
+                    });
+                    let text = serde_json::to_string_pretty(&doc).map_err(|e| {
+                        Error::Parameter(format!("{}: results are not JSON: {e}", info.name))
+                    })?;
+                    write_atomic_text(&path, &text)?;
                     files.push(path);
                 }
                 // The wall time includes writing this technique's files.

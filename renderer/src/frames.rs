@@ -196,6 +196,8 @@ pub struct FrameLoop {
     next_index: u64,
     /// Every resource's last state, across frames (the outputs start in the readout's state).
     tracker: Tracker,
+    /// Timings of the technique's `prepare` work, recorded before the first frame.
+    setup_passes: Vec<PassTiming>,
 }
 
 impl FrameLoop {
@@ -318,7 +320,7 @@ impl FrameLoop {
         for o in &outputs {
             tracker.assume_image(o, output_state);
         }
-        Ok(FrameLoop {
+        let mut fl = FrameLoop {
             ctx: ctx.clone(),
             technique,
             slots,
@@ -327,7 +329,66 @@ impl FrameLoop {
             extent,
             next_index: 0,
             tracker,
-        })
+            setup_passes: Vec::new(),
+        };
+        fl.prepare()?;
+        Ok(fl)
+    }
+
+    /// Records the technique's `prepare` work in slot 0's command buffer, runs it to
+    /// completion and hands the timings to `prepared`.
+    fn prepare(&mut self) -> Result<()> {
+        let d = self.ctx.device();
+        let s = &mut self.slots[0];
+        // SAFETY: nothing was submitted from this slot yet.
+        unsafe {
+            d.begin_command_buffer(
+                s.cmd,
+                &vk::CommandBufferBeginInfo::default()
+                    .flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT),
+            )
+            .call("vkBeginCommandBuffer")?;
+        }
+        s.timer.reset(s.cmd);
+        let mut frame = Frame {
+            ctx: &self.ctx,
+            cmd: s.cmd,
+            slot: 0,
+            time: 0.0,
+            extent: self.extent,
+            output: &self.outputs[0],
+            timer: &mut s.timer,
+            tracker: &mut self.tracker,
+        };
+        let recorded = self.technique.prepare(&mut frame)?;
+        s.timer.resolve(s.cmd);
+        // SAFETY: recording began above.
+        unsafe { d.end_command_buffer(s.cmd) }.call("vkEndCommandBuffer")?;
+        if !recorded {
+            // SAFETY: the buffer was never submitted; the pool is reset before reuse.
+            unsafe { d.reset_command_pool(s.pool.raw, vk::CommandPoolResetFlags::empty()) }
+                .call("vkResetCommandPool")?;
+            return Ok(());
+        }
+        let value = self.ctx.submit(&[s.cmd])?;
+        self.ctx.wait(value).map_err(|e| match e {
+            Error::DeviceLost { .. } => Error::DeviceLost {
+                pass: format!("{} of the set-up work", s.timer.running_pass()),
+            },
+            e => e,
+        })?;
+        self.setup_passes = s.timer.results()?;
+        self.technique.prepared(&self.setup_passes)
+    }
+
+    /// Timings of the technique's set-up work (`Technique::prepare`), if it had any.
+    pub fn setup_passes(&self) -> &[PassTiming] {
+        &self.setup_passes
+    }
+
+    /// The technique's [`Technique::results`]; call after [`FrameLoop::finish`].
+    pub fn results(&self) -> Option<serde_json::Value> {
+        self.technique.results()
     }
 
     /// Whether frames come back with depth.

@@ -2,7 +2,7 @@
 //! at creation ([`Setup`]) and per frame ([`Frame`]), and typed parameters (`--set key=value`,
 //! like glmark2's scene options).
 use crate::error::{Error, Result};
-use crate::vk::{Access, Attachment, Context, Feature, GpuTimer, Image, Pass, Tracker};
+use crate::vk::{Access, Attachment, Context, Feature, GpuTimer, Image, Pass, PassTiming, Tracker};
 use ash::vk;
 use std::collections::BTreeMap;
 
@@ -237,6 +237,12 @@ impl Frame<'_> {
         self.timer.end(self.cmd);
     }
 
+    /// Records the one batched barrier `pass`'s declarations need, inside the pass that is open
+    /// (between two dispatches of one timed pass); `pass`'s name only labels the seam.
+    pub fn sync(&mut self, pass: Pass) -> Result<()> {
+        self.tracker.seam(self.ctx, self.cmd, &pass)
+    }
+
     /// The tracker, to declare the state of resources made outside the frame (uploads).
     pub fn tracker(&mut self) -> &mut Tracker {
         self.tracker
@@ -259,6 +265,26 @@ pub trait Technique {
     /// computed results (spherical-harmonic coefficients) or a legend (what each row shows).
     /// Called after the frames have completed.
     fn report(&self) -> Option<String> {
+        None
+    }
+
+    /// GPU work that must finish before the first frame (precomputed maps, kernels whose
+    /// results the frames use). The frame loop records it into its own command buffer with
+    /// the same pass machinery as a frame (labels, timestamps, statistics, crash markers, the
+    /// tracker), submits it and waits, then calls [`Technique::prepared`] with its pass timings.
+    /// Returns whether it recorded anything.
+    fn prepare(&mut self, _frame: &mut Frame) -> Result<bool> {
+        Ok(false)
+    }
+
+    /// Called once the work of [`Technique::prepare`] has completed: read its results back.
+    fn prepared(&mut self, _passes: &[PassTiming]) -> Result<()> {
+        Ok(())
+    }
+
+    /// Numbers the technique computed (a kernel's output), written as `NAME.json` beside the
+    /// images and read by tests. Called after the frames have completed.
+    fn results(&self) -> Option<serde_json::Value> {
         None
     }
 }
@@ -338,6 +364,9 @@ mod tests {
             ..Features::default()
         };
         assert_eq!(t.missing_from(&some), vec![Feature::TransformFeedback]);
-        assert_eq!(Feature::TransformFeedback.name(), "VK_EXT_transform_feedback");
+        assert_eq!(
+            Feature::TransformFeedback.name(),
+            "VK_EXT_transform_feedback"
+        );
     }
 }

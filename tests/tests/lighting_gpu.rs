@@ -121,7 +121,7 @@ fn to_half(x: f32, nearest: bool) -> f32 {
 fn gpu_sh_projection_equals_the_cpu_projection_of_the_same_sky() {
     let ctx = context(AllocatorKind::Gpu);
     let size = 64u32;
-    let env = Environment::new(&ctx, size, 3).unwrap();
+    let env = Environment::compute(&ctx, size, 3).unwrap();
     assert_clean(&ctx);
     assert_eq!(env.sh.len(), 9);
     // The sky as the GPU stored it: f32 evaluation, rounded to half floats either way.

@@ -474,6 +474,14 @@ fn run(cli: &Cli) -> Result<(), Failure> {
             let mut out = Vec::new();
             for (t, p) in techniques.iter().zip(&params) {
                 let r = renderer::bench::bench(&ctx, t, p, &opts)?;
+                for pass in &r.setup {
+                    println!(
+                        "{:<16} {:<12} {:>8.3}ms  (set-up, once)",
+                        r.name,
+                        pass.name,
+                        pass.gpu_ns / 1e6
+                    );
+                }
                 for pass in &r.passes {
                     println!(
                         "{:<16} {:<12} {:>8.3}ms {:>8.3}ms",
@@ -495,6 +503,7 @@ fn run(cli: &Cli) -> Result<(), Failure> {
                     "gpu_ms": {"median": r.gpu_ms.median, "p95": r.gpu_ms.p95},
                     "cpu_record_ms": {"median": r.cpu_record_ms.median, "p95": r.cpu_record_ms.p95},
                     "wall_ms_per_frame": r.wall_ms_per_frame, "fps": r.fps,
+                    "setup": r.setup.iter().map(|p| json!({"name": p.name, "gpu_ms": p.gpu_ns / 1e6})).collect::<Vec<_>>(),
                     "passes": r.passes.iter().map(|p| json!({
                         "name": p.name, "gpu_ms": {"median": p.gpu_ms.median, "p95": p.gpu_ms.p95},
                         "stats": p.stats.map(|s| json!({

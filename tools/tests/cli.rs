@@ -223,6 +223,7 @@ fn capture_all_writes_the_contact_sheet() {
         "ambient-cube",
         "ibl",
         "sh-lighting",
+        "deferred",
     ] {
         assert!(d.join(format!("{t}.png")).is_file(), "{t}.png missing");
         assert!(
@@ -248,6 +249,23 @@ fn capture_all_writes_the_contact_sheet() {
             .count(),
         9,
         "{sh}"
+    );
+    // A kernel's results as data beside the image: the same 9 coefficients, the GPU time of
+    // each set-up pass.
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("sh-lighting.json")).unwrap())
+            .unwrap();
+    assert_eq!(json["technique"], "sh-lighting");
+    let rgb = json["results"]["sh_rgb"].as_array().unwrap();
+    assert_eq!(rgb.len(), 9);
+    assert!(rgb[0][2].as_f64().unwrap() > 0.0, "{json}");
+    let passes = json["results"]["passes"].as_array().unwrap();
+    assert!(
+        passes
+            .iter()
+            .any(|p| p["name"] == "env.sh-project"
+                && p["gpu_ms"].as_f64().is_some_and(|ms| ms > 0.0)),
+        "{json}"
     );
 }
 

@@ -7,10 +7,10 @@ use crate::scene::Camera;
 use crate::technique::{Frame, ParamKind, ParamSpec, Setup, Technique, TechniqueInfo};
 use crate::techniques::kit::environment::Environment;
 use crate::techniques::kit::{depth_attachment, depth_image, slot_framebuffers};
-use crate::vk::Pass;
 use crate::vk::{
     Buffer, Framebuffer, GraphicsPipelineDesc, Image, Pipeline, RenderPass, RenderPassDesc,
 };
+use crate::vk::{BufferDesc, MemoryLocation, Pass, PassTiming};
 use ash::vk;
 use glam::{Mat4, Vec4};
 
@@ -35,6 +35,7 @@ struct SkyPush {
 struct Ibl {
     scene: IblScene,
     env: Environment,
+    block: IblBlock,
 }
 
 /// The `ibl` frame: the lit mesh, then the skybox behind it, in one render pass.
@@ -74,10 +75,8 @@ fn create_ibl(setup: &Setup) -> Result<Box<dyn Technique>> {
     };
     let camera = env_camera();
     let exposure = setup.params.f32("exposure");
-    let mut sh = [Vec4::ZERO; 9];
-    for (i, c) in env.sh.iter().take(9).enumerate() {
-        sh[i] = c.extend(0.0);
-    }
+    // The SH coefficients are written once the environment has been computed (`prepared`).
+    let sh = [Vec4::ZERO; 9];
     let block = IblBlock {
         sh,
         eye_to_world: camera.view().inverse(),
@@ -120,12 +119,17 @@ fn create_ibl(setup: &Setup) -> Result<Box<dyn Technique>> {
         render_pass.raw,
         0,
     )?;
-    let block_buf = Buffer::with_data(
+    // Host-visible: rewritten with the SH coefficients once the set-up work completed.
+    let block_buf = Buffer::new(
         ctx,
-        bytemuck::bytes_of(&block),
-        vk::BufferUsageFlags::UNIFORM_BUFFER,
+        BufferDesc::new(
+            std::mem::size_of::<IblBlock>() as u64,
+            vk::BufferUsageFlags::UNIFORM_BUFFER,
+        )
+        .location(MemoryLocation::CpuToGpu),
         &format!("{name}.block"),
     )?;
+    block_buf.write(0, bytemuck::bytes_of(&block))?;
     let read = vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL;
     let mesh_sets = mesh_pipeline
         .layout
@@ -183,6 +187,7 @@ fn create_ibl(setup: &Setup) -> Result<Box<dyn Technique>> {
             exposure,
         },
         env,
+        block,
     }))
 }
 
@@ -232,6 +237,22 @@ impl Technique for Ibl {
             self.env.timing_report(),
             self.env.sh_report()
         ))
+    }
+    /// The environment is computed in the frame loop's set-up submission.
+    fn prepare(&mut self, frame: &mut Frame) -> Result<bool> {
+        self.env.record(frame)?;
+        Ok(true)
+    }
+    /// Its first 9 SH coefficients go into the uniform block before the first frame.
+    fn prepared(&mut self, passes: &[PassTiming]) -> Result<()> {
+        self.env.finish(passes)?;
+        for (i, c) in self.env.sh.iter().take(9).enumerate() {
+            self.block.sh[i] = c.extend(0.0);
+        }
+        self.scene._block.write(0, bytemuck::bytes_of(&self.block))
+    }
+    fn results(&self) -> Option<serde_json::Value> {
+        Some(self.env.results())
     }
 }
 

@@ -6,6 +6,7 @@ use crate::technique::{Frame, ParamKind, ParamSpec, Setup, Technique, TechniqueI
 use crate::techniques::kit::environment::Environment;
 use crate::techniques::kit::{MeshScene, SceneOptions};
 use crate::vk::Image;
+use crate::vk::PassTiming;
 use ash::vk;
 use glam::{Mat4, Vec4};
 
@@ -23,6 +24,7 @@ struct ShBlock {
 struct ShLighting {
     scene: MeshScene,
     env: Environment,
+    block: ShBlock,
 }
 
 impl Technique for ShLighting {
@@ -39,6 +41,22 @@ impl Technique for ShLighting {
             self.env.timing_report()
         ))
     }
+    /// The environment is computed in the frame loop's set-up submission.
+    fn prepare(&mut self, frame: &mut Frame) -> Result<bool> {
+        self.env.record(frame)?;
+        Ok(true)
+    }
+    /// Its SH coefficients go into the material block before the first frame.
+    fn prepared(&mut self, passes: &[PassTiming]) -> Result<()> {
+        self.env.finish(passes)?;
+        for (i, c) in self.env.sh.iter().enumerate().take(25) {
+            self.block.coeff[i] = c.extend(0.0);
+        }
+        self.scene.write_material(bytemuck::bytes_of(&self.block))
+    }
+    fn results(&self) -> Option<serde_json::Value> {
+        Some(self.env.results())
+    }
 }
 
 fn create_sh_lighting(setup: &Setup) -> Result<Box<dyn Technique>> {
@@ -50,10 +68,8 @@ fn create_sh_lighting(setup: &Setup) -> Result<Box<dyn Technique>> {
     let env = Environment::new(setup.ctx, env_size(setup, name)?, bands)?;
     let mesh = lit_mesh(setup, name)?;
     let camera = env_camera();
-    let mut coeff = [Vec4::ZERO; 25];
-    for (i, c) in env.sh.iter().enumerate() {
-        coeff[i] = c.extend(0.0);
-    }
+    // The coefficients are written once the environment has been computed (`prepared`).
+    let coeff = [Vec4::ZERO; 25];
     let per_vertex = u32::from(setup.params.text("per") == "vertex");
     let block = ShBlock {
         coeff,
@@ -79,7 +95,7 @@ fn create_sh_lighting(setup: &Setup) -> Result<Box<dyn Technique>> {
             ..SceneOptions::default()
         },
     )?;
-    Ok(Box::new(ShLighting { scene, env }))
+    Ok(Box::new(ShLighting { scene, env, block }))
 }
 
 pub(crate) const INFO: TechniqueInfo = TechniqueInfo {

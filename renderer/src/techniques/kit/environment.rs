@@ -5,19 +5,25 @@
 //! partial sums added on the host in f64) and the GGX pre-filtered specular mip chain
 //! (ch13/prefilter.comp).
 //!
+//! It is a kernel of the technique's set-up: [`Environment::new`] creates the images,
+//! pipelines and descriptor sets, [`Environment::record`] records the compute passes from the
+//! technique's `Technique::prepare` (timed by timestamps like any pass, barriers derived by the
+//! pass tracker), and [`Environment::finish`] reads the SH sums back once they completed.
+//!
 //! The Vulkan code shows cube images (CUBE_COMPATIBLE, six layers), `CUBE` views for sampling
 //! and per-mip `2D_ARRAY` views for `imageStore`, the images kept in `GENERAL` while compute
-//! passes write and read them (a global compute-write → compute-read barrier between passes),
-//! then one transition each to `SHADER_READ_ONLY_OPTIMAL` for the fragment shaders.
+//! passes write and read them (declared as compute-shader writes and reads: the tracker puts a
+//! compute-write → compute-read barrier between dispatches), then one transition each to
+//! `SHADER_READ_ONLY_OPTIMAL` for the fragment shaders.
 use crate::error::{Error, Result};
-use crate::vk::sync::global_barrier;
+use crate::technique::Frame;
+use crate::vk::pipeline::DescriptorSets;
 use crate::vk::{
-    Access, Buffer, BufferDesc, Context, Image, ImageDesc, MemoryLocation, Pipeline, Sampler,
-    SamplerDesc,
+    Access, Buffer, BufferDesc, Context, GpuTimer, Image, ImageDesc, MemoryLocation, Pass,
+    PassTiming, Pipeline, Sampler, SamplerDesc, Tracker,
 };
 use ash::vk;
 use glam::Vec3;
-use std::time::Instant;
 
 pub const ENV_FORMAT: vk::Format = vk::Format::R16G16B16A16_SFLOAT;
 /// Face size of the irradiance cube map (irradiance varies slowly).
@@ -38,42 +44,46 @@ pub struct Environment {
     pub irradiance: Image,
     pub prefiltered: Image,
     pub sampler: Sampler,
-    /// Radiance SH coefficients (rgb), index l·l + l + m, `bands`² of them.
+    /// Radiance SH coefficients (rgb), index l·l + l + m, `bands`² of them (after `finish`).
     pub sh: Vec<Vec3>,
     pub bands: u32,
-    /// (pass, wall milliseconds of its submission) in order.
-    pub timings: Vec<(&'static str, f64)>,
+    /// The GPU time of each compute pass, from its timestamps (after `finish`).
+    pub timings: Vec<PassTiming>,
+    size: u32,
+    partials: Buffer,
+    group_count: u64,
+    kernels: Kernels,
+}
+
+/// The compute pipelines and their descriptor sets.
+struct Kernels {
+    sky: (Pipeline, DescriptorSets),
+    down: (Pipeline, DescriptorSets),
+    irradiance: (Pipeline, DescriptorSets),
+    sh: (Pipeline, DescriptorSets),
+    prefilter: (Pipeline, DescriptorSets),
 }
 
 fn groups(size: u32) -> u32 {
     size.div_ceil(GROUP)
 }
 
-/// One compute pass of the precomputation.
-struct Pass {
-    name: &'static str,
-    pipeline: Pipeline,
-}
-
-impl Pass {
-    fn new(ctx: &Context, name: &'static str, shader: &str) -> Result<Pass> {
-        Ok(Pass {
-            name,
-            pipeline: Pipeline::compute(ctx, name, shader)?,
-        })
-    }
-
-    /// One descriptor set per dispatch: (sampled view or none, storage image or buffer).
-    fn sets(&self, count: u32) -> Result<crate::vk::pipeline::DescriptorSets> {
-        self.pipeline
-            .layout
-            .allocate_sets(0, count, &format!("{}.set0", self.name))
-    }
+fn kernel(
+    ctx: &Context,
+    name: &str,
+    shader: &str,
+    sets: u32,
+) -> Result<(Pipeline, DescriptorSets)> {
+    let pipeline = Pipeline::compute(ctx, name, shader)?;
+    let sets = pipeline
+        .layout
+        .allocate_sets(0, sets, &format!("{name}.set0"))?;
+    Ok((pipeline, sets))
 }
 
 impl Environment {
-    /// Computes everything for an environment of `size`² faces (a power of two ≥ 16) and
-    /// `bands` SH bands (1..=5).
+    /// Creates everything for an environment of `size`² faces (a power of two ≥ 16) and
+    /// `bands` SH bands (1..=5); nothing is computed until [`Environment::record`] runs.
     pub fn new(ctx: &Context, size: u32, bands: u32) -> Result<Environment> {
         if !(16..=1024).contains(&size) || !size.is_power_of_two() {
             return Err(Error::Parameter(format!(
@@ -109,109 +119,46 @@ impl Environment {
         let levels = environment.desc().mip_levels;
         let all_mips = environment.array_view()?;
         let general = vk::ImageLayout::GENERAL;
-        let mut timings = Vec::new();
-        let mut timed = |name: &'static str, f: &mut dyn FnMut(vk::CommandBuffer) -> Result<()>| {
-            let t0 = Instant::now();
-            ctx.one_shot(name, &mut *f)?;
-            timings.push((name, t0.elapsed().as_secs_f64() * 1e3));
-            Ok::<(), Error>(())
-        };
 
-        // 1. The sky into mip 0; every image starts in GENERAL.
-        let sky = Pass::new(ctx, "sky-cubemap", "ch13/sky-cubemap.comp")?;
-        let sky_sets = sky.sets(1)?;
-        let level0 = environment.level_view(0)?;
-        sky.pipeline
-            .layout
-            .write_image(sky_sets.first()?, 0, 0, level0, None, general)?;
-        timed("sky", &mut |cmd| {
-            for img in [&environment, &irradiance, &prefiltered] {
-                img.barrier(cmd, Access::Nothing, Access::ComputeShaderWrite);
-            }
-            sky.pipeline.bind(cmd, &sky_sets.sets);
-            sky.pipeline.push(cmd, &size)?;
-            // SAFETY: recording; the set's image is in GENERAL.
-            unsafe {
-                ctx.device()
-                    .cmd_dispatch(cmd, groups(size), groups(size), 6)
-            };
-            Ok(())
-        })?;
-
-        // 2. The mip chain, level by level.
-        let down = Pass::new(ctx, "cube-downsample", "ch13/cube-downsample.comp")?;
-        let down_sets = down.sets(levels.saturating_sub(1).max(1))?;
-        for k in 1..levels {
-            let ds = down_sets.sets[(k - 1) as usize];
-            down.pipeline
-                .layout
-                .write_image(ds, 0, 0, all_mips, Some(&sampler), general)?;
-            down.pipeline.layout.write_image(
-                ds,
-                0,
-                1,
-                environment.level_view(k)?,
-                None,
-                general,
-            )?;
-        }
-        timed("mips", &mut |cmd| {
-            down.pipeline.bind(cmd, &[]);
-            for k in 1..levels {
-                global_barrier(
-                    ctx,
-                    cmd,
-                    Access::ComputeShaderWrite,
-                    Access::ComputeShaderRead,
-                );
-                let dst = (size >> k).max(1);
-                let ds = down_sets.sets[(k - 1) as usize];
-                down.pipeline.bind(cmd, &[ds]);
-                down.pipeline.push(cmd, &[dst, k - 1])?;
-                // SAFETY: recording; level k-1 is complete (barrier above).
-                unsafe { ctx.device().cmd_dispatch(cmd, groups(dst), groups(dst), 6) };
-            }
-            Ok(())
-        })?;
-
-        // 3. Irradiance from a small mip.
-        let src_lod = (size / IRRADIANCE_SOURCE_FACE).trailing_zeros();
-        let irr = Pass::new(ctx, "irradiance", "ch13/irradiance.comp")?;
-        let irr_sets = irr.sets(1)?;
-        irr.pipeline.layout.write_image(
-            irr_sets.first()?,
+        // 1. The sky into mip 0.
+        let sky = kernel(ctx, "sky-cubemap", "ch13/sky-cubemap.comp", 1)?;
+        sky.0.layout.write_image(
+            sky.1.first()?,
             0,
             0,
-            all_mips,
-            Some(&sampler),
-            general,
-        )?;
-        irr.pipeline.layout.write_image(
-            irr_sets.first()?,
-            0,
-            1,
-            irradiance.level_view(0)?,
+            environment.level_view(0)?,
             None,
             general,
         )?;
-        timed("irradiance", &mut |cmd| {
-            global_barrier(
-                ctx,
-                cmd,
-                Access::ComputeShaderWrite,
-                Access::ComputeShaderRead,
-            );
-            irr.pipeline.bind(cmd, &irr_sets.sets);
-            irr.pipeline.push(cmd, &[IRRADIANCE_SIZE, src_lod])?;
-            let g = groups(IRRADIANCE_SIZE);
-            // SAFETY: recording; the environment's mips are complete.
-            unsafe { ctx.device().cmd_dispatch(cmd, g, g, 6) };
-            Ok(())
-        })?;
-
-        // 4. SH projection of mip 0: per-workgroup partial sums, added here.
-        let shp = Pass::new(ctx, "sh-project", "ch13/sh-project.comp")?;
-        let sh_sets = shp.sets(1)?;
+        // 2. The mip chain: one set per level, reading all mips, writing level k.
+        let down = kernel(
+            ctx,
+            "cube-downsample",
+            "ch13/cube-downsample.comp",
+            levels.saturating_sub(1).max(1),
+        )?;
+        for k in 1..levels {
+            let ds = down.1.sets[(k - 1) as usize];
+            down.0
+                .layout
+                .write_image(ds, 0, 0, all_mips, Some(&sampler), general)?;
+            down.0
+                .layout
+                .write_image(ds, 0, 1, environment.level_view(k)?, None, general)?;
+        }
+        // 3. Irradiance from a small mip.
+        let irr = kernel(ctx, "irradiance", "ch13/irradiance.comp", 1)?;
+        let ds = irr.1.first()?;
+        // After the mips the environment is only read: sampled in SHADER_READ_ONLY_OPTIMAL.
+        let read_only = vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL;
+        irr.0
+            .layout
+            .write_image(ds, 0, 0, all_mips, Some(&sampler), read_only)?;
+        irr.0
+            .layout
+            .write_image(ds, 0, 1, irradiance.level_view(0)?, None, general)?;
+        // 4. SH projection of mip 0: per-workgroup partial sums, added on the host.
+        let shp = kernel(ctx, "sh-project", "ch13/sh-project.comp", 1)?;
         let group_count = (groups(size) * groups(size) * 6) as u64;
         let partials = Buffer::new(
             ctx,
@@ -222,87 +169,204 @@ impl Environment {
             .location(MemoryLocation::GpuToCpu),
             "environment.sh-partials",
         )?;
-        shp.pipeline.layout.write_image(
-            sh_sets.first()?,
-            0,
-            0,
-            all_mips,
-            Some(&sampler),
-            general,
-        )?;
-        shp.pipeline
+        let ds = shp.1.first()?;
+        shp.0
             .layout
-            .write_buffer(sh_sets.first()?, 0, 1, &partials)?;
-        timed("sh-project", &mut |cmd| {
-            global_barrier(
-                ctx,
-                cmd,
-                Access::ComputeShaderWrite,
-                Access::ComputeShaderRead,
-            );
-            shp.pipeline.bind(cmd, &sh_sets.sets);
-            shp.pipeline.push(cmd, &[bands, 0])?;
-            // SAFETY: recording; mip 0 is complete.
-            unsafe {
-                ctx.device()
-                    .cmd_dispatch(cmd, groups(size), groups(size), 6)
-            };
-            global_barrier(ctx, cmd, Access::ComputeShaderWrite, Access::HostRead);
-            Ok(())
-        })?;
-        let sh = sum_partials(&partials, group_count, bands)?;
-
-        // 5. The pre-filtered specular chain, one mip per dispatch, then everything becomes
-        // readable by fragment shaders.
-        let pre = Pass::new(ctx, "prefilter", "ch13/prefilter.comp")?;
-        let pre_sets = pre.sets(PREFILTER_LEVELS)?;
+            .write_image(ds, 0, 0, all_mips, Some(&sampler), read_only)?;
+        shp.0.layout.write_buffer(ds, 0, 1, &partials)?;
+        // 5. The pre-filtered specular chain, one mip per dispatch.
+        let pre = kernel(ctx, "prefilter", "ch13/prefilter.comp", PREFILTER_LEVELS)?;
         for k in 0..PREFILTER_LEVELS {
-            let ds = pre_sets.sets[k as usize];
-            pre.pipeline.layout.write_image(
-                ds,
-                0,
-                0,
-                environment.view(),
-                Some(&sampler),
-                general,
-            )?;
-            pre.pipeline
+            let ds = pre.1.sets[k as usize];
+            pre.0
+                .layout
+                .write_image(ds, 0, 0, environment.view(), Some(&sampler), read_only)?;
+            pre.0
                 .layout
                 .write_image(ds, 0, 1, prefiltered.level_view(k)?, None, general)?;
         }
-        let base = size / 2;
-        timed("prefilter", &mut |cmd| {
-            for k in 0..PREFILTER_LEVELS {
-                let dst = (base >> k).max(1);
-                pre.pipeline.bind(cmd, &[pre_sets.sets[k as usize]]);
-                pre.pipeline
-                    .push(cmd, &[dst, k, PREFILTER_LEVELS, PREFILTER_SAMPLES])?;
-                // SAFETY: recording; the environment is complete.
-                unsafe { ctx.device().cmd_dispatch(cmd, groups(dst), groups(dst), 6) };
-            }
-            for img in [&environment, &irradiance, &prefiltered] {
-                img.barrier(cmd, Access::ComputeShaderWrite, Access::FragmentShaderRead);
-            }
-            Ok(())
-        })?;
         Ok(Environment {
             environment,
             irradiance,
             prefiltered,
             sampler,
-            sh,
+            sh: Vec::new(),
             bands,
-            timings,
+            timings: Vec::new(),
+            size,
+            partials,
+            group_count,
+            kernels: Kernels {
+                sky,
+                down,
+                irradiance: irr,
+                sh: shp,
+                prefilter: pre,
+            },
         })
+    }
+
+    /// Records the five compute passes (each timed and labelled); the tracker derives the
+    /// barriers from what each declares. Every image ends readable by fragment shaders.
+    pub fn record(&self, frame: &mut Frame) -> Result<()> {
+        let d = frame.ctx.device();
+        let cmd = frame.cmd;
+        let size = self.size;
+        let (env, irr, pre) = (&self.environment, &self.irradiance, &self.prefiltered);
+        let k = &self.kernels;
+
+        frame.begin(
+            Pass::new("env.sky")
+                .image(env, Access::ComputeShaderWrite)
+                .image(irr, Access::ComputeShaderWrite)
+                .image(pre, Access::ComputeShaderWrite),
+        )?;
+        k.sky.0.bind(cmd, &k.sky.1.sets);
+        k.sky.0.push(cmd, &size)?;
+        // SAFETY: recording; the set's image is in GENERAL.
+        unsafe { d.cmd_dispatch(cmd, groups(size), groups(size), 6) };
+        frame.end_pass();
+
+        let levels = env.desc().mip_levels;
+        frame.begin_pass("env.mips")?;
+        for level in 1..levels {
+            // Level k-1 must be complete before level k reads it (whole-image tracking: a
+            // compute write -> compute read|write barrier between the dispatches).
+            frame.sync(Pass::new("env.mips").image(env, Access::ComputeShaderWrite))?;
+            let dst = (size >> level).max(1);
+            k.down.0.bind(cmd, &[k.down.1.sets[(level - 1) as usize]]);
+            k.down.0.push(cmd, &[dst, level - 1])?;
+            // SAFETY: recording; level k-1 is complete (barrier above).
+            unsafe { d.cmd_dispatch(cmd, groups(dst), groups(dst), 6) };
+        }
+        frame.end_pass();
+
+        let src_lod = (size / IRRADIANCE_SOURCE_FACE).trailing_zeros();
+        frame.begin(
+            Pass::new("env.irradiance")
+                .image(env, Access::ComputeShaderRead)
+                .image(irr, Access::ComputeShaderWrite),
+        )?;
+        k.irradiance.0.bind(cmd, &k.irradiance.1.sets);
+        k.irradiance.0.push(cmd, &[IRRADIANCE_SIZE, src_lod])?;
+        let g = groups(IRRADIANCE_SIZE);
+        // SAFETY: recording; the environment's mips are complete.
+        unsafe { d.cmd_dispatch(cmd, g, g, 6) };
+        frame.end_pass();
+
+        frame.begin(
+            Pass::new("env.sh-project")
+                .image(env, Access::ComputeShaderRead)
+                .buffer(&self.partials, Access::ComputeShaderWrite),
+        )?;
+        k.sh.0.bind(cmd, &k.sh.1.sets);
+        k.sh.0.push(cmd, &[self.bands, 0])?;
+        // SAFETY: recording; mip 0 is complete.
+        unsafe { d.cmd_dispatch(cmd, groups(size), groups(size), 6) };
+        frame.end_pass();
+
+        frame.begin(
+            Pass::new("env.prefilter")
+                .image(env, Access::ComputeShaderRead)
+                .image(pre, Access::ComputeShaderWrite),
+        )?;
+        let base = size / 2;
+        for level in 0..PREFILTER_LEVELS {
+            let dst = (base >> level).max(1);
+            k.prefilter
+                .0
+                .bind(cmd, &[k.prefilter.1.sets[level as usize]]);
+            k.prefilter
+                .0
+                .push(cmd, &[dst, level, PREFILTER_LEVELS, PREFILTER_SAMPLES])?;
+            // SAFETY: recording; the environment is complete; each dispatch writes its own mip.
+            unsafe { d.cmd_dispatch(cmd, groups(dst), groups(dst), 6) };
+        }
+        frame.end_pass();
+
+        // Everything becomes readable by fragment shaders; the partial sums by the host.
+        frame.sync(
+            Pass::new("env.done")
+                .image(env, Access::FragmentShaderRead)
+                .image(irr, Access::FragmentShaderRead)
+                .image(pre, Access::FragmentShaderRead)
+                .buffer(&self.partials, Access::HostRead),
+        )?;
+        Ok(())
+    }
+
+    /// After the recorded work completed: adds the SH partial sums and keeps the timings of
+    /// the `env.*` passes.
+    pub fn finish(&mut self, passes: &[PassTiming]) -> Result<()> {
+        self.sh = sum_partials(&self.partials, self.group_count, self.bands)?;
+        self.timings = passes
+            .iter()
+            .filter(|p| p.name.starts_with("env."))
+            .cloned()
+            .collect();
+        Ok(())
+    }
+
+    /// Creates the environment and computes it at once in a one-shot submission (for tests
+    /// and tools that want the maps outside a frame loop).
+    pub fn compute(ctx: &Context, size: u32, bands: u32) -> Result<Environment> {
+        let mut env = Environment::new(ctx, size, bands)?;
+        // The frame machinery wants an output image; nothing writes this one.
+        let dummy = Image::new(
+            ctx,
+            ImageDesc::new_2d(
+                1,
+                1,
+                vk::Format::R8G8B8A8_UNORM,
+                vk::ImageUsageFlags::SAMPLED,
+            ),
+            "environment.no-output",
+        )?;
+        let mut timer = GpuTimer::new(ctx, "environment")?;
+        let mut tracker = Tracker::new();
+        ctx.one_shot("environment", |cmd| {
+            timer.reset(cmd);
+            let mut frame = Frame {
+                ctx,
+                cmd,
+                slot: 0,
+                time: 0.0,
+                extent: vk::Extent2D {
+                    width: 1,
+                    height: 1,
+                },
+                output: &dummy,
+                timer: &mut timer,
+                tracker: &mut tracker,
+            };
+            env.record(&mut frame)?;
+            timer.resolve(cmd);
+            Ok(())
+        })?;
+        let passes = timer.results()?;
+        env.finish(&passes)?;
+        Ok(env)
     }
 
     /// The costs, one line per pass, for a technique's report.
     pub fn timing_report(&self) -> String {
-        let mut s = String::from("precompute (wall ms per submission):\n");
-        for (name, ms) in &self.timings {
-            s.push_str(&format!("  {name:<12} {ms:8.2}\n"));
+        let mut s = String::from("precompute (GPU ms per pass, timestamps):\n");
+        for p in &self.timings {
+            s.push_str(&format!("  {:<16} {:8.3}\n", p.name, p.gpu_ns / 1e6));
         }
         s
+    }
+
+    /// The kernel's results as JSON: the SH coefficients and each pass's GPU time.
+    pub fn results(&self) -> serde_json::Value {
+        serde_json::json!({
+            "sh_bands": self.bands,
+            "sh_index": "l*l + l + m",
+            "sh_rgb": self.sh.iter().map(|c| [c.x, c.y, c.z]).collect::<Vec<_>>(),
+            "passes": self.timings.iter().map(|p| serde_json::json!({
+                "name": p.name, "gpu_ms": p.gpu_ns / 1e6,
+            })).collect::<Vec<_>>(),
+        })
     }
 
     /// The SH coefficients, one line each.

@@ -225,12 +225,18 @@ impl MeshScene {
                 count,
             })
         };
-        let material_buf = Buffer::with_data(
+        // Host-visible, so a technique can rewrite it once its set-up work has computed the
+        // values (see `MeshScene::write_material`).
+        let material_buf = Buffer::new(
             ctx,
-            material,
-            vk::BufferUsageFlags::UNIFORM_BUFFER,
+            crate::vk::BufferDesc::new(
+                material.len().max(16) as u64,
+                vk::BufferUsageFlags::UNIFORM_BUFFER,
+            )
+            .location(crate::vk::MemoryLocation::CpuToGpu),
             &format!("{name}.material"),
         )?;
+        material_buf.write(0, material)?;
         // One descriptor set per slot when each slot has its own uniform buffer.
         let slots = if opts.slot_uniform > 0 {
             setup.outputs.len().max(1)
@@ -302,6 +308,12 @@ impl MeshScene {
             _material: material_buf,
             _texture: texture,
         })
+    }
+
+    /// Rewrites the material block; only between frames (no frame in flight reads it), e.g.
+    /// from `Technique::prepared`.
+    pub fn write_material(&self, bytes: &[u8]) -> Result<()> {
+        self._material.write(0, bytes)
     }
 
     /// The depth buffer, when the frame loop reads it back.
