@@ -157,6 +157,26 @@ struct Slot {
     pending: Option<(u64, u64, f32, u64)>, // (timeline value, frame index, time, record ns)
 }
 
+impl Slot {
+    /// Resets the slot's pool and begins its command buffer with the timer's queries reset.
+    /// The caller guarantees no submission of this slot is pending.
+    fn begin(&mut self, d: &ash::Device) -> Result<()> {
+        // SAFETY: no command buffer of the pool is pending (the caller's guarantee).
+        unsafe {
+            d.reset_command_pool(self.pool.raw, vk::CommandPoolResetFlags::empty())
+                .call("vkResetCommandPool")?;
+            d.begin_command_buffer(
+                self.cmd,
+                &vk::CommandBufferBeginInfo::default()
+                    .flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT),
+            )
+            .call("vkBeginCommandBuffer")?;
+        }
+        self.timer.reset(self.cmd);
+        Ok(())
+    }
+}
+
 /// Whether the device can render `format` into a linear image of `extent`.
 fn in_place_supported(ctx: &Context, format: vk::Format, extent: vk::Extent2D) -> bool {
     if !ctx.unified_host_memory() {
@@ -340,16 +360,8 @@ impl FrameLoop {
     fn prepare(&mut self) -> Result<()> {
         let d = self.ctx.device();
         let s = &mut self.slots[0];
-        // SAFETY: nothing was submitted from this slot yet.
-        unsafe {
-            d.begin_command_buffer(
-                s.cmd,
-                &vk::CommandBufferBeginInfo::default()
-                    .flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT),
-            )
-            .call("vkBeginCommandBuffer")?;
-        }
-        s.timer.reset(s.cmd);
+        // Nothing was submitted from this slot yet.
+        s.begin(d)?;
         let mut frame = Frame {
             ctx: &self.ctx,
             cmd: s.cmd,
@@ -365,9 +377,7 @@ impl FrameLoop {
         // SAFETY: recording began above.
         unsafe { d.end_command_buffer(s.cmd) }.call("vkEndCommandBuffer")?;
         if !recorded {
-            // SAFETY: the buffer was never submitted; the pool is reset before reuse.
-            unsafe { d.reset_command_pool(s.pool.raw, vk::CommandPoolResetFlags::empty()) }
-                .call("vkResetCommandPool")?;
+            // Never submitted: the first frame resets the pool.
             return Ok(());
         }
         let value = self.ctx.submit(&[s.cmd])?;
@@ -451,19 +461,9 @@ impl FrameLoop {
         let t0 = Instant::now();
         let d = self.ctx.device();
         let s = &mut self.slots[slot];
-        // SAFETY: the slot's previous submission has completed (harvested) and the host has
-        // released its output (gate).
-        unsafe {
-            d.reset_command_pool(s.pool.raw, vk::CommandPoolResetFlags::empty())
-                .call("vkResetCommandPool")?;
-            d.begin_command_buffer(
-                s.cmd,
-                &vk::CommandBufferBeginInfo::default()
-                    .flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT),
-            )
-            .call("vkBeginCommandBuffer")?;
-        }
-        s.timer.reset(s.cmd);
+        // The slot's previous submission has completed (harvested) and the host has released
+        // its output (gate).
+        s.begin(d)?;
         let mut frame = Frame {
             ctx: &self.ctx,
             cmd: s.cmd,
