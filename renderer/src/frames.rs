@@ -391,6 +391,15 @@ impl FrameLoop {
         self.technique.prepared(&self.setup_passes)
     }
 
+    /// Where the GPU got to in the last frame recorded in `slot`, from its crash markers (what
+    /// a lost device reports; after a completed frame, "after '<last pass>'").
+    pub fn pass_reached(&self, slot: usize) -> String {
+        self.slots
+            .get(slot)
+            .map(|s| s.timer.running_pass())
+            .unwrap_or_else(|| format!("no slot {slot}"))
+    }
+
     /// Timings of the technique's set-up work (`Technique::prepare`), if it had any.
     pub fn setup_passes(&self) -> &[PassTiming] {
         &self.setup_passes

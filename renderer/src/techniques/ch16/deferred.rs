@@ -13,11 +13,11 @@
 //! - `subpasses`: ONE render pass with two subpasses. The G-buffer images are color attachments
 //!   of subpass 0 and input attachments (`subpassLoad`) of subpass 1, joined by a BY_REGION
 //!   subpass dependency; they are never stored (STORE_OP_DONT_CARE), which is what lets a tiler
-//!   keep them on chip.
-//! - `passes`: two render passes. The G-buffer is stored, then sampled (`texelFetch`); the
-//!   barrier between them (color-attachment write -> fragment-shader read, with the layout
-//!   change) is derived by the pass tracker from the lighting pass's declared reads
-//!   (`ashlar explain deferred --set path=passes` prints it).
+//!   keep them on chip. (With the transparency trick, a composite render pass follows.)
+//! - `passes`: two render passes (three with the transparency trick). The G-buffer is stored,
+//!   then sampled (`texelFetch`); the barrier between them (color-attachment write ->
+//!   fragment-shader read, with the layout change) is derived by the pass tracker from the
+//!   lighting pass's declared reads (`ashlar explain deferred --set path=passes` prints it).
 //!
 //! Lighting (`--set lighting=...`): `fullscreen` draws one triangle whose fragment shader loops
 //! over every light (a storage buffer); `volumes` draws, per light, a sphere circumscribing its
@@ -25,6 +25,38 @@
 //! the depth test up and front faces down (Fig. 16.35), then the lit pass on back faces where
 //! the stencil is non-zero, adding by blending and zeroing the stencil for the next light. The
 //! light's falloff is exactly zero at its radius, so both give the same image.
+//!
+//! Transparency (`--set transparency=on`, the book's trick at the end of 16.13): after the opaque
+//! scene the geometry pass draws a transparent sphere (`alpha`, its own colour) whose fragments
+//! are discarded on even rows (`gl_FragCoord.y`, rows counted from the top), so the G-buffer
+//! holds the transparent surface on odd rows and the opaque surface behind it on even rows. Its
+//! own pipeline carries the discard, so the opaque draws keep their early depth test. Alpha is
+//! kept in the G-buffer: layouts A and B put it in the normal target's free w (1 on opaque
+//! surfaces); layout C has no free channel, so its k_s channel holds k_s >= 0 on opaque surfaces
+//! and -alpha on the transparent one (whose k_s is then the constant `TRANSPARENT_KS`, as the
+//! book lets k_s share its channel with a material index). Layout A stores no colour: alpha < 1
+//! also marks the transparent material, whose colour comes from the `View` block. The lighting
+//! lights every pixel as usual, but into a lit image (RGBA at the G-buffer's precision) instead
+//! of the output, with the G-buffer's alpha in its alpha channel — the book's composite reads
+//! `c.a` from that colour map. A composite pass then blends each pixel c (alpha a) with its
+//! neighbour c2 (alpha a2) ONE ROW UP THE SCREEN, which has the other parity: mix(c, c2, a2) if
+//! a2 < 1 - EPS (c2 is the transparent surface over c), else mix(c2, c, a) if a < 1 - EPS,
+//! else c. The book's (0, 1) offset is in OpenGL's y-up window coordinates, i.e. the pixel
+//! above; in Vulkan's y-down framebuffer that is (0, -1). Its formulas are right (GLSL's
+//! mix(x, y, t) = x(1 - t) + yt puts weight alpha on the transparent colour either way); its
+//! listing drops the final `else` (ERRATUM in ch16/composite.frag).
+//!
+//! The composite is a render pass of its own on both paths. `subpassLoad` reads only the
+//! fragment's own pixel (and a BY_REGION dependency promises no more), but the composite needs
+//! the pixel above, so a third subpass cannot read it as an input attachment. A third subpass
+//! could sample the lit image through a descriptor with a non-BY_REGION dependency, but that
+//! forces the whole lit image out of tile memory between subpasses — a render-pass boundary in
+//! all but name — so the code says so plainly: the lit image is stored and sampled
+//! (`texelFetch`), and the composite declares `Access::FragmentShaderRead` on it, from which
+//! the tracker derives the barrier (`ashlar explain deferred --set transparency=on`). Because
+//! alpha travels in the lit image, the G-buffer itself stays transient on the subpasses path.
+//! `transparency=interlaced` (debug) runs the same passes with the composite copying the lit
+//! image, alpha included, so the two rows it blends can be seen (and tested).
 use crate::error::{Error, Result};
 use crate::lighting::deferred::{book_lights, light_sphere_scale, lights_to_gpu, GpuLight};
 use crate::mesh::Mesh;
@@ -47,12 +79,32 @@ pub const GROUND_Y: f32 = -1.3;
 const GROUND_HALF: f32 = 6.0;
 /// Seed of the deterministic lights.
 pub const LIGHT_SEED: u32 = 16;
+/// The transparent sphere of the transparency trick (world units): in front of the knot, over
+/// the knot and the ground.
+pub const TRANSPARENT_CENTER: Vec3 = Vec3::new(-0.6, 0.25, 2.3);
+pub const TRANSPARENT_RADIUS: f32 = 0.7;
+/// Its diffuse colour, and its (k_s, power) in layouts B and C (ch16/view.glsl); layout A shades
+/// every surface with k_s 0.7 and power 40.
+pub const TRANSPARENT_ALBEDO: Vec3 = Vec3::new(0.25, 0.55, 1.0);
+pub const TRANSPARENT_SPECULAR: (f32, f32) = (0.7, 70.0);
+const TRANSPARENT_SLICES: u32 = 128;
+const TRANSPARENT_STACKS: u32 = 64;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Layout {
     A,
     B,
     C,
+}
+
+/// `--set transparency=...`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Transparency {
+    Off,
+    /// The book's trick: the transparent sphere on odd rows, then the composite pass.
+    On,
+    /// The same G-buffer and lighting, the composite copying the lit image (alpha included).
+    Interlaced,
 }
 
 /// The camera: y up, looking down at the knot on the ground.
@@ -120,6 +172,8 @@ struct LightPush {
 struct ViewBlock {
     inv_proj: Mat4,
     params: [f32; 4],
+    /// The transparent surface: rgb colour, alpha.
+    transparent: [f32; 4],
 }
 
 #[repr(C)]
@@ -127,6 +181,13 @@ struct ViewBlock {
 struct Transform {
     mvp: Mat4,
     mv: Mat4,
+}
+
+/// Push constants of ch16/composite.frag.
+#[repr(C)]
+#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+struct CompositePush {
+    blend: u32,
 }
 
 /// The lighting pipelines: one full-screen pass, or the volumes' three.
@@ -151,6 +212,22 @@ struct Volumes {
     sphere_index_count: u32,
 }
 
+/// The transparency trick: the transparent sphere's G-buffer pipeline and draw, the lit image
+/// the lighting pass writes instead of the output, and the composite pass that reads it.
+struct Trick {
+    geometry: Pipeline,
+    geometry_sets: DescriptorSets,
+    first_index: u32,
+    index_count: u32,
+    lit: Image,
+    pass: RenderPass,
+    /// One per slot, over the outputs.
+    fbs: Vec<Framebuffer>,
+    pipeline: Pipeline,
+    sets: DescriptorSets,
+    blend: bool,
+}
+
 struct Deferred {
     subpasses: bool,
     gbuffer: Vec<Image>,
@@ -159,8 +236,9 @@ struct Deferred {
     main_pass: RenderPass,
     /// passes: the lighting pass.
     light_pass: Option<RenderPass>,
-    /// subpasses: one per slot; passes: one (no output in it).
+    /// subpasses: one per slot (one over the lit image with the trick); passes: one.
     main_fbs: Vec<Framebuffer>,
+    /// passes: one per slot (one over the lit image with the trick).
     light_fbs: Vec<Framebuffer>,
     geometry: Pipeline,
     lighting: Lighting,
@@ -174,6 +252,7 @@ struct Deferred {
     ground_indices: u32,
     camera: Camera,
     aspect: f32,
+    trick: Option<Trick>,
 }
 
 fn stencil_depth_format(setup: &Setup) -> Result<vk::Format> {
@@ -198,6 +277,25 @@ fn stencil_depth_format(setup: &Setup) -> Result<vk::Format> {
     Err(Error::Unsupported(
         "deferred: lighting=volumes needs a depth/stencil format (D32_SFLOAT_S8_UINT or D24_UNORM_S8_UINT)".into(),
     ))
+}
+
+fn check_blendable(setup: &Setup, format: vk::Format) -> Result<()> {
+    // SAFETY: a plain query on a valid physical device.
+    let props = unsafe {
+        setup
+            .ctx
+            .instance()
+            .get_physical_device_format_properties(setup.ctx.physical_device(), format)
+    };
+    if props.optimal_tiling_features.contains(
+        vk::FormatFeatureFlags::COLOR_ATTACHMENT_BLEND | vk::FormatFeatureFlags::SAMPLED_IMAGE,
+    ) {
+        Ok(())
+    } else {
+        Err(Error::Unsupported(format!(
+            "deferred: lighting=volumes with transparency adds lights into a {format:?} image, which this device cannot blend or sample"
+        )))
+    }
 }
 
 fn stencil_op(
@@ -233,6 +331,18 @@ fn create_deferred(setup: &Setup) -> Result<Box<dyn Technique>> {
         .ok_or_else(|| Error::Parameter(format!("{name}: lights must be 1..=1024")))?;
     // Layout C with a full-screen pass reads z from the depth buffer (16.31).
     let depth_z = layout == Layout::C && !volumes;
+    let transparency = match p.text("transparency") {
+        "on" => Transparency::On,
+        "interlaced" => Transparency::Interlaced,
+        _ => Transparency::Off,
+    };
+    let trick = transparency != Transparency::Off;
+    let alpha = p.f32("alpha");
+    if !(0.05..=0.95).contains(&alpha) {
+        return Err(Error::Parameter(format!(
+            "{name}: alpha must be in 0.05..=0.95"
+        )));
+    }
 
     // --- Images: the G-buffer targets and the depth (+ stencil) buffer.
     let gformat = if p.text("gbuffer") == "32f" {
@@ -278,6 +388,24 @@ fn create_deferred(setup: &Setup) -> Result<Box<dyn Technique>> {
         ImageDesc::new_2d(w, h, depth_format, depth_usage),
         &format!("{name}.depth"),
     )?;
+    // The trick's lit image, at the G-buffer's precision: colour and the G-buffer's alpha.
+    if trick && volumes {
+        check_blendable(setup, gformat)?;
+    }
+    let lit = trick
+        .then(|| {
+            Image::new(
+                ctx,
+                ImageDesc::new_2d(
+                    w,
+                    h,
+                    gformat,
+                    vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::SAMPLED,
+                ),
+                &format!("{name}.lit"),
+            )
+        })
+        .transpose()?;
 
     // --- Render passes. The G-buffer's state between frames: read by the lighting (input
     // attachment or sampled); the depth's: the lighting's depth/stencil use, or its read.
@@ -320,9 +448,19 @@ fn create_deferred(setup: &Setup) -> Result<Box<dyn Technique>> {
         }
     };
     let clear = [0.02, 0.025, 0.04, 1.0];
+    // What the lighting writes: the output, or the trick's lit image. The composite pass read
+    // the lit image last (the previous frame); the lighting pass leaves it as written, and the
+    // composite pass declares its read, from which the tracker derives the barrier.
+    let light_target = || {
+        if trick {
+            Attachment::color("lit", gformat, clear).before(Access::FragmentShaderRead)
+        } else {
+            setup.output_attachment(clear)
+        }
+    };
     let (main_pass, light_pass) = if subpasses {
-        // Attachments: 0 output, 1.. G-buffer, last depth.
-        let mut attachments = vec![setup.output_attachment(clear)];
+        // Attachments: 0 output (or lit), 1.. G-buffer, last depth.
+        let mut attachments = vec![light_target()];
         attachments.extend((0..targets).map(gbuffer_attachment));
         attachments.push(depth_attachment);
         let d = targets + 1;
@@ -380,7 +518,7 @@ fn create_deferred(setup: &Setup) -> Result<Box<dyn Technique>> {
             ctx,
             RenderPassDesc::single(&format!("{name}.gbuffer"), attachments),
         )?;
-        let mut attachments = vec![setup.output_attachment(clear)];
+        let mut attachments = vec![light_target()];
         if volumes {
             attachments.push(
                 Attachment::depth("depth", depth_format)
@@ -400,16 +538,33 @@ fn create_deferred(setup: &Setup) -> Result<Box<dyn Technique>> {
         (g, Some(l))
     };
     let light_subpass = u32::from(subpasses);
+    // The trick's composite: a render pass of its own even on the subpasses path, because it
+    // reads the pixel above (see the module doc).
+    let composite_pass = trick
+        .then(|| {
+            RenderPass::new(
+                ctx,
+                RenderPassDesc::single(
+                    &format!("{name}.composite"),
+                    vec![setup.output_attachment(clear)],
+                ),
+            )
+        })
+        .transpose()?;
 
     // --- Framebuffers.
     let gviews: Vec<vk::ImageView> = gbuffer.iter().map(|g| g.view()).collect();
+    // The lighting's colour target: one per slot (the outputs), or the one lit image.
+    let light_views: Vec<vk::ImageView> = match &lit {
+        Some(l) => vec![l.view()],
+        None => setup.outputs.iter().map(|o| o.view()).collect(),
+    };
     let (main_fbs, light_fbs) = if subpasses {
-        let fbs = setup
-            .outputs
+        let fbs = light_views
             .iter()
             .enumerate()
             .map(|(i, o)| {
-                let mut views = vec![o.view()];
+                let mut views = vec![*o];
                 views.extend(&gviews);
                 views.push(depth.view());
                 main_pass.framebuffer(&views, setup.extent, &format!("{name}.fb{i}"))
@@ -423,12 +578,11 @@ fn create_deferred(setup: &Setup) -> Result<Box<dyn Technique>> {
         let lp = light_pass
             .as_ref()
             .ok_or_else(|| Error::Pipeline(format!("{name}: no lighting pass")))?;
-        let fbs = setup
-            .outputs
+        let fbs = light_views
             .iter()
             .enumerate()
             .map(|(i, o)| {
-                let mut views = vec![o.view()];
+                let mut views = vec![*o];
                 if volumes {
                     views.push(depth.view());
                 }
@@ -468,6 +622,16 @@ fn create_deferred(setup: &Setup) -> Result<Box<dyn Technique>> {
         .map_err(|_| Error::Parameter(format!("{name}: mesh too large")))?;
     vertices.extend_from_slice(&ground.vertices);
     indices.extend(ground.indices.iter().map(|i| i + base));
+    // The trick's transparent sphere after them (drawn translated to TRANSPARENT_CENTER).
+    let sphere_first = indices.len();
+    if trick {
+        let sphere = Mesh::sphere(TRANSPARENT_RADIUS, TRANSPARENT_SLICES, TRANSPARENT_STACKS);
+        let base = u32::try_from(vertices.len())
+            .map_err(|_| Error::Parameter(format!("{name}: mesh too large")))?;
+        vertices.extend_from_slice(&sphere.vertices);
+        indices.extend(sphere.indices.iter().map(|i| i + base));
+    }
+    let sphere_count = indices.len() - sphere_first;
     let scene = Mesh {
         name: "deferred-scene".into(),
         vertices,
@@ -504,6 +668,7 @@ fn create_deferred(setup: &Setup) -> Result<Box<dyn Technique>> {
     let view_block = ViewBlock {
         inv_proj: proj.inverse(),
         params: [camera.near, camera.far, w as f32, h as f32],
+        transparent: TRANSPARENT_ALBEDO.extend(alpha).to_array(),
     };
     let view = Buffer::with_data(
         ctx,
@@ -519,7 +684,7 @@ fn create_deferred(setup: &Setup) -> Result<Box<dyn Technique>> {
         Layout::C => format!("ch16/light-c-stored-{path_name}.frag"),
         _ => format!("ch16/light-{layout_name}-{path_name}.frag"),
     };
-    let sampler = (!subpasses)
+    let sampler = (!subpasses || trick)
         .then(|| {
             Sampler::new(
                 ctx,
@@ -532,6 +697,8 @@ fn create_deferred(setup: &Setup) -> Result<Box<dyn Technique>> {
             )
         })
         .transpose()?;
+    // Input attachments take no sampler.
+    let g_sampler = if subpasses { None } else { sampler.as_ref() };
     let rp = light_pass.as_ref().unwrap_or(&main_pass);
     let write_sets = |pipeline: &Pipeline, label: &str| -> Result<DescriptorSets> {
         let sets = pipeline
@@ -553,7 +720,7 @@ fn create_deferred(setup: &Setup) -> Result<Box<dyn Technique>> {
                     0,
                     i as u32,
                     g.view(),
-                    sampler.as_ref(),
+                    g_sampler,
                     vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
                 )?;
             }
@@ -564,7 +731,7 @@ fn create_deferred(setup: &Setup) -> Result<Box<dyn Technique>> {
                 0,
                 3,
                 depth.view(),
-                sampler.as_ref(),
+                g_sampler,
                 vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
             )?;
         }
@@ -672,6 +839,85 @@ fn create_deferred(setup: &Setup) -> Result<Box<dyn Technique>> {
     let count = |n: usize| {
         u32::try_from(n).map_err(|_| Error::Parameter(format!("{name}: mesh too large")))
     };
+
+    // --- The trick: the transparent surface's G-buffer writer (the opaque one has no discard,
+    // so its depth test stays early), and the composite pipeline reading the lit image.
+    let trick = match (lit, composite_pass) {
+        (Some(lit), Some(pass)) => {
+            let geometry = Pipeline::graphics(
+                ctx,
+                &GraphicsPipelineDesc::new(
+                    &format!("{name}.geometry.transparent"),
+                    &[
+                        "ch16/gbuffer.vert",
+                        &format!("ch16/gbuffer-{layout_name}-transparent.frag"),
+                    ],
+                )
+                .vertex(VertexLayout::mesh())
+                .cull(vk::CullModeFlags::BACK)
+                .depth()
+                .blend(vec![Blend::Opaque; targets]),
+                main_pass.raw,
+                0,
+            )?;
+            let geometry_sets = geometry.layout.allocate_sets(
+                0,
+                1,
+                &format!("{name}.geometry.transparent.set0"),
+            )?;
+            geometry
+                .layout
+                .write_buffer(geometry_sets.first()?, 0, 5, &view)?;
+            let fbs = setup
+                .outputs
+                .iter()
+                .enumerate()
+                .map(|(i, o)| {
+                    pass.framebuffer(
+                        &[o.view()],
+                        setup.extent,
+                        &format!("{name}.composite.fb{i}"),
+                    )
+                })
+                .collect::<Result<Vec<_>>>()?;
+            let pipeline = Pipeline::graphics(
+                ctx,
+                &GraphicsPipelineDesc::new(
+                    &format!("{name}.composite"),
+                    &["common/fullscreen.vert", "ch16/composite.frag"],
+                ),
+                pass.raw,
+                0,
+            )?;
+            let sets = pipeline
+                .layout
+                .allocate_sets(0, 1, &format!("{name}.composite.set0"))?;
+            let s = sampler
+                .as_ref()
+                .ok_or_else(|| Error::Pipeline(format!("{name}: no sampler for the composite")))?;
+            pipeline.layout.write_image(
+                sets.first()?,
+                0,
+                0,
+                lit.view(),
+                Some(s),
+                vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
+            )?;
+            Some(Trick {
+                geometry,
+                geometry_sets,
+                first_index: count(sphere_first)?,
+                index_count: count(sphere_count)?,
+                lit,
+                pass,
+                fbs,
+                pipeline,
+                sets,
+                blend: transparency == Transparency::On,
+            })
+        }
+        _ => None,
+    };
     Ok(Box::new(Deferred {
         subpasses,
         gbuffer,
@@ -692,6 +938,7 @@ fn create_deferred(setup: &Setup) -> Result<Box<dyn Technique>> {
         ground_indices: count(ground.indices.len())?,
         camera,
         aspect,
+        trick,
     }))
 }
 
@@ -717,6 +964,46 @@ impl Deferred {
             // SAFETY: as above; firstInstance carries the material index.
             unsafe { d.cmd_draw_indexed(frame.cmd, count, 1, first, 0, material) };
         }
+        if let Some(t) = &self.trick {
+            // After the opaque scene, depth-tested against it: on odd rows its front faces
+            // replace the G-buffer where they are nearer; even rows keep the surface behind.
+            t.geometry.bind(frame.cmd, &t.geometry_sets.sets);
+            let mv = view * Mat4::from_translation(TRANSPARENT_CENTER);
+            t.geometry
+                .push(frame.cmd, &Transform { mvp: proj * mv, mv })?;
+            // SAFETY: as above (the buffers stay bound across the pipeline change).
+            unsafe { d.cmd_draw_indexed(frame.cmd, t.index_count, 1, t.first_index, 0, 2) };
+        }
+        Ok(())
+    }
+
+    /// The trick's composite pass: reads the lit image (the declared read from which the
+    /// tracker derives its barrier) and writes this slot's output.
+    fn composite(&self, frame: &mut Frame) -> Result<()> {
+        let Some(t) = &self.trick else {
+            return Ok(());
+        };
+        let output = frame.output;
+        let fb = t.fbs.get(frame.slot).ok_or_else(|| {
+            Error::Parameter(format!("deferred: no framebuffer for slot {}", frame.slot))
+        })?;
+        frame.begin(
+            Pass::new("composite")
+                .image(&t.lit, Access::FragmentShaderRead)
+                .render_pass(&t.pass, &[output]),
+        )?;
+        t.pass.begin(frame.cmd, fb);
+        t.pipeline.bind(frame.cmd, &t.sets.sets);
+        t.pipeline.push(
+            frame.cmd,
+            &CompositePush {
+                blend: u32::from(t.blend),
+            },
+        )?;
+        // SAFETY: inside the composite pass; three vertices from gl_VertexIndex.
+        unsafe { frame.ctx.device().cmd_draw(frame.cmd, 3, 1, 0, 0) };
+        t.pass.end(frame.cmd);
+        frame.end_pass();
         Ok(())
     }
 
@@ -783,13 +1070,17 @@ impl Deferred {
 
 impl Technique for Deferred {
     fn record(&mut self, frame: &mut Frame) -> Result<()> {
-        let output = frame.output;
+        // The lighting writes the output, or the trick's one lit image.
+        let (target, slot) = match &self.trick {
+            Some(t) => (&t.lit, 0),
+            None => (frame.output, frame.slot),
+        };
         let g: Vec<&Image> = self.gbuffer.iter().collect();
         if self.subpasses {
-            let fb = self.main_fbs.get(frame.slot).ok_or_else(|| {
+            let fb = self.main_fbs.get(slot).ok_or_else(|| {
                 Error::Parameter(format!("deferred: no framebuffer for slot {}", frame.slot))
             })?;
-            let mut images = vec![output];
+            let mut images = vec![target];
             images.extend(&g);
             images.push(&self.depth);
             frame.begin(Pass::new("gbuffer+lighting").render_pass(&self.main_pass, &images))?;
@@ -805,13 +1096,13 @@ impl Technique for Deferred {
             self.draw_lighting(frame)?;
             self.main_pass.end(frame.cmd);
             frame.end_pass();
-            return Ok(());
+            return self.composite(frame);
         }
         let light_pass = self
             .light_pass
             .as_ref()
             .ok_or_else(|| Error::Pipeline("deferred: no lighting pass".into()))?;
-        let fb = self.light_fbs.get(frame.slot).ok_or_else(|| {
+        let fb = self.light_fbs.get(slot).ok_or_else(|| {
             Error::Parameter(format!("deferred: no framebuffer for slot {}", frame.slot))
         })?;
         let mut images = g.clone();
@@ -828,7 +1119,7 @@ impl Technique for Deferred {
             pass = pass.image(gi, Access::FragmentShaderRead);
         }
         let volumes = matches!(self.lighting, Lighting::Volumes(_));
-        let mut attachments = vec![output];
+        let mut attachments = vec![target];
         if volumes {
             attachments.push(&self.depth);
         } else if self
@@ -844,7 +1135,7 @@ impl Technique for Deferred {
         self.draw_lighting(frame)?;
         light_pass.end(frame.cmd);
         frame.end_pass();
-        Ok(())
+        self.composite(frame)
     }
 }
 
@@ -865,7 +1156,7 @@ const fn choice(
 pub(crate) const INFO: TechniqueInfo = TechniqueInfo {
     name: "deferred",
     section: "16.13",
-    description: "deferred shading: the book's G-buffer layouts A, B, C written by a geometry pass, many point lights by a full-screen pass or light volumes with the stencil pass of Fig. 16.35, as subpasses of one render pass or as separate passes; time turns the knot",
+    description: "deferred shading: the book's G-buffer layouts A, B, C written by a geometry pass, many point lights by a full-screen pass or light volumes with the stencil pass of Fig. 16.35, as subpasses of one render pass or as separate passes; optionally the book's transparency trick (a transparent sphere on alternate G-buffer rows and a composite pass); time turns the knot",
     params: &[
         choice("layout", &["a", "b", "c"], "c", "G-buffer layout (Figs. 16.31, 16.32, 16.34)"),
         ParamSpec {
@@ -892,6 +1183,21 @@ pub(crate) const INFO: TechniqueInfo = TechniqueInfo {
             "16f",
             "G-buffer precision: RGBA16F (the book's) or RGBA32F",
         ),
+        choice(
+            "transparency",
+            &["off", "on", "interlaced"],
+            "off",
+            "the book's transparency trick: a transparent sphere on odd rows of the G-buffer, blended with the row above by a composite pass; interlaced: the lit image before blending (debug)",
+        ),
+        ParamSpec {
+            name: "alpha",
+            kind: ParamKind::Float {
+                min: 0.05,
+                max: 0.95,
+            },
+            default: "0.5",
+            help: "opacity of the transparent sphere (transparency=on)",
+        },
     ],
     features: &[],
     create: create_deferred,

@@ -3,6 +3,7 @@ mod deferred;
 
 pub use deferred::{
     deferred_camera, ground_albedo, ground_mesh, knot_model, GROUND_SPECULAR, GROUND_Y, LIGHT_SEED,
+    TRANSPARENT_ALBEDO, TRANSPARENT_CENTER, TRANSPARENT_RADIUS, TRANSPARENT_SPECULAR,
 };
 
 use crate::technique::TechniqueInfo;
