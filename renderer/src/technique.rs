@@ -289,6 +289,16 @@ pub trait Technique {
     }
 }
 
+/// Whether a technique's output pass can be multisampled (`--msaa 2|4|8`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Msaa {
+    /// Its color and depth attachments are multisampled and resolved into the output in the
+    /// render pass.
+    Yes,
+    /// It renders single-sampled whatever `--msaa` says, for this reason.
+    No(&'static str),
+}
+
 /// A registered technique.
 #[derive(Clone, Copy)]
 pub struct TechniqueInfo {
@@ -298,6 +308,8 @@ pub struct TechniqueInfo {
     pub section: &'static str,
     pub description: &'static str,
     pub params: &'static [ParamSpec],
+    /// Whether `--msaa` applies to its output pass, or why not.
+    pub msaa: Msaa,
     /// Optional device features it cannot run without: on a device that lacks one it is
     /// listed as unavailable, naming the feature, and the tests skip it saying so.
     pub features: &'static [Feature],
@@ -351,6 +363,7 @@ mod tests {
             section: "14.2",
             description: "test",
             params: &[],
+            msaa: Msaa::Yes,
             features: &[Feature::GeometryShader, Feature::TransformFeedback],
             create: never,
         };

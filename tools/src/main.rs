@@ -189,6 +189,7 @@ fn list(as_json: bool) {
                     "name": t.name, "section": t.section, "description": t.description,
                     "params": t.params.iter().map(|p| json!({"name": p.name, "default": p.default, "help": p.help, "kind": kind_json(p.kind)})).collect::<Vec<_>>(),
                     "features": t.features.iter().map(|f| f.name()).collect::<Vec<_>>(),
+                    "msaa": match t.msaa { renderer::technique::Msaa::Yes => json!(true), renderer::technique::Msaa::No(why) => json!(why) },
                 })
             })
             .collect();
@@ -200,6 +201,9 @@ fn list(as_json: bool) {
         if !t.features.is_empty() {
             let n: Vec<&str> = t.features.iter().map(|f| f.name()).collect();
             println!("    needs device features: {}", n.join(", "));
+        }
+        if let renderer::technique::Msaa::No(why) = t.msaa {
+            println!("    --msaa does not apply: {why}");
         }
         for p in t.params {
             let d = if p.default.is_empty() {
@@ -227,7 +231,7 @@ fn info(cli: &Cli, as_json: bool) -> Result<(), Failure> {
                 "index": d.index, "name": d.name, "type": d.device_type, "api": d.api_version,
                 "driver": d.driver_name, "driver_info": d.driver_info, "vendor_id": d.vendor_id, "device_id": d.device_id,
                 "selected": d.selected,
-                "features": d.features.list().iter().map(|(n, on)| (n.to_string(), json!(on))).collect::<serde_json::Map<_, _>>(),
+                "features": d.features.list_all().iter().map(|(n, on)| (n.to_string(), json!(on))).collect::<serde_json::Map<_, _>>(),
                 "limits": d.limits.iter().map(|(n, v)| (n.to_string(), json!(v))).collect::<serde_json::Map<_, _>>(),
             })).collect::<Vec<_>>(),
         });

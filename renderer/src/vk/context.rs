@@ -40,7 +40,14 @@ pub struct Features {
     pub wide_lines: bool,
     pub transform_feedback: bool,
     /// Storage-buffer writes from vertex shaders (used to read back GPU-skinned vertices).
+    /// Also covers tessellation and geometry shaders (vertexPipelineStoresAndAtomics).
     pub vertex_pipeline_stores: bool,
+    /// Storage-buffer/image writes and atomics from fragment shaders
+    /// (fragmentStoresAndAtomics).
+    pub fragment_stores: bool,
+    /// Geometry shaders may emit to more than one vertex stream for transform feedback
+    /// (VkPhysicalDeviceTransformFeedbackFeaturesEXT::geometryStreams).
+    pub geometry_streams: bool,
 }
 
 /// One optional device feature, as a technique declares it needs it.
@@ -55,6 +62,8 @@ pub enum Feature {
     WideLines,
     TransformFeedback,
     VertexPipelineStores,
+    FragmentStores,
+    GeometryStreams,
 }
 
 impl Feature {
@@ -70,6 +79,8 @@ impl Feature {
             Feature::WideLines => "wideLines",
             Feature::TransformFeedback => "VK_EXT_transform_feedback",
             Feature::VertexPipelineStores => "vertexPipelineStoresAndAtomics",
+            Feature::FragmentStores => "fragmentStoresAndAtomics",
+            Feature::GeometryStreams => "geometryStreams",
         }
     }
 }
@@ -87,6 +98,8 @@ impl Features {
             Feature::WideLines => self.wide_lines,
             Feature::TransformFeedback => self.transform_feedback,
             Feature::VertexPipelineStores => self.vertex_pipeline_stores,
+            Feature::FragmentStores => self.fragment_stores,
+            Feature::GeometryStreams => self.geometry_streams,
         }
     }
 
@@ -105,6 +118,15 @@ impl Features {
                 self.vertex_pipeline_stores,
             ),
         ]
+    }
+
+    /// Every optional feature with its state: [`Features::list`] and the features added after
+    /// it (fragment stores, geometry streams).
+    pub fn list_all(&self) -> Vec<(&'static str, bool)> {
+        let mut all = self.list().to_vec();
+        all.push(("fragmentStoresAndAtomics", self.fragment_stores));
+        all.push(("geometryStreams", self.geometry_streams));
+        all
     }
 }
 
@@ -155,6 +177,10 @@ pub(crate) struct Shared {
     pub(crate) features: Features,
     pub(crate) device: ash::Device,
     pub(crate) debug_device: Option<ash::ext::debug_utils::Device>,
+    /// VK_EXT_transform_feedback's device functions, where the extension is enabled.
+    transform_feedback: Option<ash::ext::transform_feedback::Device>,
+    transform_feedback_properties:
+        Option<vk::PhysicalDeviceTransformFeedbackPropertiesEXT<'static>>,
     pub(crate) queue: Mutex<vk::Queue>,
     pub(crate) queue_family: u32,
     pub(crate) allocator: std::mem::ManuallyDrop<AllocatorBackend>,
@@ -367,6 +393,12 @@ fn query_features(instance: &ash::Instance, physical: vk::PhysicalDevice) -> (Fe
             wide_lines: base.wide_lines == vk::TRUE,
             transform_feedback: has_xfb && xfb.transform_feedback == vk::TRUE,
             vertex_pipeline_stores: base.vertex_pipeline_stores_and_atomics == vk::TRUE,
+            fragment_stores: base.fragment_stores_and_atomics == vk::TRUE,
+            // Streams only mean something with geometry shaders and transform feedback.
+            geometry_streams: has_xfb
+                && xfb.transform_feedback == vk::TRUE
+                && xfb.geometry_streams == vk::TRUE
+                && base.geometry_shader == vk::TRUE,
         },
         v12.timeline_semaphore == vk::TRUE,
     )
@@ -610,10 +642,12 @@ impl Context {
             .pipeline_statistics_query(features.pipeline_statistics_query)
             .multi_draw_indirect(features.multi_draw_indirect)
             .wide_lines(features.wide_lines)
-            .vertex_pipeline_stores_and_atomics(features.vertex_pipeline_stores);
+            .vertex_pipeline_stores_and_atomics(features.vertex_pipeline_stores)
+            .fragment_stores_and_atomics(features.fragment_stores);
         let mut v12 = vk::PhysicalDeviceVulkan12Features::default().timeline_semaphore(true);
         let mut xfb = vk::PhysicalDeviceTransformFeedbackFeaturesEXT::default()
-            .transform_feedback(features.transform_feedback);
+            .transform_feedback(features.transform_feedback)
+            .geometry_streams(features.geometry_streams);
         let mut device_exts: Vec<*const c_char> = Vec::new();
         if features.transform_feedback {
             device_exts.push(ash::ext::transform_feedback::NAME.as_ptr());
@@ -657,6 +691,18 @@ impl Context {
         let debug_device = debug_instance
             .as_ref()
             .map(|_| ash::ext::debug_utils::Device::new(&instance, &device));
+        let transform_feedback = features
+            .transform_feedback
+            .then(|| ash::ext::transform_feedback::Device::new(&instance, &device));
+        let transform_feedback_properties = features.transform_feedback.then(|| {
+            let mut xp = vk::PhysicalDeviceTransformFeedbackPropertiesEXT::default();
+            let mut p2 = vk::PhysicalDeviceProperties2::default().push_next(&mut xp);
+            // SAFETY: valid handles; the chain lives on this stack frame.
+            unsafe { instance.get_physical_device_properties2(physical, &mut p2) };
+            // Detach it from the chain: nothing may point into this frame.
+            xp.p_next = std::ptr::null_mut();
+            xp
+        });
         let mut type_info = vk::SemaphoreTypeCreateInfo::default()
             .semaphore_type(vk::SemaphoreType::TIMELINE)
             .initial_value(0);
@@ -698,6 +744,8 @@ impl Context {
             features,
             device,
             debug_device,
+            transform_feedback,
+            transform_feedback_properties,
             queue: Mutex::new(queue),
             queue_family: cand.queue_family,
             allocator: std::mem::ManuallyDrop::new(allocator),
@@ -754,6 +802,32 @@ impl Context {
     }
     pub fn features(&self) -> Features {
         self.shared.features
+    }
+    /// The device functions of VK_EXT_transform_feedback, or `None` where the device lacks it
+    /// ([`Features::transform_feedback`]). ash 0.38 exposes them only as a table (`fp()`);
+    /// [`super::transform_feedback::TransformFeedback`] wraps them as checked commands
+    /// (bind buffers, begin/end, draw indirect byte count, indexed queries).
+    pub fn transform_feedback(&self) -> Option<&ash::ext::transform_feedback::Device> {
+        self.shared.transform_feedback.as_ref()
+    }
+    /// The transform-feedback limits (buffers, streams, strides), where the extension is
+    /// enabled.
+    pub fn transform_feedback_properties(
+        &self,
+    ) -> Option<vk::PhysicalDeviceTransformFeedbackPropertiesEXT<'static>> {
+        self.shared.transform_feedback_properties
+    }
+    /// The sample counts a framebuffer with color and depth/stencil attachments supports.
+    pub fn framebuffer_sample_counts(&self) -> vk::SampleCountFlags {
+        let l = self.limits();
+        l.framebuffer_color_sample_counts
+            & l.framebuffer_depth_sample_counts
+            & l.framebuffer_stencil_sample_counts
+    }
+    /// The largest sample count usable for MSAA with color and depth attachments together
+    /// (Vulkan guarantees at least 4).
+    pub fn max_sample_count(&self) -> vk::SampleCountFlags {
+        highest_sample_count(self.framebuffer_sample_counts())
     }
     pub fn allocator_kind(&self) -> AllocatorKind {
         self.shared.allocator.kind()
@@ -982,6 +1056,16 @@ impl Context {
     }
 }
 
+/// The highest single count in `counts` (TYPE_1 when empty).
+pub fn highest_sample_count(counts: vk::SampleCountFlags) -> vk::SampleCountFlags {
+    let raw = counts.as_raw();
+    if raw == 0 {
+        vk::SampleCountFlags::TYPE_1
+    } else {
+        vk::SampleCountFlags::from_raw(1 << (31 - raw.leading_zeros()))
+    }
+}
+
 impl Shared {
     fn destroy(&self, o: Deferred) {
         let d = &self.device;
@@ -1029,5 +1113,40 @@ impl Drop for Shared {
         }
         // The sink is dropped after the messenger is gone.
         let _ = self.validation.take();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn highest_sample_count_picks_the_top_bit() {
+        use vk::SampleCountFlags as C;
+        assert_eq!(highest_sample_count(C::TYPE_1 | C::TYPE_4), C::TYPE_4);
+        assert_eq!(
+            highest_sample_count(C::TYPE_1 | C::TYPE_2 | C::TYPE_8 | C::TYPE_4),
+            C::TYPE_8
+        );
+        assert_eq!(highest_sample_count(C::TYPE_64 | C::TYPE_1), C::TYPE_64);
+        assert_eq!(highest_sample_count(C::empty()), C::TYPE_1);
+    }
+
+    #[test]
+    fn new_features_are_named_and_listed() {
+        let f = Features {
+            fragment_stores: true,
+            geometry_streams: true,
+            ..Features::default()
+        };
+        assert!(f.has(Feature::FragmentStores));
+        assert!(f.has(Feature::GeometryStreams));
+        assert!(!f.has(Feature::TransformFeedback));
+        assert_eq!(Feature::FragmentStores.name(), "fragmentStoresAndAtomics");
+        assert_eq!(Feature::GeometryStreams.name(), "geometryStreams");
+        let all = f.list_all();
+        assert_eq!(all.len(), f.list().len() + 2);
+        assert!(all.contains(&("fragmentStoresAndAtomics", true)));
+        assert!(all.contains(&("geometryStreams", true)));
     }
 }

@@ -4,7 +4,7 @@ use super::memory::{Allocation, MemoryLocation};
 use crate::error::{Error, Result, VkCall};
 use ash::vk;
 
-/// What a 2D image is; `Copy + Hash + Eq`.
+/// What an image is (2D, 2D array, cube map, 3D; single- or multi-sampled); `Copy + Hash + Eq`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct ImageDesc {
     pub width: u32,
@@ -18,6 +18,16 @@ pub struct ImageDesc {
     /// A cube map: six square layers in Vulkan's face order (+X, −X, +Y, −Y, +Z, −Z), created
     /// CUBE_COMPATIBLE; its default view is a `CUBE` view (sampled as `samplerCube`).
     pub cube: bool,
+    /// TYPE_2D (with `array_layers` layers) or TYPE_3D (with `depth` slices).
+    pub image_type: vk::ImageType,
+    /// Slices of a 3D image; 1 otherwise.
+    pub depth: u32,
+    /// Layers of a 2D array (its default view is `2D_ARRAY` when there are several); 1 for a
+    /// plain 2D or 3D image. A cube map has 6 whatever this says.
+    pub array_layers: u32,
+    /// Samples per texel: TYPE_1, or a multisampled render target (2D, one mip level, resolved
+    /// into a single-sampled image by a render pass).
+    pub samples: vk::SampleCountFlags,
 }
 
 impl ImageDesc {
@@ -31,6 +41,75 @@ impl ImageDesc {
             location: MemoryLocation::GpuOnly,
             tiling: vk::ImageTiling::OPTIMAL,
             cube: false,
+            image_type: vk::ImageType::TYPE_2D,
+            depth: 1,
+            array_layers: 1,
+            samples: vk::SampleCountFlags::TYPE_1,
+        }
+    }
+    /// A 3D image of `depth` slices (sampled as `sampler3D`, stored as `image3D`); its default
+    /// view is a `3D` view.
+    pub fn new_3d(
+        width: u32,
+        height: u32,
+        depth: u32,
+        format: vk::Format,
+        usage: vk::ImageUsageFlags,
+    ) -> Self {
+        Self {
+            image_type: vk::ImageType::TYPE_3D,
+            depth,
+            ..Self::new_2d(width, height, format, usage)
+        }
+    }
+    /// A 2D array of `layers` layers (sampled as `sampler2DArray`); its default view is a
+    /// `2D_ARRAY` view of every layer when there are several.
+    pub fn new_2d_array(
+        width: u32,
+        height: u32,
+        layers: u32,
+        format: vk::Format,
+        usage: vk::ImageUsageFlags,
+    ) -> Self {
+        Self::new_2d(width, height, format, usage).array_layers(layers)
+    }
+    /// Sets the number of array layers of a 2D image (at least 1).
+    pub fn array_layers(mut self, n: u32) -> Self {
+        self.array_layers = n.max(1);
+        self
+    }
+    /// Multisampled with `n` samples per texel (1, 2, 4, 8, 16, 32 or 64; the device must
+    /// support it for the format and usage — see `Context::max_sample_count`).
+    pub fn samples(mut self, n: u32) -> Self {
+        self.samples = vk::SampleCountFlags::from_raw(n);
+        self
+    }
+    /// True for a TYPE_3D image.
+    pub fn is_3d(&self) -> bool {
+        self.image_type == vk::ImageType::TYPE_3D
+    }
+    /// Samples per texel as a number.
+    pub fn sample_count(&self) -> u32 {
+        self.samples.as_raw()
+    }
+    /// Width, height and depth (1 except for 3D images).
+    pub fn extent_3d(&self) -> vk::Extent3D {
+        vk::Extent3D {
+            width: self.width,
+            height: self.height,
+            depth: self.depth,
+        }
+    }
+    /// The view type of the image's default view.
+    pub fn view_type(&self) -> vk::ImageViewType {
+        if self.cube {
+            vk::ImageViewType::CUBE
+        } else if self.is_3d() {
+            vk::ImageViewType::TYPE_3D
+        } else if self.array_layers > 1 {
+            vk::ImageViewType::TYPE_2D_ARRAY
+        } else {
+            vk::ImageViewType::TYPE_2D
         }
     }
     /// A cube map with `size`×`size` faces.
@@ -40,12 +119,12 @@ impl ImageDesc {
             ..Self::new_2d(size, size, format, usage)
         }
     }
-    /// Array layers: 6 for a cube map, else 1.
+    /// Array layers: 6 for a cube map, else `array_layers` (1 for a 3D image).
     pub fn layers(&self) -> u32 {
         if self.cube {
             6
         } else {
-            1
+            self.array_layers.max(1)
         }
     }
     /// Linear tiling in host-visible memory, so the host can read texels in place after the GPU
@@ -85,6 +164,77 @@ impl ImageDesc {
             base_array_layer: 0,
             layer_count: self.layers(),
         }
+    }
+}
+
+impl ImageDesc {
+    /// Checks the description against the device's limits and Vulkan's rules for its kind.
+    pub fn validate(&self, limits: &vk::PhysicalDeviceLimits, name: &str) -> Result<()> {
+        let d = self;
+        let (max, kind) = if d.is_3d() {
+            (limits.max_image_dimension3_d, "3D ")
+        } else if d.cube {
+            (limits.max_image_dimension_cube, "cube ")
+        } else {
+            (limits.max_image_dimension2_d, "")
+        };
+        let sides = if d.is_3d() {
+            vec![d.width, d.height, d.depth]
+        } else {
+            vec![d.width, d.height]
+        };
+        if sides.iter().any(|&s| s == 0 || s > max) {
+            let dims: Vec<String> = sides.iter().map(|s| s.to_string()).collect();
+            return Err(Error::Size(format!(
+                "{} for {kind}image '{name}': each side must be 1..={max} on this device",
+                dims.join("x")
+            )));
+        }
+        if d.cube && d.width != d.height {
+            return Err(Error::Size(format!(
+                "cube map '{name}' must be square, got {}x{}",
+                d.width, d.height
+            )));
+        }
+        if d.image_type != vk::ImageType::TYPE_2D && d.image_type != vk::ImageType::TYPE_3D {
+            return Err(Error::Parameter(format!(
+                "image '{name}': only 2D and 3D images are supported, not {:?}",
+                d.image_type
+            )));
+        }
+        if !d.is_3d() && d.depth != 1 {
+            return Err(Error::Parameter(format!(
+                "image '{name}': depth {} on a 2D image (use ImageDesc::new_3d)",
+                d.depth
+            )));
+        }
+        if d.is_3d() && (d.cube || d.array_layers != 1) {
+            return Err(Error::Parameter(format!(
+                "3D image '{name}' cannot be a cube map or have array layers"
+            )));
+        }
+        if d.layers() > limits.max_image_array_layers {
+            return Err(Error::Size(format!(
+                "image '{name}': {} array layers, the device allows {}",
+                d.layers(),
+                limits.max_image_array_layers
+            )));
+        }
+        let s = d.samples.as_raw();
+        if !s.is_power_of_two() || s > 64 {
+            return Err(Error::Parameter(format!(
+                "image '{name}': {s} samples (must be 1, 2, 4, 8, 16, 32 or 64)"
+            )));
+        }
+        if s > 1
+            && (d.is_3d() || d.cube || d.mip_levels != 1 || d.tiling != vk::ImageTiling::OPTIMAL)
+        {
+            return Err(Error::Parameter(format!(
+                "multisampled image '{name}' must be 2D, not a cube map, with one mip level and \
+                 optimal tiling"
+            )));
+        }
+        Ok(())
     }
 }
 
@@ -131,36 +281,56 @@ pub struct Image {
 
 impl Image {
     pub fn new(ctx: &Context, desc: ImageDesc, name: &str) -> Result<Image> {
-        let max = ctx.limits().max_image_dimension2_d;
-        if desc.width == 0 || desc.height == 0 || desc.width > max || desc.height > max {
-            return Err(Error::Size(format!(
-                "{}x{} for image '{name}': each side must be 1..={max} on this device",
-                desc.width, desc.height
-            )));
-        }
-        if desc.cube && desc.width != desc.height {
-            return Err(Error::Size(format!(
-                "cube map '{name}' must be square, got {}x{}",
-                desc.width, desc.height
-            )));
-        }
-        let flags = if desc.cube {
+        desc.validate(ctx.limits(), name)?;
+        let mut flags = if desc.cube {
             vk::ImageCreateFlags::CUBE_COMPATIBLE
         } else {
             vk::ImageCreateFlags::empty()
         };
+        if desc.is_3d()
+            && desc.usage.intersects(
+                vk::ImageUsageFlags::COLOR_ATTACHMENT
+                    | vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT,
+            )
+        {
+            // Slices of a 3D render target are rendered through 2D views (Vulkan 1.1).
+            flags |= vk::ImageCreateFlags::TYPE_2D_ARRAY_COMPATIBLE;
+        }
+        if desc.samples != vk::SampleCountFlags::TYPE_1 {
+            // SAFETY: valid physical device; plain query.
+            let props = unsafe {
+                ctx.instance().get_physical_device_image_format_properties(
+                    ctx.physical_device(),
+                    desc.format,
+                    desc.image_type,
+                    desc.tiling,
+                    desc.usage,
+                    flags,
+                )
+            }
+            .map_err(|r| {
+                Error::Unsupported(format!(
+                    "image '{name}': {:?} with usage {:?} is not supported ({r:?})",
+                    desc.format, desc.usage
+                ))
+            })?;
+            if !props.sample_counts.contains(desc.samples) {
+                return Err(Error::Unsupported(format!(
+                    "image '{name}': {} samples of {:?} are not supported (supported: {:?})",
+                    desc.sample_count(),
+                    desc.format,
+                    props.sample_counts
+                )));
+            }
+        }
         let info = vk::ImageCreateInfo::default()
             .flags(flags)
-            .image_type(vk::ImageType::TYPE_2D)
+            .image_type(desc.image_type)
             .format(desc.format)
-            .extent(vk::Extent3D {
-                width: desc.width,
-                height: desc.height,
-                depth: 1,
-            })
+            .extent(desc.extent_3d())
             .mip_levels(desc.mip_levels)
             .array_layers(desc.layers())
-            .samples(vk::SampleCountFlags::TYPE_1)
+            .samples(desc.samples)
             .tiling(desc.tiling)
             .usage(desc.usage)
             .sharing_mode(vk::SharingMode::EXCLUSIVE)
@@ -179,14 +349,9 @@ impl Image {
             extra_views: std::sync::Mutex::new(Vec::new()),
             name: name.to_string(),
         };
-        let view_type = if desc.cube {
-            vk::ImageViewType::CUBE
-        } else {
-            vk::ImageViewType::TYPE_2D
-        };
         let vinfo = vk::ImageViewCreateInfo::default()
             .image(raw)
-            .view_type(view_type)
+            .view_type(desc.view_type())
             .format(desc.format)
             .subresource_range(desc.full_range());
         // SAFETY: valid image; on error `image` drops and defers the image.
@@ -199,6 +364,12 @@ impl Image {
     /// A `2D_ARRAY` view of every mip and layer (a cube map read with `texelFetch` as a
     /// `sampler2DArray`). Owned by the image.
     pub fn array_view(&self) -> Result<vk::ImageView> {
+        if self.desc.is_3d() {
+            return Err(Error::Parameter(format!(
+                "image '{}' is 3D: it has no 2D_ARRAY view (use view() or layer_view())",
+                self.name
+            )));
+        }
         self.extra_view(
             vk::ImageViewType::TYPE_2D_ARRAY,
             self.desc.full_range(),
@@ -229,8 +400,9 @@ impl Image {
         Ok(view)
     }
 
-    /// A further view of mip `level` with every layer: `2D_ARRAY` for a cube map (how compute
-    /// shaders write it as an `image2DArray`), `2D` otherwise. Owned by the image.
+    /// A further view of mip `level` with every layer: `2D_ARRAY` for a cube map or a 2D array
+    /// (how compute shaders write a cube map as an `image2DArray`), `3D` for a 3D image, `2D`
+    /// otherwise. Owned by the image.
     pub fn level_view(&self, level: u32) -> Result<vk::ImageView> {
         if level >= self.desc.mip_levels {
             return Err(Error::Parameter(format!(
@@ -238,8 +410,10 @@ impl Image {
                 self.name, self.desc.mip_levels
             )));
         }
-        let view_type = if self.desc.cube {
+        let view_type = if self.desc.cube || self.desc.array_layers > 1 {
             vk::ImageViewType::TYPE_2D_ARRAY
+        } else if self.desc.is_3d() {
+            vk::ImageViewType::TYPE_3D
         } else {
             vk::ImageViewType::TYPE_2D
         };
@@ -249,6 +423,48 @@ impl Image {
             ..self.desc.full_range()
         };
         self.extra_view(view_type, range, &format!("level{level}"))
+    }
+
+    /// A `2D` view of one layer of mip `level`: a layer of a 2D array, a face of a cube map,
+    /// or a slice of a 3D render target (created 2D_ARRAY_COMPATIBLE; such a view is only for
+    /// framebuffers). Renders into that one layer. Owned by the image.
+    pub fn layer_view(&self, level: u32, layer: u32) -> Result<vk::ImageView> {
+        let d = &self.desc;
+        let layers = if d.is_3d() {
+            (d.depth >> level).max(1)
+        } else {
+            d.layers()
+        };
+        if level >= d.mip_levels || layer >= layers {
+            return Err(Error::Parameter(format!(
+                "image '{}' has {} mip levels and {layers} layers at level {level}, no \
+                 level {level} layer {layer}",
+                self.name, d.mip_levels
+            )));
+        }
+        if d.is_3d()
+            && !d.usage.intersects(
+                vk::ImageUsageFlags::COLOR_ATTACHMENT
+                    | vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT,
+            )
+        {
+            return Err(Error::Parameter(format!(
+                "3D image '{}': 2D views of slices need a render-target usage",
+                self.name
+            )));
+        }
+        let range = vk::ImageSubresourceRange {
+            aspect_mask: d.aspect(),
+            base_mip_level: level,
+            level_count: 1,
+            base_array_layer: layer,
+            layer_count: 1,
+        };
+        self.extra_view(
+            vk::ImageViewType::TYPE_2D,
+            range,
+            &format!("level{level}.layer{layer}"),
+        )
     }
 
     /// The debug name given at creation.
@@ -267,6 +483,9 @@ impl Image {
     }
     pub fn extent(&self) -> vk::Extent2D {
         self.desc.extent()
+    }
+    pub fn samples(&self) -> vk::SampleCountFlags {
+        self.desc.samples
     }
     pub fn format(&self) -> vk::Format {
         self.desc.format
@@ -419,5 +638,89 @@ impl Sampler {
 impl Drop for Sampler {
     fn drop(&mut self) {
         self.ctx.defer(Deferred::Sampler(self.raw));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn limits() -> vk::PhysicalDeviceLimits {
+        vk::PhysicalDeviceLimits {
+            max_image_dimension2_d: 4096,
+            max_image_dimension3_d: 256,
+            max_image_dimension_cube: 4096,
+            max_image_array_layers: 256,
+            ..Default::default()
+        }
+    }
+
+    const COLOR: vk::ImageUsageFlags = vk::ImageUsageFlags::COLOR_ATTACHMENT;
+
+    #[test]
+    fn default_views_follow_the_kind_of_image() {
+        let f = vk::Format::R8G8B8A8_UNORM;
+        let u = vk::ImageUsageFlags::SAMPLED;
+        assert_eq!(
+            ImageDesc::new_2d(4, 4, f, u).view_type(),
+            vk::ImageViewType::TYPE_2D
+        );
+        assert_eq!(
+            ImageDesc::new_cube(4, f, u).view_type(),
+            vk::ImageViewType::CUBE
+        );
+        let a = ImageDesc::new_2d_array(4, 4, 3, f, u);
+        assert_eq!(a.view_type(), vk::ImageViewType::TYPE_2D_ARRAY);
+        assert_eq!(a.layers(), 3);
+        assert_eq!(a.full_range().layer_count, 3);
+        let v = ImageDesc::new_3d(4, 4, 5, f, u);
+        assert_eq!(v.view_type(), vk::ImageViewType::TYPE_3D);
+        assert_eq!(v.layers(), 1, "a 3D image has one layer of 5 slices");
+        assert_eq!(v.extent_3d().depth, 5);
+        assert_eq!(v.full_range().layer_count, 1);
+        let m = ImageDesc::new_2d(4, 4, f, COLOR).samples(4);
+        assert_eq!(m.samples, vk::SampleCountFlags::TYPE_4);
+        assert_eq!(m.sample_count(), 4);
+        assert_eq!(m.view_type(), vk::ImageViewType::TYPE_2D);
+        // Descriptions stay usable as cache keys: the new fields take part in Eq.
+        assert_ne!(m, ImageDesc::new_2d(4, 4, f, COLOR));
+    }
+
+    #[test]
+    fn validation_refuses_impossible_images() {
+        let f = vk::Format::R8G8B8A8_UNORM;
+        let l = limits();
+        assert!(ImageDesc::new_3d(256, 256, 256, f, COLOR)
+            .validate(&l, "v")
+            .is_ok());
+        assert!(ImageDesc::new_3d(16, 16, 257, f, COLOR)
+            .validate(&l, "v")
+            .is_err());
+        assert!(ImageDesc::new_3d(16, 16, 0, f, COLOR)
+            .validate(&l, "v")
+            .is_err());
+        assert!(ImageDesc::new_2d_array(16, 16, 257, f, COLOR)
+            .validate(&l, "a")
+            .is_err());
+        assert!(ImageDesc::new_2d(16, 16, f, COLOR)
+            .samples(3)
+            .validate(&l, "m")
+            .is_err());
+        assert!(ImageDesc::new_2d(16, 16, f, COLOR)
+            .samples(4)
+            .mip_levels(2)
+            .validate(&l, "m")
+            .is_err());
+        assert!(ImageDesc::new_3d(16, 16, 4, f, COLOR)
+            .samples(4)
+            .validate(&l, "m")
+            .is_err());
+        assert!(ImageDesc::new_2d(16, 16, f, COLOR)
+            .samples(4)
+            .validate(&l, "m")
+            .is_ok());
+        let mut bad = ImageDesc::new_2d(16, 16, f, COLOR);
+        bad.depth = 3;
+        assert!(bad.validate(&l, "b").is_err());
     }
 }

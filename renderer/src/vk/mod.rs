@@ -12,6 +12,7 @@ pub mod reflect;
 pub mod render_pass;
 pub mod shader;
 pub mod sync;
+pub mod transform_feedback;
 
 pub use ash::vk;
 pub use buffer::{Buffer, BufferDesc};
@@ -26,3 +27,4 @@ pub use render_pass::{
     Attachment, Framebuffer, RenderPass, RenderPassDesc, Subpass, SubpassDependency,
 };
 pub use sync::Access;
+pub use transform_feedback::TransformFeedback;

@@ -17,7 +17,8 @@ use super::buffer::Buffer;
 use super::context::Context;
 use super::image::Image;
 use super::render_pass::RenderPass;
-use super::sync::Access;
+// The write bits come from the one table in `sync.rs` (transform-feedback writes included).
+use super::sync::{Access, AccessInfo, WRITE_ACCESS};
 use crate::error::{Error, Result};
 use ash::vk;
 use std::collections::HashMap;
@@ -78,21 +79,15 @@ struct State {
     readers: vk::PipelineStageFlags,
 }
 
-const WRITE_ACCESS: vk::AccessFlags = vk::AccessFlags::from_raw(
-    vk::AccessFlags::COLOR_ATTACHMENT_WRITE.as_raw()
-        | vk::AccessFlags::DEPTH_STENCIL_ATTACHMENT_WRITE.as_raw()
-        | vk::AccessFlags::SHADER_WRITE.as_raw()
-        | vk::AccessFlags::TRANSFER_WRITE.as_raw()
-        | vk::AccessFlags::HOST_WRITE.as_raw()
-        | vk::AccessFlags::MEMORY_WRITE.as_raw()
-        | vk::AccessFlags::TRANSFORM_FEEDBACK_WRITE_EXT.as_raw()
-        | vk::AccessFlags::TRANSFORM_FEEDBACK_COUNTER_WRITE_EXT.as_raw(),
-);
-
 impl State {
     /// The state right after `access` completed with nothing else pending.
     fn after(access: Access, is_image: bool) -> State {
-        let i = access.info();
+        State::after_info(access, access.info(), is_image)
+    }
+
+    /// The state right after a use with masks `i` (several declarations of one resource in a
+    /// pass, merged), recorded as `access`.
+    fn after_info(access: Access, i: AccessInfo, is_image: bool) -> State {
         let written = i.access & WRITE_ACCESS;
         State {
             last: access,
@@ -156,12 +151,21 @@ fn key_buffer(b: &Buffer) -> u64 {
 }
 
 /// The barrier (src stage, src access) needed before `to` given `s`, or `None`.
+#[cfg(test)]
 fn needed(
     s: &State,
     to: Access,
     is_image: bool,
 ) -> Option<(vk::PipelineStageFlags, vk::AccessFlags)> {
-    let t = to.info();
+    needed_info(s, to.info(), is_image)
+}
+
+/// [`needed`] for the masks `t` of a (merged) use.
+fn needed_info(
+    s: &State,
+    t: AccessInfo,
+    is_image: bool,
+) -> Option<(vk::PipelineStageFlags, vk::AccessFlags)> {
     let layout_change = is_image && s.layout != t.layout;
     let writes = !(t.access & WRITE_ACCESS).is_empty();
     let mut src_stage = vk::PipelineStageFlags::empty();
@@ -170,7 +174,17 @@ fn needed(
         // Read-after-write not yet visible to this stage, or write-after-write.
         let visible =
             s.visible_stages.contains(t.stage) && s.visible_access.contains(t.access) && !writes;
-        if !visible || layout_change {
+        // An earlier barrier made the write available (it is visible to some stages, which are
+        // among the readers): a later write or layout transition is ordered after it through
+        // those readers (execution dependencies chain), and a transition's visibility operation
+        // covers what is already available. Only a read that cannot see it yet names it again.
+        let available = !s.visible_stages.is_empty();
+        let needs_writer = if writes || layout_change {
+            !available
+        } else {
+            !visible
+        };
+        if needs_writer {
             src_stage |= ws;
             src_access |= wa;
         }
@@ -240,12 +254,15 @@ impl Tracker {
         let mut dst_stages = vk::PipelineStageFlags::empty();
         let mut derived = Vec::new();
         let mut declared = Vec::new();
+        // A resource declared several times in one pass (a storage buffer written by both the
+        // geometry and the fragment shader) is one use: the union of the stages and accesses.
+        let mut merged: Vec<(u64, Use, AccessInfo)> = Vec::new();
         for u in &pass.uses {
             let (key, name, to, is_image) = match *u {
-                Use::Image(i, a) => (key_image(i), i.name().to_string(), a, true),
-                Use::Buffer(b, a) => (key_buffer(b), b.name().to_string(), a, false),
+                Use::Image(i, a) => (key_image(i), i.name(), a, true),
+                Use::Buffer(b, a) => (key_buffer(b), b.name(), a, false),
             };
-            declared.push((name.clone(), to));
+            declared.push((name.to_string(), to));
             let t = to.info();
             if is_image && t.layout == vk::ImageLayout::UNDEFINED {
                 return Err(Error::Pipeline(format!(
@@ -253,10 +270,34 @@ impl Tracker {
                     pass.name
                 )));
             }
+            match merged.iter_mut().find(|(k, _, _)| *k == key) {
+                Some((_, first, m)) => {
+                    if is_image && m.layout != t.layout {
+                        let was = match *first {
+                            Use::Image(_, a) | Use::Buffer(_, a) => a,
+                        };
+                        return Err(Error::Pipeline(format!(
+                            "pass '{}': image '{name}' is declared as {was:?} and as {to:?}, \
+                             which need different layouts",
+                            pass.name
+                        )));
+                    }
+                    m.stage |= t.stage;
+                    m.access |= t.access;
+                }
+                None => merged.push((key, *u, t)),
+            }
+        }
+        for &(key, u, t) in &merged {
+            let (name, to, is_image) = match u {
+                Use::Image(i, a) => (i.name().to_string(), a, true),
+                Use::Buffer(b, a) => (b.name().to_string(), a, false),
+            };
+            let writes = t.access.intersects(WRITE_ACCESS);
             let s = match self.states.get(&key) {
                 Some(s) => *s,
-                None if to.writes() || is_image && !matches!(to, Access::Nothing) => {
-                    if !to.writes() {
+                None if writes || is_image && !matches!(to, Access::Nothing) => {
+                    if !writes {
                         return Err(Error::Pipeline(format!(
                             "pass '{}' reads '{name}' ({to:?}) before anything wrote it; \
                              declare its state with Tracker::assume_image",
@@ -281,7 +322,7 @@ impl Tracker {
                 }
             };
             let mut next = s;
-            if let Some((src_stage, src_access)) = needed(&s, to, is_image) {
+            if let Some((src_stage, src_access)) = needed_info(&s, t, is_image) {
                 src_stages |= src_stage;
                 dst_stages |= t.stage;
                 let old = if is_image {
@@ -289,7 +330,7 @@ impl Tracker {
                 } else {
                     vk::ImageLayout::UNDEFINED
                 };
-                match *u {
+                match u {
                     Use::Image(i, _) => image_barriers.push(
                         vk::ImageMemoryBarrier::default()
                             .image(i.raw())
@@ -322,8 +363,8 @@ impl Tracker {
                     dst_access: t.access,
                     layouts: is_image.then_some((old, t.layout)),
                 });
-                if to.writes() {
-                    next = State::after(to, is_image);
+                if writes {
+                    next = State::after_info(to, t, is_image);
                 } else {
                     let layout_change = is_image && s.layout != t.layout;
                     // A layout transition waited for every earlier reader and made the write
@@ -340,8 +381,8 @@ impl Tracker {
                     }
                     next.last = to;
                 }
-            } else if to.writes() {
-                next = State::after(to, is_image);
+            } else if writes {
+                next = State::after_info(to, t, is_image);
             } else {
                 next.readers |= t.stage;
                 next.last = to;
@@ -535,6 +576,104 @@ mod tests {
     fn compute_write_then_compute_read_of_a_buffer() {
         let s = State::after(Access::ComputeShaderWrite, false);
         let (ss, sa) = needed(&s, Access::ComputeShaderRead, false).expect("a barrier");
+        assert_eq!(ss, vk::PipelineStageFlags::COMPUTE_SHADER);
+        assert_eq!(sa, vk::AccessFlags::SHADER_WRITE);
+    }
+
+    #[test]
+    fn transform_feedback_capture_then_vertex_fetch() {
+        let s = State::after(Access::TransformFeedbackWrite, false);
+        assert_eq!(
+            s.layout,
+            vk::ImageLayout::UNDEFINED,
+            "buffers have no layout"
+        );
+        let (ss, sa) = needed(&s, Access::VertexBufferRead, false).expect("a barrier");
+        assert_eq!(ss, vk::PipelineStageFlags::TRANSFORM_FEEDBACK_EXT);
+        assert_eq!(sa, vk::AccessFlags::TRANSFORM_FEEDBACK_WRITE_EXT);
+        // Capturing again over what was captured is write-after-write.
+        let (ss, sa) = needed(&s, Access::TransformFeedbackWrite, false).expect("a barrier");
+        assert_eq!(ss, vk::PipelineStageFlags::TRANSFORM_FEEDBACK_EXT);
+        assert_eq!(sa, vk::AccessFlags::TRANSFORM_FEEDBACK_WRITE_EXT);
+        // Capturing over a buffer the vertex stage read: an execution dependency only.
+        let r = State::after(Access::VertexBufferRead, false);
+        let (ss, sa) = needed(&r, Access::TransformFeedbackWrite, false).expect("a barrier");
+        assert_eq!(ss, vk::PipelineStageFlags::VERTEX_INPUT);
+        assert!(sa.is_empty());
+    }
+
+    #[test]
+    fn transform_feedback_counter_written_then_read() {
+        let s = State::after(Access::TransformFeedbackCounterWrite, false);
+        let (ss, sa) = needed(&s, Access::TransformFeedbackCounterRead, false).expect("a barrier");
+        assert_eq!(ss, vk::PipelineStageFlags::TRANSFORM_FEEDBACK_EXT);
+        assert_eq!(sa, vk::AccessFlags::TRANSFORM_FEEDBACK_COUNTER_WRITE_EXT);
+    }
+
+    #[test]
+    fn storage_writes_in_graphics_stages() {
+        // A fragment shader's storage image, then copied out: GENERAL -> TRANSFER_SRC.
+        let s = st(Access::FragmentShaderWrite);
+        assert_eq!(s.layout, vk::ImageLayout::GENERAL);
+        let (ss, sa) = needed(&s, Access::TransferRead, true).expect("a barrier");
+        assert_eq!(ss, vk::PipelineStageFlags::FRAGMENT_SHADER);
+        assert_eq!(sa, vk::AccessFlags::SHADER_WRITE);
+        // A geometry shader's storage buffer read by the next compute pass.
+        let b = State::after(Access::GeometryShaderWrite, false);
+        let (ss, sa) = needed(&b, Access::ComputeShaderRead, false).expect("a barrier");
+        assert_eq!(ss, vk::PipelineStageFlags::GEOMETRY_SHADER);
+        assert_eq!(sa, vk::AccessFlags::SHADER_WRITE);
+        // A compute-written indirect command read by a draw.
+        let c = State::after(Access::ComputeShaderWrite, false);
+        let (ss, sa) = needed(&c, Access::IndirectRead, false).expect("a barrier");
+        assert_eq!(ss, vk::PipelineStageFlags::COMPUTE_SHADER);
+        assert_eq!(sa, vk::AccessFlags::SHADER_WRITE);
+    }
+
+    #[test]
+    fn read_only_depth_after_depth_writes() {
+        let s = st(Access::DepthAttachmentWrite);
+        let (ss, sa) = needed(&s, Access::DepthStencilReadOnly, true).expect("a barrier");
+        assert_eq!(
+            ss,
+            vk::PipelineStageFlags::EARLY_FRAGMENT_TESTS
+                | vk::PipelineStageFlags::LATE_FRAGMENT_TESTS
+        );
+        assert_eq!(sa, vk::AccessFlags::DEPTH_STENCIL_ATTACHMENT_WRITE);
+        // Two read-only uses in the same layout need nothing between them.
+        let r = st(Access::DepthStencilReadOnly);
+        assert_eq!(needed(&r, Access::DepthStencilReadOnly, true), None);
+        assert_eq!(needed(&r, Access::DepthAttachmentRead, true), None);
+    }
+
+    /// A write made available by a barrier to its readers, then overwritten: the new barrier
+    /// waits for the readers only (the chain orders the old write before it), as in vk-sync.
+    #[test]
+    fn write_after_read_after_write_chains_through_the_readers() {
+        let s = st(Access::ComputeShaderWrite);
+        let (ss, sa) = needed(&s, Access::FragmentShaderRead, true).expect("a barrier");
+        assert_eq!(ss, vk::PipelineStageFlags::COMPUTE_SHADER);
+        assert_eq!(sa, vk::AccessFlags::SHADER_WRITE);
+        // What the seam records after that layout-changing read.
+        let mut r = s;
+        let t = Access::FragmentShaderRead.info();
+        r.readers = t.stage;
+        r.visible_stages = t.stage;
+        r.visible_access = t.access;
+        r.layout = t.layout;
+        let (ss, sa) = needed(&r, Access::ComputeShaderWrite, true).expect("a barrier");
+        assert_eq!(ss, vk::PipelineStageFlags::FRAGMENT_SHADER);
+        assert!(sa.is_empty());
+        // A transition to another read layout chains the same way.
+        let (ss, sa) = needed(&r, Access::TransferRead, true).expect("a barrier");
+        assert_eq!(ss, vk::PipelineStageFlags::FRAGMENT_SHADER);
+        assert!(sa.is_empty());
+        // A read by a stage the write was not made visible to still names the writer.
+        let b = State {
+            layout: vk::ImageLayout::UNDEFINED,
+            ..r
+        };
+        let (ss, sa) = needed(&b, Access::VertexShaderRead, false).expect("a barrier");
         assert_eq!(ss, vk::PipelineStageFlags::COMPUTE_SHADER);
         assert_eq!(sa, vk::AccessFlags::SHADER_WRITE);
     }

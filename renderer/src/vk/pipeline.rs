@@ -200,7 +200,8 @@ impl Drop for DescriptorSets {
     }
 }
 
-/// Vertex input: one interleaved binding.
+/// Vertex input: one interleaved binding (binding 0, per vertex; a pipeline may add a
+/// per-instance one with [`GraphicsPipelineDesc::instanced`]).
 #[derive(Clone, Debug, PartialEq, Eq, Hash, Default)]
 pub struct VertexLayout {
     pub stride: u32,
@@ -261,6 +262,13 @@ pub struct GraphicsPipelineDesc {
     pub rasterizer_discard: bool,
     /// Stencil test and ops for (front, back) faces; None disables the stencil test.
     pub stencil: Option<(vk::StencilOpState, vk::StencilOpState)>,
+    /// Per-instance attributes: binding 1, advanced once per instance
+    /// (VK_VERTEX_INPUT_RATE_INSTANCE). Its locations must differ from the per-vertex ones.
+    pub instance: Option<VertexLayout>,
+    /// Rasterization samples; must equal the sample count of the subpass's attachments.
+    pub samples: vk::SampleCountFlags,
+    /// Alpha to coverage: the fragment's alpha decides how many samples it covers (MSAA).
+    pub alpha_to_coverage: bool,
 }
 
 impl GraphicsPipelineDesc {
@@ -282,7 +290,28 @@ impl GraphicsPipelineDesc {
             depth_bias: None,
             rasterizer_discard: false,
             stencil: None,
+            instance: None,
+            samples: vk::SampleCountFlags::TYPE_1,
+            alpha_to_coverage: false,
         }
+    }
+    /// Adds a per-instance vertex binding (binding 1, input rate INSTANCE): bind its buffer
+    /// with `cmd_bind_vertex_buffers(cmd, 1, ..)` and draw with `instance_count` > 1. Only the
+    /// attributes the vertex shader reads are enabled, as for binding 0.
+    pub fn instanced(mut self, per_instance: VertexLayout) -> Self {
+        self.instance = Some(per_instance);
+        self
+    }
+    /// Rasterizes with `n` samples per pixel (MSAA); the subpass's attachments must have `n`
+    /// samples too.
+    pub fn samples(mut self, n: u32) -> Self {
+        self.samples = vk::SampleCountFlags::from_raw(n);
+        self
+    }
+    /// Turns alpha to coverage on (meaningful with [`GraphicsPipelineDesc::samples`] > 1).
+    pub fn alpha_to_coverage(mut self) -> Self {
+        self.alpha_to_coverage = true;
+        self
     }
     /// Enables the stencil test with these (front, back) states.
     pub fn stencil(mut self, front: vk::StencilOpState, back: vk::StencilOpState) -> Self {
@@ -336,6 +365,52 @@ impl GraphicsPipelineDesc {
         self.patch_control_points = control_points;
         self
     }
+}
+
+/// The vertex bindings and attributes of `desc`: binding 0 per vertex (when its stride is not
+/// 0), binding 1 per instance (when [`GraphicsPipelineDesc::instanced`]); only the attributes
+/// at locations in `consumed` (what the vertex shader reads).
+pub fn vertex_input(
+    desc: &GraphicsPipelineDesc,
+    consumed: &[u32],
+) -> Result<(
+    Vec<vk::VertexInputBindingDescription>,
+    Vec<vk::VertexInputAttributeDescription>,
+)> {
+    let mut bindings = Vec::new();
+    let mut attrs: Vec<vk::VertexInputAttributeDescription> = Vec::new();
+    let layouts = [
+        (0, vk::VertexInputRate::VERTEX, Some(&desc.vertex)),
+        (1, vk::VertexInputRate::INSTANCE, desc.instance.as_ref()),
+    ];
+    for (binding, input_rate, layout) in layouts {
+        let Some(layout) = layout.filter(|l| l.stride > 0) else {
+            continue;
+        };
+        bindings.push(vk::VertexInputBindingDescription {
+            binding,
+            stride: layout.stride,
+            input_rate,
+        });
+        for &(location, format, offset) in &layout.attributes {
+            if attrs.iter().any(|a| a.location == location) {
+                return Err(Error::Pipeline(format!(
+                    "{}: vertex attribute location {location} is declared twice (per-vertex \
+                     and per-instance locations must differ)",
+                    desc.name
+                )));
+            }
+            if consumed.contains(&location) {
+                attrs.push(vk::VertexInputAttributeDescription {
+                    location,
+                    binding,
+                    format,
+                    offset,
+                });
+            }
+        }
+    }
+    Ok((bindings, attrs))
 }
 
 /// A pipeline with the layout reflected from its shaders.
@@ -426,37 +501,16 @@ impl Pipeline {
                     .name(c"main")
             })
             .collect();
-        let bindings = [vk::VertexInputBindingDescription {
-            binding: 0,
-            stride: desc.vertex.stride,
-            input_rate: vk::VertexInputRate::VERTEX,
-        }];
         // Only the attributes the vertex shader declares (a mesh carries more than most use).
         let consumed = spirv
             .iter()
             .find(|s| s.stage == vk::ShaderStageFlags::VERTEX)
             .map(reflect::input_locations)
             .unwrap_or_default();
-        let attrs: Vec<vk::VertexInputAttributeDescription> = desc
-            .vertex
-            .attributes
-            .iter()
-            .filter(|(location, _, _)| consumed.contains(location))
-            .map(
-                |&(location, format, offset)| vk::VertexInputAttributeDescription {
-                    location,
-                    binding: 0,
-                    format,
-                    offset,
-                },
-            )
-            .collect();
-        let mut vertex_input = vk::PipelineVertexInputStateCreateInfo::default();
-        if desc.vertex.stride > 0 {
-            vertex_input = vertex_input
-                .vertex_binding_descriptions(&bindings)
-                .vertex_attribute_descriptions(&attrs);
-        }
+        let (bindings, attrs) = vertex_input(desc, &consumed)?;
+        let vertex_input = vk::PipelineVertexInputStateCreateInfo::default()
+            .vertex_binding_descriptions(&bindings)
+            .vertex_attribute_descriptions(&attrs);
         let input_assembly =
             vk::PipelineInputAssemblyStateCreateInfo::default().topology(desc.topology);
         let tess = vk::PipelineTessellationStateCreateInfo::default()
@@ -481,8 +535,23 @@ impl Pipeline {
                 .depth_bias_constant_factor(constant)
                 .depth_bias_slope_factor(slope);
         }
+        let samples = desc.samples.as_raw();
+        if !samples.is_power_of_two() || samples > 64 {
+            return Err(Error::Pipeline(format!(
+                "{}: {samples} rasterization samples (1, 2, 4, ..., 64)",
+                desc.name
+            )));
+        }
+        if !ctx.framebuffer_sample_counts().contains(desc.samples) {
+            return Err(Error::Unsupported(format!(
+                "{}: the device cannot rasterize {samples} samples (max {})",
+                desc.name,
+                ctx.max_sample_count().as_raw()
+            )));
+        }
         let multisample = vk::PipelineMultisampleStateCreateInfo::default()
-            .rasterization_samples(vk::SampleCountFlags::TYPE_1);
+            .rasterization_samples(desc.samples)
+            .alpha_to_coverage_enable(desc.alpha_to_coverage);
         let mut depth = vk::PipelineDepthStencilStateCreateInfo::default()
             .depth_test_enable(desc.depth_test)
             .depth_write_enable(desc.depth_write)
@@ -600,5 +669,85 @@ impl Pipeline {
             )
         };
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn layout(stride: u32, locations: &[u32]) -> VertexLayout {
+        VertexLayout {
+            stride,
+            attributes: locations
+                .iter()
+                .enumerate()
+                .map(|(i, &l)| (l, vk::Format::R32G32B32A32_SFLOAT, 16 * i as u32))
+                .collect(),
+        }
+    }
+
+    #[test]
+    fn per_instance_attributes_are_binding_1_at_instance_rate() {
+        let desc = GraphicsPipelineDesc::new("i", &[])
+            .vertex(layout(32, &[0, 1]))
+            .instanced(layout(48, &[2, 3, 4]));
+        // The shader reads locations 0, 2 and 4 only.
+        let (bindings, attrs) = vertex_input(&desc, &[0, 2, 4]).expect("valid");
+        assert_eq!(bindings.len(), 2);
+        assert_eq!(
+            (
+                bindings[0].binding,
+                bindings[0].stride,
+                bindings[0].input_rate
+            ),
+            (0, 32, vk::VertexInputRate::VERTEX)
+        );
+        assert_eq!(
+            (
+                bindings[1].binding,
+                bindings[1].stride,
+                bindings[1].input_rate
+            ),
+            (1, 48, vk::VertexInputRate::INSTANCE)
+        );
+        let got: Vec<(u32, u32, u32)> = attrs
+            .iter()
+            .map(|a| (a.location, a.binding, a.offset))
+            .collect();
+        assert_eq!(got, vec![(0, 0, 0), (2, 1, 0), (4, 1, 32)]);
+    }
+
+    #[test]
+    fn without_instancing_nothing_changes() {
+        let desc = GraphicsPipelineDesc::new("v", &[]).vertex(layout(16, &[0, 1]));
+        let (bindings, attrs) = vertex_input(&desc, &[0]).expect("valid");
+        assert_eq!(bindings.len(), 1);
+        assert_eq!(attrs.len(), 1);
+        // No vertex buffer at all (positions from gl_VertexIndex).
+        let none = GraphicsPipelineDesc::new("n", &[]);
+        let (bindings, attrs) = vertex_input(&none, &[]).expect("valid");
+        assert!(bindings.is_empty() && attrs.is_empty());
+        // Per-instance data only.
+        let only = GraphicsPipelineDesc::new("o", &[]).instanced(layout(16, &[3]));
+        let (bindings, attrs) = vertex_input(&only, &[3]).expect("valid");
+        assert_eq!(bindings.len(), 1);
+        assert_eq!(bindings[0].binding, 1);
+        assert_eq!(attrs[0].binding, 1);
+    }
+
+    #[test]
+    fn clashing_locations_are_refused() {
+        let desc = GraphicsPipelineDesc::new("c", &[])
+            .vertex(layout(16, &[0, 1]))
+            .instanced(layout(16, &[1]));
+        assert!(vertex_input(&desc, &[0, 1]).is_err());
+    }
+
+    #[test]
+    fn samples_default_to_one() {
+        let d = GraphicsPipelineDesc::new("s", &[]);
+        assert_eq!(d.samples, vk::SampleCountFlags::TYPE_1);
+        assert_eq!(d.samples(4).samples, vk::SampleCountFlags::TYPE_4);
     }
 }

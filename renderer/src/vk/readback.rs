@@ -91,13 +91,25 @@ impl Readback {
     /// Records the copy of mip 0 of `image` (which must be in `TransferRead`) into the buffer and
     /// the dependency that makes it visible to the host.
     pub fn record(&self, ctx: &Context, cmd: vk::CommandBuffer, image: &Image) {
+        self.record_layer(ctx, cmd, image, 0);
+    }
+
+    /// Like [`Readback::record`], of array layer `layer` (a 2D array's layer, a cube map's face)
+    /// or, for a 3D image, of slice `layer`.
+    pub fn record_layer(&self, ctx: &Context, cmd: vk::CommandBuffer, image: &Image, layer: u32) {
+        let (base_array_layer, z) = if image.desc().is_3d() {
+            (0, layer as i32)
+        } else {
+            (layer, 0)
+        };
         let region = [vk::BufferImageCopy::default()
             .image_subresource(vk::ImageSubresourceLayers {
                 aspect_mask: format_aspect(self.format),
                 mip_level: 0,
-                base_array_layer: 0,
+                base_array_layer,
                 layer_count: 1,
             })
+            .image_offset(vk::Offset3D { x: 0, y: 0, z })
             .image_extent(vk::Extent3D {
                 width: self.width,
                 height: self.height,

@@ -132,3 +132,89 @@ pub fn input_locations(spv: &Spirv) -> Vec<u32> {
     out.sort_unstable();
     out
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::vk::shader::embedded;
+    use vk::ShaderStageFlags as St;
+
+    fn binding(i: &Interface, set: u32, b: u32) -> BindingInfo {
+        i.sets
+            .get(&set)
+            .and_then(|bs| bs.iter().find(|x| x.binding == b))
+            .cloned()
+            .unwrap_or_else(|| panic!("no set {set} binding {b} in {:?}", i.sets))
+    }
+
+    /// Storage buffers and images in every graphics stage (shaders-glsl/test/storage.*): each
+    /// binding gets its type and exactly the stages that declare it, merged over the pipeline.
+    #[test]
+    fn storage_in_every_graphics_stage() {
+        let stages: Vec<Spirv> = ["vert", "tesc", "tese", "geom", "frag"]
+            .iter()
+            .map(|e| embedded(&format!("test/storage.{e}")).expect("embedded test shader"))
+            .collect();
+        let i = reflect(&stages).expect("reflects");
+        assert_eq!(i.sets.len(), 1);
+        assert_eq!(i.sets[&0].len(), 5);
+        let cases = [
+            (0, vk::DescriptorType::STORAGE_BUFFER, St::VERTEX),
+            (
+                1,
+                vk::DescriptorType::STORAGE_BUFFER,
+                St::TESSELLATION_CONTROL,
+            ),
+            (
+                2,
+                vk::DescriptorType::STORAGE_BUFFER,
+                St::TESSELLATION_EVALUATION,
+            ),
+            (
+                3,
+                vk::DescriptorType::STORAGE_BUFFER,
+                St::GEOMETRY | St::FRAGMENT,
+            ),
+            (4, vk::DescriptorType::STORAGE_IMAGE, St::FRAGMENT),
+        ];
+        for (b, ty, st) in cases {
+            let info = binding(&i, 0, b);
+            assert_eq!(info.ty, ty, "binding {b}");
+            assert_eq!(info.stages, st, "binding {b}");
+            assert_eq!(info.count, 1, "binding {b}");
+        }
+        assert!(i.push_constants.is_none());
+    }
+
+    #[test]
+    fn storage_images_input_attachments_and_push_constants() {
+        let v = embedded("test/volume.comp").expect("embedded");
+        let i = reflect(std::slice::from_ref(&v)).expect("reflects");
+        let b = binding(&i, 0, 0);
+        assert_eq!(b.ty, vk::DescriptorType::STORAGE_IMAGE);
+        assert_eq!(b.stages, St::COMPUTE);
+
+        let stages = [
+            embedded("test/pc.vert").expect("embedded"),
+            embedded("test/depth-input.frag").expect("embedded"),
+        ];
+        let i = reflect(&stages).expect("reflects");
+        let b = binding(&i, 0, 0);
+        assert_eq!(b.ty, vk::DescriptorType::INPUT_ATTACHMENT);
+        assert_eq!(b.stages, St::FRAGMENT);
+        let pc = i.push_constants.expect("push constants");
+        assert_eq!(pc.stage_flags, St::VERTEX);
+        assert_eq!((pc.offset, pc.size), (0, 7 * 16));
+    }
+
+    #[test]
+    fn vertex_inputs_of_an_instanced_shader() {
+        let v = embedded("test/instanced.vert").expect("embedded");
+        assert_eq!(input_locations(&v), vec![0, 1, 2]);
+        let x = embedded("test/xfb.vert").expect("embedded");
+        assert!(
+            input_locations(&x).is_empty(),
+            "built-ins are not attributes"
+        );
+    }
+}

@@ -63,6 +63,12 @@ pub fn load(ctx: &Context, name: &str) -> Result<Spirv> {
             return compile_file(dir, name);
         }
     }
+    embedded(name)
+}
+
+/// The embedded SPIR-V of `name` (compiled by the build from `shaders-glsl/`), without a
+/// device: for reflection and inspection.
+pub fn embedded(name: &str) -> Result<Spirv> {
     let (_, bytes) = embedded::EMBEDDED
         .iter()
         .find(|(n, _)| *n == name)

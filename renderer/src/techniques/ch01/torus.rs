@@ -3,7 +3,7 @@
 //! uniform block.
 use super::unit;
 use crate::error::Result;
-use crate::technique::{Setup, Technique, TechniqueInfo};
+use crate::technique::{Msaa, Setup, Technique, TechniqueInfo};
 use crate::techniques::kit::MESH_TEXTURE_PARAMS;
 use crate::techniques::kit::{book_torus, torus_camera};
 use crate::techniques::kit::{mesh_or_obj, MeshScene};
@@ -33,6 +33,7 @@ pub(crate) const INFO: TechniqueInfo = TechniqueInfo {
         unit("g", "0.55", "green of the color"),
         unit("b", "0.1", "blue of the color"),
     ],
+    msaa: Msaa::Yes,
     features: &[],
     create: create_torus,
 };

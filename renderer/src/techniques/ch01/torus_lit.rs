@@ -3,7 +3,7 @@
 //! sampler.
 use super::unit;
 use crate::error::Result;
-use crate::technique::{ParamKind, ParamSpec, Setup, Technique, TechniqueInfo};
+use crate::technique::{Msaa, ParamKind, ParamSpec, Setup, Technique, TechniqueInfo};
 use crate::techniques::kit::MESH_TEXTURE_PARAMS;
 use crate::techniques::kit::{book_torus, torus_camera};
 use crate::techniques::kit::{mesh_or_obj, texture_or_file, MeshScene};
@@ -62,6 +62,7 @@ pub(crate) const INFO: TechniqueInfo = TechniqueInfo {
             help: "Blinn-Phong exponent p",
         },
     ],
+    msaa: Msaa::Yes,
     features: &[],
     create: create_torus_lit,
 };

@@ -17,7 +17,7 @@
 //! depend on time.
 use crate::error::{Error, Result};
 use crate::raster::{circle, fill_triangle, line8, Pixel, PixelRect, SamplePoint};
-use crate::technique::{Frame, ParamKind, ParamSpec, Setup, Technique, TechniqueInfo};
+use crate::technique::{Frame, Msaa, ParamKind, ParamSpec, Setup, Technique, TechniqueInfo};
 use crate::texture::Texture;
 use crate::vk::pipeline::DescriptorSets;
 use crate::vk::{
@@ -432,6 +432,7 @@ pub(crate) const INFO: TechniqueInfo = TechniqueInfo {
         default: "32",
         help: "size of the virtual raster in pixels (the scene is given for 32 and scaled)",
     }],
+    msaa: Msaa::No("it compares the GPU's single-sample rasterization rules with the CPU's, pixel by pixel"),
     features: &[],
     create: create_raster_lines,
 };

@@ -3,7 +3,7 @@
 //! pipeline are `triangle`'s ([`super::triangle::Flat`]).
 use super::triangle::Flat;
 use crate::error::Result;
-use crate::technique::{Setup, Technique, TechniqueInfo};
+use crate::technique::{Msaa, Setup, Technique, TechniqueInfo};
 use crate::vk::VertexLayout;
 use ash::vk;
 
@@ -37,6 +37,7 @@ pub(crate) const INFO: TechniqueInfo = TechniqueInfo {
     description:
         "RGB triangle: per-vertex colors from an interleaved buffer, interpolated by the rasterizer",
     params: &[],
+    msaa: Msaa::Yes,
     features: &[],
     create: create_interpolation,
 };

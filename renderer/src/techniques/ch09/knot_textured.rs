@@ -2,7 +2,7 @@
 //! attachment, push-constant transforms, a uniform block and a combined image sampler whose
 //! texture was uploaded and mip-mapped on the GPU (the kit's mesh pass); camera of 9.7-9.8.
 use crate::error::Result;
-use crate::technique::{Frame, ParamKind, ParamSpec, Setup, Technique, TechniqueInfo};
+use crate::technique::{Frame, Msaa, ParamKind, ParamSpec, Setup, Technique, TechniqueInfo};
 use crate::techniques::kit::{book_knot, knot_camera, MESH_PARAM, TEXTURE_PARAM};
 use crate::techniques::kit::{mesh_or_obj, texture_or_file, MeshScene};
 use crate::vk::Image;
@@ -65,6 +65,7 @@ pub(crate) const INFO: TechniqueInfo = TechniqueInfo {
             help: "texture repeat around the tube",
         },
     ],
+    msaa: Msaa::Yes,
     features: &[],
     create: create_knot_textured,
 };

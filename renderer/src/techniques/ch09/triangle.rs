@@ -2,7 +2,7 @@
 //! cleared color attachment, a graphics pipeline with no descriptors, one draw. [`Flat`] is that
 //! whole technique; `interpolation` (9.6) reuses it with another vertex layout.
 use crate::error::{Error, Result};
-use crate::technique::{Frame, Setup, Technique, TechniqueInfo};
+use crate::technique::{Frame, Msaa, Setup, Technique, TechniqueInfo};
 use crate::vk::Pass;
 use crate::vk::{
     Buffer, Framebuffer, GraphicsPipelineDesc, Pipeline, RenderPass, RenderPassDesc, VertexLayout,
@@ -109,6 +109,7 @@ pub(crate) const INFO: TechniqueInfo = TechniqueInfo {
     section: "9.4",
     description: "the first program: a red triangle given in normalized device coordinates",
     params: &[],
+    msaa: Msaa::Yes,
     features: &[],
     create: create_triangle,
 };

@@ -13,7 +13,7 @@ use crate::curves::catmull_rom::CatmullRom;
 use crate::curves::nurbs::Nurbs;
 use crate::curves::Curve;
 use crate::error::{Error, Result};
-use crate::technique::{Frame, ParamKind, ParamSpec, Setup, Technique, TechniqueInfo};
+use crate::technique::{Frame, Msaa, ParamKind, ParamSpec, Setup, Technique, TechniqueInfo};
 use crate::techniques::kit::slot_framebuffers;
 use crate::vk::Pass;
 use crate::vk::{
@@ -388,6 +388,7 @@ pub(crate) const INFO: TechniqueInfo = TechniqueInfo {
             help: "the varied NURBS weight (the other curves use 0.25 and 1)",
         },
     ],
+    msaa: Msaa::Yes,
     features: &[],
     create: create_curves,
 };

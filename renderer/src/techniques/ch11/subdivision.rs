@@ -7,7 +7,7 @@ use crate::curves::subdivision::{self, PolyMesh};
 use crate::error::{Error, Result};
 use crate::mesh::Mesh;
 use crate::scene::Camera;
-use crate::technique::{ParamKind, ParamSpec, Setup, Technique, TechniqueInfo};
+use crate::technique::{Msaa, ParamKind, ParamSpec, Setup, Technique, TechniqueInfo};
 use crate::techniques::kit::{lit_material, LineVertex, MeshScene, SceneOptions};
 use glam::{Mat4, Vec3};
 
@@ -99,6 +99,7 @@ pub(crate) const INFO: TechniqueInfo = TechniqueInfo {
             help: "draw the original cube's edges",
         },
     ],
+    msaa: Msaa::Yes,
     features: &[],
     create: create_subdivision,
 };

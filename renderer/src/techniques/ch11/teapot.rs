@@ -4,7 +4,7 @@
 use super::SHINY;
 use crate::error::{Error, Result};
 use crate::scene::Camera;
-use crate::technique::{ParamKind, ParamSpec, Setup, Technique, TechniqueInfo};
+use crate::technique::{Msaa, ParamKind, ParamSpec, Setup, Technique, TechniqueInfo};
 use crate::techniques::kit::{lit_material, MeshScene, SceneOptions};
 use ash::vk;
 use glam::{Mat4, Vec3};
@@ -65,6 +65,7 @@ pub(crate) const INFO: TechniqueInfo = TechniqueInfo {
         default: "12",
         help: "samples per patch side (each patch becomes 2*level^2 triangles)",
     }],
+    msaa: Msaa::Yes,
     features: &[],
     create: create_teapot,
 };

@@ -9,7 +9,7 @@ use crate::curves::Curve;
 use crate::error::{Error, Result};
 use crate::mesh::{Mesh, Vertex};
 use crate::scene::Camera;
-use crate::technique::{Frame, ParamKind, ParamSpec, Setup, Technique, TechniqueInfo};
+use crate::technique::{Frame, Msaa, ParamKind, ParamSpec, Setup, Technique, TechniqueInfo};
 use crate::techniques::kit::{texture_or_file, LineVertex, MeshScene, SceneOptions};
 use crate::vk::Image;
 use glam::{DVec3, Mat4, Vec3};
@@ -246,6 +246,7 @@ pub(crate) const INFO: TechniqueInfo = TechniqueInfo {
         },
         crate::techniques::kit::MESH_TEXTURE_PARAMS[1],
     ],
+    msaa: Msaa::Yes,
     features: &[],
     create: create_path_camera,
 };

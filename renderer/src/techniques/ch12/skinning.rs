@@ -11,7 +11,7 @@ use crate::animation::demo::{bending_tube, wave_clip, SkinnedMesh};
 use crate::animation::{skin, Clip, GpuSkinVertex};
 use crate::error::{Error, Result};
 use crate::scene::Camera;
-use crate::technique::{Frame, ParamKind, ParamSpec, Setup, Technique, TechniqueInfo};
+use crate::technique::{Frame, Msaa, ParamKind, ParamSpec, Setup, Technique, TechniqueInfo};
 use crate::techniques::kit::{lit_material, Geometry, MeshScene, SceneOptions};
 use crate::vk::{
     Access, Buffer, BufferDesc, Context, GraphicsPipelineDesc, Image, MemoryLocation, Pipeline,
@@ -236,6 +236,7 @@ pub(crate) const INFO: TechniqueInfo = TechniqueInfo {
         default: "6",
         help: "bones in the chain",
     }],
+    msaa: Msaa::Yes,
     features: &[],
     create: create_skinning,
 };

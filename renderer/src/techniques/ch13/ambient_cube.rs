@@ -6,7 +6,7 @@ use crate::error::{Error, Result};
 use crate::lighting::env::AmbientCube;
 use crate::mesh::Mesh;
 use crate::scene::Camera;
-use crate::technique::{ParamKind, ParamSpec, Setup, Technique, TechniqueInfo};
+use crate::technique::{Msaa, ParamKind, ParamSpec, Setup, Technique, TechniqueInfo};
 use crate::techniques::kit::{MeshScene, SceneOptions};
 use ash::vk;
 use glam::Vec3;
@@ -77,6 +77,7 @@ pub(crate) const INFO: TechniqueInfo = TechniqueInfo {
         default: "faces",
         help: "six study colours, or the procedural sky projected onto the cube",
     }],
+    msaa: Msaa::Yes,
     features: &[],
     create: create_ambient_cube,
 };

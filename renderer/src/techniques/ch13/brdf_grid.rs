@@ -6,7 +6,7 @@
 use super::lighting_err;
 use crate::error::{Error, Result};
 use crate::lighting::models::{Model, ModelParams};
-use crate::technique::{Frame, ParamKind, ParamSpec, Setup, Technique, TechniqueInfo};
+use crate::technique::{Frame, Msaa, ParamKind, ParamSpec, Setup, Technique, TechniqueInfo};
 use crate::techniques::kit::slot_framebuffers;
 use crate::vk::Pass;
 use crate::vk::{Buffer, Framebuffer, GraphicsPipelineDesc, Pipeline, RenderPass, RenderPassDesc};
@@ -197,6 +197,7 @@ pub(crate) const INFO: TechniqueInfo = TechniqueInfo {
         default: "5",
         help: "parameter values per row",
     }],
+    msaa: Msaa::No("its spheres are ray-cast per pixel inside one full-screen triangle, so multisampling (which smooths triangle edges) would change nothing"),
     features: &[],
     create: create_brdf_grid,
 };

@@ -4,7 +4,7 @@
 use super::{env_camera, env_size, lit_mesh, model_for, ENV_SIZE, EXPOSURE, MESH_CHOICE};
 use crate::error::{Error, Result};
 use crate::scene::Camera;
-use crate::technique::{Frame, ParamKind, ParamSpec, Setup, Technique, TechniqueInfo};
+use crate::technique::{Frame, Msaa, ParamKind, ParamSpec, Setup, Technique, TechniqueInfo};
 use crate::techniques::kit::environment::Environment;
 use crate::techniques::kit::{depth_attachment, depth_image, slot_framebuffers};
 use crate::vk::{
@@ -283,6 +283,7 @@ pub(crate) const INFO: TechniqueInfo = TechniqueInfo {
         ENV_SIZE,
         EXPOSURE,
     ],
+    msaa: Msaa::Yes,
     features: &[],
     create: create_ibl,
 };

@@ -6,7 +6,7 @@
 use super::{lighting_err, model_params};
 use crate::error::Result;
 use crate::lighting::models::{Model, ModelParams};
-use crate::technique::{ParamKind, ParamSpec, Setup, Technique, TechniqueInfo};
+use crate::technique::{Msaa, ParamKind, ParamSpec, Setup, Technique, TechniqueInfo};
 use crate::techniques::kit::{MeshScene, SceneOptions};
 use glam::Vec4;
 
@@ -108,6 +108,7 @@ pub(crate) const INFO: TechniqueInfo = TechniqueInfo {
     section: "14.1 (13.1-13.15)",
     description: "the book's knot lit by one lighting model of ch. 13 (--set model=...), each with its own parameters; time rotates it",
     params: LIGHTING_PARAMS,
+    msaa: Msaa::Yes,
     features: &[],
     create: create_lighting,
 };

@@ -2,7 +2,7 @@
 //! reduction), irradiance evaluated per vertex or per pixel in the kit's mesh pass.
 use super::{env_camera, env_size, lit_mesh, model_for, ENV_SIZE, EXPOSURE, MESH_CHOICE};
 use crate::error::{Error, Result};
-use crate::technique::{Frame, ParamKind, ParamSpec, Setup, Technique, TechniqueInfo};
+use crate::technique::{Frame, Msaa, ParamKind, ParamSpec, Setup, Technique, TechniqueInfo};
 use crate::techniques::kit::environment::Environment;
 use crate::techniques::kit::{MeshScene, SceneOptions};
 use crate::vk::Image;
@@ -119,6 +119,7 @@ pub(crate) const INFO: TechniqueInfo = TechniqueInfo {
         ENV_SIZE,
         EXPOSURE,
     ],
+    msaa: Msaa::Yes,
     features: &[],
     create: create_sh_lighting,
 };

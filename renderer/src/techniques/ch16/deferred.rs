@@ -61,7 +61,7 @@ use crate::error::{Error, Result};
 use crate::lighting::deferred::{book_lights, light_sphere_scale, lights_to_gpu, GpuLight};
 use crate::mesh::Mesh;
 use crate::scene::Camera;
-use crate::technique::{Frame, ParamKind, ParamSpec, Setup, Technique, TechniqueInfo};
+use crate::technique::{Frame, Msaa, ParamKind, ParamSpec, Setup, Technique, TechniqueInfo};
 use crate::vk::pipeline::DescriptorSets;
 use crate::vk::{
     Access, Attachment, Blend, Buffer, Framebuffer, GraphicsPipelineDesc, Image, ImageDesc, Pass,
@@ -1199,6 +1199,7 @@ pub(crate) const INFO: TechniqueInfo = TechniqueInfo {
             help: "opacity of the transparent sphere (transparency=on)",
         },
     ],
+    msaa: Msaa::No("a multisampled G-buffer would need per-sample lighting (sample-rate shading); not implemented"),
     features: &[],
     create: create_deferred,
 };

@@ -1,0 +1,8 @@
+#version 450
+// The interpolated color, as is.
+layout(location = 0) in vec4 v_color;
+layout(location = 0) out vec4 o_color;
+
+void main() {
+    o_color = v_color;
+}
