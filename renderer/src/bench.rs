@@ -14,6 +14,8 @@ pub struct BenchOptions {
     pub extent: vk::Extent2D,
     pub frames: u32,
     pub warmup: u32,
+    /// Samples per pixel of the output pass (`--msaa`; 1 = off).
+    pub samples: u32,
 }
 
 impl Default for BenchOptions {
@@ -25,6 +27,7 @@ impl Default for BenchOptions {
             },
             frames: 60,
             warmup: 5,
+            samples: 1,
         }
     }
 }
@@ -72,6 +75,8 @@ pub struct BenchReport {
     /// The technique's set-up work (`Technique::prepare`), run once before the frames: GPU
     /// time of each of its passes.
     pub setup: Vec<PassTiming>,
+    /// Samples per pixel the output pass used (1 where `--msaa` does not apply).
+    pub samples: u32,
 }
 
 /// The times bench renders: the warm-up frames, then the timed frames. The timed frames are
@@ -97,7 +102,7 @@ pub fn bench(
     if opts.frames == 0 {
         return Err(Error::Parameter("--frames must be at least 1".into()));
     }
-    let mut fl = FrameLoop::new(
+    let mut fl = FrameLoop::new_msaa(
         ctx,
         info,
         params,
@@ -105,7 +110,9 @@ pub fn bench(
         FileFormat::Png.color_format(),
         Readout::Off,
         false,
+        opts.samples,
     )?;
+    let samples = fl.samples();
     let setup = fl.setup_passes().to_vec();
     let (warmup, timed) = frame_times(opts);
     for &t in &warmup {
@@ -161,6 +168,7 @@ pub fn bench(
         wall_ms_per_frame: wall * 1e3 / opts.frames as f64,
         fps: opts.frames as f64 / wall,
         setup,
+        samples,
     })
 }
 

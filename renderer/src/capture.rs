@@ -36,6 +36,8 @@ pub struct CaptureOptions {
     pub readout: Readout,
     /// Also write each frame's depth buffer (0..1, replicated into RGB) as `*-depth.exr`.
     pub depth: bool,
+    /// Samples per pixel of the output pass (`--msaa`; 1 = off).
+    pub samples: u32,
 }
 
 impl Default for CaptureOptions {
@@ -54,6 +56,7 @@ impl Default for CaptureOptions {
             contact_sheet: false,
             readout: Readout::Auto,
             depth: false,
+            samples: 1,
         }
     }
 }
@@ -342,7 +345,7 @@ pub fn capture(
         }
         let result = (|| {
             for (info, params) in techniques.iter().zip(&params) {
-                let mut fl = FrameLoop::new(
+                let mut fl = FrameLoop::new_msaa(
                     ctx,
                     info,
                     params,
@@ -350,7 +353,15 @@ pub fn capture(
                     opts.format.color_format(),
                     opts.readout,
                     opts.depth,
+                    opts.samples,
                 )?;
+                if let (true, crate::technique::Msaa::No(why)) = (opts.samples > 1, info.msaa) {
+                    log::warn!(
+                        "{}: --msaa {} does not apply: {why}",
+                        info.name,
+                        opts.samples
+                    );
+                }
                 if opts.depth && !fl.has_depth() && techniques.len() == 1 {
                     return Err(Error::Parameter(format!(
                         "'{}' has no depth buffer to write (--depth)",

@@ -11,7 +11,7 @@
 //!   is duplicated on the host: the encoder reads the texels where the GPU wrote them, and the
 //!   slot is not rendered into again until the [`HostFrame`] handed out for it is dropped.
 use crate::error::{Error, Result, VkCall};
-use crate::technique::{Frame, Params, Setup, Technique, TechniqueInfo};
+use crate::technique::{Frame, Msaa, Params, Setup, Technique, TechniqueInfo};
 use crate::util::lock;
 use crate::vk::readback::pixels_from_bytes;
 use crate::vk::{
@@ -216,6 +216,8 @@ pub struct FrameLoop {
     next_index: u64,
     /// Every resource's last state, across frames (the outputs start in the readout's state).
     tracker: Tracker,
+    /// Samples per pixel of the technique's output pass.
+    samples: u32,
     /// Timings of the technique's `prepare` work, recorded before the first frame.
     setup_passes: Vec<PassTiming>,
 }
@@ -232,7 +234,51 @@ impl FrameLoop {
         readout: Readout,
         depth: bool,
     ) -> Result<FrameLoop> {
+        Self::new_msaa(ctx, info, params, extent, color_format, readout, depth, 1)
+    }
+
+    /// [`FrameLoop::new`] with `samples` per pixel in the technique's output pass (`--msaa`:
+    /// 1, 2, 4 or 8, supported by the device for color and depth). A technique whose
+    /// `TechniqueInfo::msaa` is `Msaa::No` renders single-sampled (see [`FrameLoop::samples`]).
+    #[allow(clippy::too_many_arguments)]
+    pub fn new_msaa(
+        ctx: &Context,
+        info: &TechniqueInfo,
+        params: &Params,
+        extent: vk::Extent2D,
+        color_format: vk::Format,
+        readout: Readout,
+        depth: bool,
+        samples: u32,
+    ) -> Result<FrameLoop> {
         info.check_device(ctx)?;
+        if ![1, 2, 4, 8].contains(&samples) {
+            return Err(Error::Parameter(format!(
+                "--msaa {samples}: expected 1, 2, 4 or 8"
+            )));
+        }
+        let supported = ctx.framebuffer_sample_counts().as_raw();
+        if supported & samples == 0 {
+            return Err(Error::Unsupported(format!(
+                "--msaa {samples}: this device ({}) supports {} samples for color and depth",
+                ctx.device_name(),
+                [1u32, 2, 4, 8, 16, 32, 64]
+                    .iter()
+                    .filter(|n| supported & **n != 0)
+                    .map(|n| n.to_string())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )));
+        }
+        let samples = match info.msaa {
+            Msaa::Yes => samples,
+            Msaa::No(_) => 1,
+        };
+        if samples > 1 && depth {
+            return Err(Error::Unsupported(format!(
+                "--depth with --msaa {samples}: a multisampled depth buffer is not resolved (that needs VK_KHR_depth_stencil_resolve)"
+            )));
+        }
         let max = ctx
             .limits()
             .max_image_dimension2_d
@@ -281,6 +327,7 @@ impl FrameLoop {
             outputs: &refs,
             output_state,
             depth_output: depth && readout != Readout::Off,
+            samples,
             params,
         };
         let technique = (info.create)(&setup)?;
@@ -349,6 +396,7 @@ impl FrameLoop {
             extent,
             next_index: 0,
             tracker,
+            samples,
             setup_passes: Vec::new(),
         };
         fl.prepare()?;
@@ -408,6 +456,11 @@ impl FrameLoop {
     /// The technique's [`Technique::results`]; call after [`FrameLoop::finish`].
     pub fn results(&self) -> Option<serde_json::Value> {
         self.technique.results()
+    }
+
+    /// Samples per pixel the technique's output pass uses (1 where `--msaa` does not apply).
+    pub fn samples(&self) -> u32 {
+        self.samples
     }
 
     /// Whether frames come back with depth.

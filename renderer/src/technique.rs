@@ -187,6 +187,9 @@ pub struct Setup<'a> {
     /// The frame loop reads the depth buffer back too: a technique with one stores it and
     /// leaves it in [`Access::TransferRead`] (see [`Technique::depth`]).
     pub depth_output: bool,
+    /// Samples per pixel of the output pass (`--msaa`): 1, or 2/4/8 for a technique whose
+    /// `TechniqueInfo::msaa` is `Msaa::Yes` (see `techniques::kit::ColorTarget`).
+    pub samples: u32,
     pub params: &'a Params,
 }
 

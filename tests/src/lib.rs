@@ -183,3 +183,52 @@ pub fn depth_loop(ctx: &Context, name: &str, n: u32) -> renderer::frames::FrameL
     assert!(fl.has_depth(), "{name} has no depth buffer");
     fl
 }
+
+/// Renders `frames` frames of `name` (t = i/60) with `samples` per pixel (`--msaa`) and returns
+/// the last one; fails on any validation message.
+pub fn render_msaa(
+    ctx: &Context,
+    name: &str,
+    size: u32,
+    format: FileFormat,
+    samples: u32,
+    frames: u32,
+) -> Pixels {
+    let info = find(name).unwrap_or_else(|e| panic!("{e}"));
+    let params = Params::new(info, &[]).unwrap_or_else(|e| panic!("{e}"));
+    let extent = vk::Extent2D {
+        width: size,
+        height: size,
+    };
+    let mut fl = renderer::frames::FrameLoop::new_msaa(
+        ctx,
+        info,
+        &params,
+        extent,
+        format.color_format(),
+        Readout::Auto,
+        false,
+        samples,
+    )
+    .unwrap_or_else(|e| panic!("{name}: {e}"));
+    let mut last = None;
+    for i in 0..frames {
+        if let Some(r) = fl
+            .submit(i as f32 / 60.0)
+            .unwrap_or_else(|e| panic!("{name}: {e}"))
+        {
+            last = Some(r);
+        }
+    }
+    let last = fl
+        .finish()
+        .unwrap_or_else(|e| panic!("{name}: {e}"))
+        .pop()
+        .or(last)
+        .and_then(|r| r.image)
+        .unwrap_or_else(|| panic!("{name}: no frame came back"));
+    let px = last.into_pixels().unwrap_or_else(|e| panic!("{name}: {e}"));
+    drop(fl);
+    assert_clean(ctx);
+    px
+}

@@ -31,6 +31,10 @@ struct Cli {
     /// Enable the Khronos validation layer (with synchronization validation); any message fails.
     #[arg(long, global = true)]
     validation: bool,
+    /// Samples per pixel of each technique's output pass: 1, 2, 4 or 8 (multisampled color and
+    /// depth resolved in the render pass; `ashlar list` names the techniques it does not apply to).
+    #[arg(long, global = true, default_value_t = 1)]
+    msaa: u32,
     #[command(subcommand)]
     command: Command,
 }
@@ -357,6 +361,7 @@ fn run(cli: &Cli) -> Result<(), Failure> {
                 contact_sheet: *all,
                 readout,
                 depth: *depth,
+                samples: cli.msaa,
             };
             // Parameters are checked before any device work.
             for t in &techniques {
@@ -413,7 +418,7 @@ fn run(cli: &Cli) -> Result<(), Failure> {
             let extent = parse_size(size)?;
             let params = renderer::technique::Params::new(info, &sets(raw)?)?;
             let ctx = context(cli)?;
-            let mut fl = renderer::frames::FrameLoop::new(
+            let mut fl = renderer::frames::FrameLoop::new_msaa(
                 &ctx,
                 info,
                 &params,
@@ -421,6 +426,7 @@ fn run(cli: &Cli) -> Result<(), Failure> {
                 vk::Format::R8G8B8A8_SRGB,
                 Readout::Off,
                 false,
+                cli.msaa,
             )?;
             let (seams, passes) = fl.explain(2)?;
             drop(fl);
@@ -462,14 +468,16 @@ fn run(cli: &Cli) -> Result<(), Failure> {
                 extent,
                 frames: *frames,
                 warmup: *warmup,
+                samples: cli.msaa,
             };
             println!(
-                "device: {}  allocator: {:?}  size: {}x{}  frames: {}",
+                "device: {}  allocator: {:?}  size: {}x{}  frames: {}  msaa: {}",
                 ctx.device_name(),
                 ctx.allocator_kind(),
                 extent.width,
                 extent.height,
-                frames
+                frames,
+                cli.msaa
             );
             println!(
                 "{:<16} {:<12} {:>10} {:>10} {:>10} {:>10} {:>8}",
@@ -506,7 +514,7 @@ fn run(cli: &Cli) -> Result<(), Failure> {
                     "name": r.name, "section": r.section, "width": r.extent.width, "height": r.extent.height, "frames": r.frames,
                     "gpu_ms": {"median": r.gpu_ms.median, "p95": r.gpu_ms.p95},
                     "cpu_record_ms": {"median": r.cpu_record_ms.median, "p95": r.cpu_record_ms.p95},
-                    "wall_ms_per_frame": r.wall_ms_per_frame, "fps": r.fps,
+                    "wall_ms_per_frame": r.wall_ms_per_frame, "fps": r.fps, "samples": r.samples,
                     "setup": r.setup.iter().map(|p| json!({"name": p.name, "gpu_ms": p.gpu_ns / 1e6})).collect::<Vec<_>>(),
                     "passes": r.passes.iter().map(|p| json!({
                         "name": p.name, "gpu_ms": {"median": p.gpu_ms.median, "p95": p.gpu_ms.p95},

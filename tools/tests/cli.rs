@@ -500,3 +500,49 @@ fn readouts_agree_and_depth_is_written() {
         "no depth buffer",
     );
 }
+
+#[test]
+fn msaa_is_checked_and_applied() {
+    let d = scratch("msaa");
+    let out = d.join("t.png");
+    let o = ashlar(&[
+        "--msaa",
+        "3",
+        "capture",
+        "triangle",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert_error(&o, 2, "--msaa 3");
+    let o = ashlar(&[
+        "--msaa",
+        "4",
+        "capture",
+        "torus",
+        "--depth",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert_error(&o, 1, "--depth with --msaa");
+    assert!(!out.exists(), "nothing is written for a refused run");
+    let o = ashlar(&[
+        "--msaa",
+        "4",
+        "capture",
+        "triangle",
+        "--size",
+        "32x32",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let img = image::open(&out).unwrap().to_rgba8();
+    // Antialiased edges: some pixels are neither background nor the triangle's red.
+    let partial = img.pixels().filter(|p| p[0] != 0 && p[0] != 255).count();
+    assert!(partial > 10, "{partial} partly covered pixels");
+    let o = ashlar(&["list"]);
+    assert!(
+        String::from_utf8_lossy(&o.stdout).contains("--msaa does not apply"),
+        "list names the techniques --msaa does not apply to"
+    );
+}

@@ -3,6 +3,7 @@
 //! whole technique; `interpolation` (9.6) reuses it with another vertex layout.
 use crate::error::{Error, Result};
 use crate::technique::{Frame, Msaa, Setup, Technique, TechniqueInfo};
+use crate::techniques::kit::ColorTarget;
 use crate::vk::Pass;
 use crate::vk::{
     Buffer, Framebuffer, GraphicsPipelineDesc, Pipeline, RenderPass, RenderPassDesc, VertexLayout,
@@ -17,6 +18,7 @@ pub(super) struct Flat {
     name: &'static str,
     render_pass: RenderPass,
     framebuffers: Vec<Framebuffer>,
+    color: ColorTarget,
     pipeline: Pipeline,
     vertices: Buffer,
 }
@@ -30,21 +32,18 @@ impl Flat {
         data: &[u8],
     ) -> Result<Flat> {
         let ctx = setup.ctx;
+        // The output, or with --msaa a multisampled target the render pass resolves into it.
+        let color = ColorTarget::new(setup, name)?;
         let render_pass = RenderPass::new(
             ctx,
-            RenderPassDesc::single(name, vec![setup.output_attachment([0.0, 0.0, 0.0, 1.0])]),
+            RenderPassDesc::single(name, color.attachments(setup, [0.0, 0.0, 0.0, 1.0], None)),
         )?;
-        let framebuffers = setup
-            .outputs
-            .iter()
-            .enumerate()
-            .map(|(i, o)| {
-                render_pass.framebuffer(&[o.view()], setup.extent, &format!("{name}.fb{i}"))
-            })
-            .collect::<Result<Vec<_>>>()?;
+        let framebuffers = color.framebuffers(setup, &render_pass, None, name)?;
         let pipeline = Pipeline::graphics(
             ctx,
-            &GraphicsPipelineDesc::new(name, &shaders).vertex(vertex),
+            &GraphicsPipelineDesc::new(name, &shaders)
+                .vertex(vertex)
+                .samples(setup.samples),
             render_pass.raw,
             0,
         )?;
@@ -58,6 +57,7 @@ impl Flat {
             name,
             render_pass,
             framebuffers,
+            color,
             pipeline,
             vertices,
         })
@@ -73,7 +73,8 @@ impl Technique for Flat {
             ))
         })?;
         let output = frame.output;
-        frame.begin(Pass::new("draw").render_pass(&self.render_pass, &[output]))?;
+        let images = self.color.images(output, None);
+        frame.begin(Pass::new("draw").render_pass(&self.render_pass, &images))?;
         self.render_pass.begin(frame.cmd, fb);
         self.pipeline.bind(frame.cmd, &[]);
         // SAFETY: inside the render pass; the buffer lives as long as self.

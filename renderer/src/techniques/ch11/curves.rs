@@ -14,7 +14,7 @@ use crate::curves::nurbs::Nurbs;
 use crate::curves::Curve;
 use crate::error::{Error, Result};
 use crate::technique::{Frame, Msaa, ParamKind, ParamSpec, Setup, Technique, TechniqueInfo};
-use crate::techniques::kit::slot_framebuffers;
+use crate::techniques::kit::ColorTarget;
 use crate::vk::Pass;
 use crate::vk::{
     Buffer, Framebuffer, GraphicsPipelineDesc, Pipeline, RenderPass, RenderPassDesc, VertexLayout,
@@ -232,6 +232,7 @@ struct LineVertex2 {
 struct Curves {
     render_pass: RenderPass,
     framebuffers: Vec<Framebuffer>,
+    color: ColorTarget,
     pipeline: Pipeline,
     vertices: Buffer,
     extent: vk::Extent2D,
@@ -261,14 +262,16 @@ fn create_curves(setup: &Setup) -> Result<Box<dyn Technique>> {
         weight: setup.params.f32("weight") as f64,
         time: 0.0,
     };
+    // The output, or with --msaa a multisampled target the render pass resolves into it.
+    let color = ColorTarget::new(setup, name)?;
     let render_pass = RenderPass::new(
         ctx,
         RenderPassDesc::single(
             name,
-            vec![setup.output_attachment([0.02, 0.02, 0.025, 1.0])],
+            color.attachments(setup, [0.02, 0.02, 0.025, 1.0], None),
         ),
     )?;
-    let framebuffers = slot_framebuffers(setup, &render_pass, None, name)?;
+    let framebuffers = color.framebuffers(setup, &render_pass, None, name)?;
     let layout = VertexLayout {
         stride: std::mem::size_of::<LineVertex2>() as u32,
         attributes: vec![
@@ -280,6 +283,7 @@ fn create_curves(setup: &Setup) -> Result<Box<dyn Technique>> {
         ctx,
         &GraphicsPipelineDesc::new(name, &["ch11/lines.vert", "common/lines.frag"])
             .vertex(layout)
+            .samples(setup.samples)
             .topology(vk::PrimitiveTopology::LINE_STRIP),
         render_pass.raw,
         0,
@@ -319,6 +323,7 @@ fn create_curves(setup: &Setup) -> Result<Box<dyn Technique>> {
     Ok(Box::new(Curves {
         render_pass,
         framebuffers,
+        color,
         pipeline,
         vertices,
         extent: setup.extent,
@@ -344,7 +349,8 @@ impl Technique for Curves {
         }
         let d = frame.ctx.device();
         let output = frame.output;
-        frame.begin(Pass::new("curves").render_pass(&self.render_pass, &[output]))?;
+        let images = self.color.images(output, None);
+        frame.begin(Pass::new("curves").render_pass(&self.render_pass, &images))?;
         self.render_pass.begin(frame.cmd, fb);
         self.pipeline.bind(frame.cmd, &[]);
         // SAFETY: inside the render pass; the buffer lives as long as self and each draw

@@ -6,7 +6,7 @@ use crate::error::{Error, Result};
 use crate::scene::Camera;
 use crate::technique::{Frame, Msaa, ParamKind, ParamSpec, Setup, Technique, TechniqueInfo};
 use crate::techniques::kit::environment::Environment;
-use crate::techniques::kit::{depth_attachment, depth_image, slot_framebuffers};
+use crate::techniques::kit::{depth_attachment, depth_image, ColorTarget};
 use crate::vk::{
     Buffer, Framebuffer, GraphicsPipelineDesc, Image, Pipeline, RenderPass, RenderPassDesc,
 };
@@ -42,6 +42,7 @@ struct Ibl {
 struct IblScene {
     render_pass: RenderPass,
     framebuffers: Vec<Framebuffer>,
+    color: ColorTarget,
     depth: Image,
     depth_output: bool,
     mesh_pipeline: Pipeline,
@@ -89,22 +90,22 @@ fn create_ibl(setup: &Setup) -> Result<Box<dyn Technique>> {
         ),
         f0: Vec4::new(0.04, 0.04, 0.04, kd),
     };
+    // The output (or, with --msaa, a multisampled target resolved into it) and the depth.
+    let color = ColorTarget::new(setup, name)?;
     let render_pass = RenderPass::new(
         ctx,
         RenderPassDesc::single(
             name,
-            vec![
-                setup.output_attachment([0.0, 0.0, 0.0, 1.0]),
-                depth_attachment(setup),
-            ],
+            color.attachments(setup, [0.0, 0.0, 0.0, 1.0], Some(depth_attachment(setup))),
         ),
     )?;
     let depth = depth_image(setup, name)?;
-    let framebuffers = slot_framebuffers(setup, &render_pass, Some(&depth), name)?;
+    let framebuffers = color.framebuffers(setup, &render_pass, Some(&depth), name)?;
     let mesh_pipeline = Pipeline::graphics(
         ctx,
         &GraphicsPipelineDesc::new(name, &["common/mesh.vert", "ch13/ibl.frag"])
             .vertex(crate::vk::VertexLayout::mesh())
+            .samples(setup.samples)
             .depth(),
         render_pass.raw,
         0,
@@ -115,6 +116,7 @@ fn create_ibl(setup: &Setup) -> Result<Box<dyn Technique>> {
             &format!("{name}.skybox"),
             &["ch13/skybox.vert", "ch13/skybox.frag"],
         )
+        .samples(setup.samples)
         .depth_test_only(vk::CompareOp::LESS_OR_EQUAL),
         render_pass.raw,
         0,
@@ -171,6 +173,7 @@ fn create_ibl(setup: &Setup) -> Result<Box<dyn Technique>> {
         scene: IblScene {
             render_pass,
             framebuffers,
+            color,
             depth,
             depth_output: setup.depth_output,
             mesh_pipeline,
@@ -209,7 +212,8 @@ impl Technique for Ibl {
         };
         let d = frame.ctx.device();
         let output = frame.output;
-        frame.begin(Pass::new("shade").render_pass(&s.render_pass, &[output, &s.depth]))?;
+        let images = s.color.images(output, Some(&s.depth));
+        frame.begin(Pass::new("shade").render_pass(&s.render_pass, &images))?;
         s.render_pass.begin(frame.cmd, fb);
         s.mesh_pipeline.bind(frame.cmd, &s.mesh_sets.sets);
         s.mesh_pipeline.push(frame.cmd, &transform)?;

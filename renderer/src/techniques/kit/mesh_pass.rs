@@ -3,7 +3,7 @@
 //! optionally a per-slot uniform buffer the technique rewrites each frame (bone matrices) and
 //! a line overlay drawn in the same pass over the depth-tested surface (wireframes, paths).
 use super::fixtures::model_at;
-use super::targets::{depth_attachment, depth_image, slot_framebuffers};
+use super::targets::{depth_attachment, depth_image, ColorTarget};
 use crate::error::{Error, Result};
 use crate::mesh::Mesh;
 use crate::scene::Camera;
@@ -111,6 +111,7 @@ pub struct MeshScene {
     aspect: f32,
     render_pass: RenderPass,
     framebuffers: Vec<Framebuffer>,
+    color: ColorTarget,
     depth: Image,
     depth_output: bool,
     pipeline: Pipeline,
@@ -161,16 +162,19 @@ impl MeshScene {
     ) -> Result<MeshScene> {
         let clear = [0.0, 0.0, 0.0, 1.0];
         let ctx = setup.ctx;
+        // The output (or, with --msaa, a multisampled target resolved into it) and the depth.
+        let color = ColorTarget::new(setup, name)?;
         let render_pass = RenderPass::new(
             ctx,
             RenderPassDesc::single(
                 name,
-                vec![setup.output_attachment(clear), depth_attachment(setup)],
+                color.attachments(setup, clear, Some(depth_attachment(setup))),
             ),
         )?;
         let depth = depth_image(setup, name)?;
-        let framebuffers = slot_framebuffers(setup, &render_pass, Some(&depth), name)?;
+        let framebuffers = color.framebuffers(setup, &render_pass, Some(&depth), name)?;
         let mut desc = GraphicsPipelineDesc::new(name, &[geometry.vert, frag])
+            .samples(setup.samples)
             .vertex(geometry.layout)
             .cull(opts.cull)
             .depth();
@@ -206,6 +210,7 @@ impl MeshScene {
                     &format!("{name}.overlay"),
                     &["common/lines3d.vert", "common/lines.frag"],
                 )
+                .samples(setup.samples)
                 .vertex(layout)
                 .topology(vk::PrimitiveTopology::LINE_LIST)
                 .depth_test_only(vk::CompareOp::LESS_OR_EQUAL),
@@ -296,6 +301,7 @@ impl MeshScene {
             aspect: setup.aspect(),
             render_pass,
             framebuffers,
+            color,
             depth,
             depth_output: setup.depth_output,
             pipeline,
@@ -347,7 +353,8 @@ impl MeshScene {
             ))
         })?;
         let output = frame.output;
-        frame.begin(Pass::new("shade").render_pass(&self.render_pass, &[output, &self.depth]))?;
+        let images = self.color.images(output, Some(&self.depth));
+        frame.begin(Pass::new("shade").render_pass(&self.render_pass, &images))?;
         self.render_pass.begin(frame.cmd, fb);
         let set = if self.slot_uniforms.is_empty() {
             self.sets.first()?
