@@ -240,6 +240,20 @@ impl Frame<'_> {
         self.timer.end(self.cmd);
     }
 
+    /// Inside a render pass: `vkCmdNextSubpass`, timing the next subpass as its own pass
+    /// `name` (labels, timestamps and statistics per subpass, so a render pass with subpasses
+    /// reports the same per-pass times as separate passes would).
+    pub fn next_subpass(&mut self, name: &str) -> Result<()> {
+        let (ctx, cmd) = (self.ctx, self.cmd);
+        self.timer.split(cmd, name, || {
+            // SAFETY: cmd is recording inside a render pass with a further subpass.
+            unsafe {
+                ctx.device()
+                    .cmd_next_subpass(cmd, vk::SubpassContents::INLINE)
+            }
+        })
+    }
+
     /// Records the one batched barrier `pass`'s declarations need, inside the pass that is open
     /// (between two dispatches of one timed pass); `pass`'s name only labels the seam.
     pub fn sync(&mut self, pass: Pass) -> Result<()> {

@@ -167,23 +167,28 @@ fn a_render_pass_that_disagrees_with_the_tracker_is_refused() {
 fn crash_markers_are_written_by_the_gpu() {
     let ctx = context(AllocatorKind::Gpu);
     let info = find("deferred").unwrap();
-    let params = Params::new(info, &[("path".into(), "passes".into())]).unwrap();
-    let mut fl = FrameLoop::new(
-        &ctx,
-        info,
-        &params,
-        vk::Extent2D {
-            width: 32,
-            height: 32,
-        },
-        vk::Format::R8G8B8A8_SRGB,
-        Readout::Off,
-        false,
-    )
-    .unwrap();
-    fl.submit(0.0).unwrap();
-    fl.finish().unwrap();
-    // The finished frame began and ended both passes: the GPU reached past the last one.
-    assert_eq!(fl.pass_reached(0), "after 'lighting'");
-    assert_clean(&ctx);
+    for (path, last) in [("passes", "lighting"), ("subpasses", "lighting")] {
+        let params = Params::new(info, &[("path".into(), path.into())]).unwrap();
+        let mut fl = FrameLoop::new(
+            &ctx,
+            info,
+            &params,
+            vk::Extent2D {
+                width: 32,
+                height: 32,
+            },
+            vk::Format::R8G8B8A8_SRGB,
+            Readout::Off,
+            false,
+        )
+        .unwrap();
+        fl.submit(0.0).unwrap();
+        let frame = fl.finish().unwrap().pop().unwrap();
+        // Both paths time the same passes (subpasses are timed one by one).
+        let names: Vec<&str> = frame.passes.iter().map(|p| p.name.as_str()).collect();
+        assert_eq!(names, ["gbuffer", "lighting"], "{path}");
+        // The finished frame began and ended both passes: the GPU reached past the last one.
+        assert_eq!(fl.pass_reached(0), format!("after '{last}'"), "{path}");
+        assert_clean(&ctx);
+    }
 }

@@ -61,6 +61,9 @@ pub struct GpuTimer {
     /// `vkCmdFillBuffer` as it reaches the start and the end of the pass (see `running_pass`).
     markers: Buffer,
     stamp: u32,
+    /// The pass whose crash markers cover the open pass (see `split`), and that of every pass.
+    group: u32,
+    groups: Vec<u32>,
 }
 
 const STATS_OFFSET: u64 = MAX_PASSES as u64 * 2 * 8;
@@ -108,6 +111,8 @@ impl GpuTimer {
             results,
             markers,
             stamp: 0,
+            group: 0,
+            groups: Vec::new(),
             names: Vec::new(),
             open: None,
             resolved: false,
@@ -136,6 +141,7 @@ impl GpuTimer {
             }
         }
         self.names.clear();
+        self.groups.clear();
         self.open = None;
         self.resolved = false;
         // A new stamp per frame: no reset of the markers is needed (and none races them).
@@ -170,12 +176,23 @@ impl GpuTimer {
         };
         let mut last_done = None;
         for (i, name) in self.names.iter().enumerate() {
+            if self.groups.get(i) != Some(&(i as u32)) {
+                // A later subpass: covered by its render pass's first pass.
+                continue;
+            }
+            let members: Vec<&str> = self
+                .names
+                .iter()
+                .zip(&self.groups)
+                .filter(|(_, g)| **g == i as u32)
+                .map(|(n, _)| n.as_str())
+                .collect();
             let (begun, ended) = (word(2 * i) == self.stamp, word(2 * i + 1) == self.stamp);
             if begun && !ended {
-                return name.clone();
+                return members.join(" or ");
             }
             if ended {
-                last_done = Some(name.as_str());
+                last_done = members.last().copied().or(Some(name.as_str()));
             }
         }
         match last_done {
@@ -229,6 +246,63 @@ impl GpuTimer {
                 "pass '{name}' begun inside another pass"
             )));
         }
+        self.group = self.names.len() as u32;
+        let i = self.open_pass(cmd, name)?;
+        self.mark(cmd, 2 * i);
+        self.start_queries(cmd, i);
+        Ok(())
+    }
+
+    /// Ends the open pass and opens `name` around `between` (e.g. `vkCmdNextSubpass`), inside
+    /// a render pass: each subpass gets its own label and timestamps. A query must begin and
+    /// end in the same subpass or both outside the render pass, so the pipeline statistics of
+    /// the whole render pass are counted on the pass that began it (the later subpasses report
+    /// none); the crash markers (transfer commands, not allowed inside a render pass) are
+    /// likewise those of the pass that began the render pass.
+    pub fn split(
+        &mut self,
+        cmd: vk::CommandBuffer,
+        name: &str,
+        between: impl FnOnce(),
+    ) -> Result<()> {
+        let Some(i) = self.open.take() else {
+            return Err(crate::Error::Pipeline(format!(
+                "subpass '{name}' split from no open pass"
+            )));
+        };
+        self.end_timestamp(cmd, i);
+        self.ctx.end_label(cmd);
+        between();
+        let j = self.open_pass(cmd, name)?;
+        self.begin_timestamp(cmd, j);
+        Ok(())
+    }
+
+    fn begin_timestamp(&self, cmd: vk::CommandBuffer, i: u32) {
+        // SAFETY: queries were reset this frame.
+        unsafe {
+            self.ctx.device().cmd_write_timestamp(
+                cmd,
+                vk::PipelineStageFlags::TOP_OF_PIPE,
+                self.timestamps,
+                2 * i,
+            )
+        };
+    }
+
+    fn end_timestamp(&self, cmd: vk::CommandBuffer, i: u32) {
+        // SAFETY: paired with begin_timestamp.
+        unsafe {
+            self.ctx.device().cmd_write_timestamp(
+                cmd,
+                vk::PipelineStageFlags::BOTTOM_OF_PIPE,
+                self.timestamps,
+                2 * i + 1,
+            )
+        };
+    }
+
+    fn open_pass(&mut self, cmd: vk::CommandBuffer, name: &str) -> Result<u32> {
         let i = self.names.len() as u32;
         if i >= MAX_PASSES {
             return Err(crate::Error::Pipeline(format!(
@@ -236,41 +310,44 @@ impl GpuTimer {
             )));
         }
         self.names.push(name.to_string());
+        self.groups.push(self.group);
         self.open = Some(i);
         self.ctx.begin_label(cmd, name);
-        self.mark(cmd, 2 * i);
-        let d = self.ctx.device();
-        // SAFETY: queries were reset this frame.
-        unsafe {
-            d.cmd_write_timestamp(
-                cmd,
-                vk::PipelineStageFlags::TOP_OF_PIPE,
-                self.timestamps,
-                2 * i,
-            );
-            if let Some(s) = self.stats {
-                d.cmd_begin_query(cmd, s, i, vk::QueryControlFlags::empty());
-            }
+        Ok(i)
+    }
+
+    fn start_queries(&self, cmd: vk::CommandBuffer, i: u32) {
+        self.begin_timestamp(cmd, i);
+        if let Some(s) = self.stats {
+            // SAFETY: queries were reset this frame; outside a render pass.
+            unsafe {
+                self.ctx
+                    .device()
+                    .cmd_begin_query(cmd, s, i, vk::QueryControlFlags::empty())
+            };
         }
-        Ok(())
     }
 
     pub fn end(&mut self, cmd: vk::CommandBuffer) {
         let Some(i) = self.open.take() else { return };
-        let d = self.ctx.device();
-        // SAFETY: paired with begin.
-        unsafe {
-            if let Some(s) = self.stats {
-                d.cmd_end_query(cmd, s, i);
+        let g = self.group;
+        self.end_timestamp(cmd, i);
+        if let Some(s) = self.stats {
+            let d = self.ctx.device();
+            // SAFETY: outside the render pass again; the statistics of the group's first pass
+            // were begun outside it. The later subpasses' queries are made available, empty,
+            // so the frame's results can be copied in one go (they are reported as none).
+            unsafe {
+                d.cmd_end_query(cmd, s, g);
+                for k in g + 1..=i {
+                    d.cmd_begin_query(cmd, s, k, vk::QueryControlFlags::empty());
+                    d.cmd_end_query(cmd, s, k);
+                }
             }
-            d.cmd_write_timestamp(
-                cmd,
-                vk::PipelineStageFlags::BOTTOM_OF_PIPE,
-                self.timestamps,
-                2 * i + 1,
-            );
         }
-        self.mark(cmd, 2 * i + 1);
+        // The end marker of the pass that began this group (itself, or the render pass's first
+        // subpass).
+        self.mark(cmd, 2 * g + 1);
         self.ctx.end_label(cmd);
     }
 
@@ -304,18 +381,23 @@ impl GpuTimer {
             .map(|i| PassTiming {
                 name: self.names[i].clone(),
                 gpu_ns: ts[2 * i + 1].saturating_sub(ts[2 * i]) as f64 * self.period_ns,
-                stats: self.stats.map(|_| {
-                    let s = stats[i];
-                    PipelineStats {
-                        input_assembly_vertices: s[0],
-                        input_assembly_primitives: s[1],
-                        vertex_shader_invocations: s[2],
-                        clipping_invocations: s[3],
-                        clipping_primitives: s[4],
-                        fragment_shader_invocations: s[5],
-                        compute_shader_invocations: s[6],
-                    }
-                }),
+                // A later subpass of a render pass reports none: its render pass's statistics
+                // are counted on the pass that began it (see `split`).
+                stats: self
+                    .stats
+                    .filter(|_| self.groups.get(i).map_or(true, |g| *g == i as u32))
+                    .map(|_| {
+                        let s = stats[i];
+                        PipelineStats {
+                            input_assembly_vertices: s[0],
+                            input_assembly_primitives: s[1],
+                            vertex_shader_invocations: s[2],
+                            clipping_invocations: s[3],
+                            clipping_primitives: s[4],
+                            fragment_shader_invocations: s[5],
+                            compute_shader_invocations: s[6],
+                        }
+                    }),
             })
             .collect())
     }

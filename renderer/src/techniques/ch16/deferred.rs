@@ -1083,16 +1083,13 @@ impl Technique for Deferred {
             let mut images = vec![target];
             images.extend(&g);
             images.push(&self.depth);
-            frame.begin(Pass::new("gbuffer+lighting").render_pass(&self.main_pass, &images))?;
+            // One render pass, timed per subpass: "gbuffer" then "lighting", the same passes
+            // as the separate-passes path reports.
+            frame.begin(Pass::new("gbuffer").render_pass(&self.main_pass, &images))?;
             self.main_pass.begin(frame.cmd, fb);
             self.draw_scene(frame)?;
-            // SAFETY: subpass 0 is done; subpass 1 reads its results as input attachments.
-            unsafe {
-                frame
-                    .ctx
-                    .device()
-                    .cmd_next_subpass(frame.cmd, vk::SubpassContents::INLINE)
-            };
+            // Subpass 0 is done; subpass 1 reads its results as input attachments.
+            frame.next_subpass("lighting")?;
             self.draw_lighting(frame)?;
             self.main_pass.end(frame.cmd);
             frame.end_pass();
