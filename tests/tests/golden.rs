@@ -18,18 +18,20 @@ fn every_technique_matches_its_golden() {
     }
 }
 
-/// Every `TechniqueInfo { name: "...", ... }` written anywhere under renderer/src/techniques.
-fn defined_techniques() -> Vec<(String, std::path::PathBuf)> {
-    fn walk(dir: &std::path::Path, out: &mut Vec<std::path::PathBuf>) {
-        for e in std::fs::read_dir(dir).expect("techniques folder") {
-            let p = e.expect("dir entry").path();
-            if p.is_dir() {
-                walk(&p, out);
-            } else if p.extension().is_some_and(|x| x == "rs") {
-                out.push(p);
-            }
+/// Every `.rs` file under `dir`, recursively.
+fn walk(dir: &std::path::Path, out: &mut Vec<std::path::PathBuf>) {
+    for e in std::fs::read_dir(dir).expect("source folder") {
+        let p = e.expect("dir entry").path();
+        if p.is_dir() {
+            walk(&p, out);
+        } else if p.extension().is_some_and(|x| x == "rs") {
+            out.push(p);
         }
     }
+}
+
+/// Every `TechniqueInfo { name: "...", ... }` written anywhere under renderer/src/techniques.
+fn defined_techniques() -> Vec<(String, std::path::PathBuf)> {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../renderer/src/techniques");
     let mut files = Vec::new();
     walk(&root, &mut files);
@@ -83,16 +85,6 @@ fn every_defined_technique_is_registered_and_has_a_golden() {
 fn layers_point_down() {
     let src = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../renderer/src");
     let mut files = Vec::new();
-    fn walk(dir: &std::path::Path, out: &mut Vec<std::path::PathBuf>) {
-        for e in std::fs::read_dir(dir).expect("source folder") {
-            let p = e.expect("dir entry").path();
-            if p.is_dir() {
-                walk(&p, out);
-            } else if p.extension().is_some_and(|x| x == "rs") {
-                out.push(p);
-            }
-        }
-    }
     walk(&src, &mut files);
     assert!(files.len() > 50);
     for f in files {

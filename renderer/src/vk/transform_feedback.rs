@@ -149,16 +149,8 @@ impl<'a> TransformFeedback<'a> {
                 cmd,
                 first_counter,
                 raw.len() as u32,
-                if raw.is_empty() {
-                    std::ptr::null()
-                } else {
-                    raw.as_ptr()
-                },
-                if offsets.is_empty() {
-                    std::ptr::null()
-                } else {
-                    offsets.as_ptr()
-                },
+                ptr_or_null(&raw),
+                ptr_or_null(&offsets),
             )
         };
         Ok(())
@@ -179,16 +171,8 @@ impl<'a> TransformFeedback<'a> {
                 cmd,
                 first_counter,
                 raw.len() as u32,
-                if raw.is_empty() {
-                    std::ptr::null()
-                } else {
-                    raw.as_ptr()
-                },
-                if offsets.is_empty() {
-                    std::ptr::null()
-                } else {
-                    offsets.as_ptr()
-                },
+                ptr_or_null(&raw),
+                ptr_or_null(&offsets),
             )
         };
         Ok(())
@@ -265,5 +249,14 @@ impl<'a> TransformFeedback<'a> {
     ) {
         // SAFETY: paired with begin_query_indexed.
         unsafe { (self.fns.fp().cmd_end_query_indexed_ext)(cmd, pool, query, index) };
+    }
+}
+
+/// The array's pointer, or null for an empty one (Vulkan's convention for optional arrays).
+fn ptr_or_null<T>(v: &[T]) -> *const T {
+    if v.is_empty() {
+        std::ptr::null()
+    } else {
+        v.as_ptr()
     }
 }

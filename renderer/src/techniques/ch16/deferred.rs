@@ -314,6 +314,26 @@ fn stencil_op(
     }
 }
 
+/// A geometry-pass pipeline writing `targets` G-buffer images with `frag` (subpass 0 of `pass`).
+fn geometry_pipeline(
+    ctx: &crate::vk::Context,
+    name: &str,
+    frag: &str,
+    targets: usize,
+    pass: &RenderPass,
+) -> Result<Pipeline> {
+    Pipeline::graphics(
+        ctx,
+        &GraphicsPipelineDesc::new(name, &["ch16/gbuffer.vert", frag])
+            .vertex(VertexLayout::mesh())
+            .cull(vk::CullModeFlags::BACK)
+            .depth()
+            .blend(vec![Blend::Opaque; targets]),
+        pass.raw,
+        0,
+    )
+}
+
 fn create_deferred(setup: &Setup) -> Result<Box<dyn Technique>> {
     let name = "deferred";
     let ctx = setup.ctx;
@@ -598,21 +618,12 @@ fn create_deferred(setup: &Setup) -> Result<Box<dyn Technique>> {
         Layout::B => "b",
         Layout::C => "c",
     };
-    let geometry = Pipeline::graphics(
+    let geometry = geometry_pipeline(
         ctx,
-        &GraphicsPipelineDesc::new(
-            &format!("{name}.geometry"),
-            &[
-                "ch16/gbuffer.vert",
-                &format!("ch16/gbuffer-{layout_name}.frag"),
-            ],
-        )
-        .vertex(VertexLayout::mesh())
-        .cull(vk::CullModeFlags::BACK)
-        .depth()
-        .blend(vec![Blend::Opaque; targets]),
-        main_pass.raw,
-        0,
+        &format!("{name}.geometry"),
+        &format!("ch16/gbuffer-{layout_name}.frag"),
+        targets,
+        &main_pass,
     )?;
     let knot = Mesh::knot(1.0, 4.0, 120, 30);
     let ground = ground_mesh();
@@ -844,21 +855,12 @@ fn create_deferred(setup: &Setup) -> Result<Box<dyn Technique>> {
     // so its depth test stays early), and the composite pipeline reading the lit image.
     let trick = match (lit, composite_pass) {
         (Some(lit), Some(pass)) => {
-            let geometry = Pipeline::graphics(
+            let geometry = geometry_pipeline(
                 ctx,
-                &GraphicsPipelineDesc::new(
-                    &format!("{name}.geometry.transparent"),
-                    &[
-                        "ch16/gbuffer.vert",
-                        &format!("ch16/gbuffer-{layout_name}-transparent.frag"),
-                    ],
-                )
-                .vertex(VertexLayout::mesh())
-                .cull(vk::CullModeFlags::BACK)
-                .depth()
-                .blend(vec![Blend::Opaque; targets]),
-                main_pass.raw,
-                0,
+                &format!("{name}.geometry.transparent"),
+                &format!("ch16/gbuffer-{layout_name}-transparent.frag"),
+                targets,
+                &main_pass,
             )?;
             let geometry_sets = geometry.layout.allocate_sets(
                 0,
