@@ -546,3 +546,40 @@ fn msaa_is_checked_and_applied() {
         "list names the techniques --msaa does not apply to"
     );
 }
+
+#[test]
+fn shader_dir_must_exist_and_includes_stay_inside_it() {
+    let d = scratch("shader-dir");
+    let out = d.join("t.png");
+    let missing = d.join("no-such-dir");
+    let o = ashlar(&[
+        "--shader-dir",
+        missing.to_str().unwrap(),
+        "capture",
+        "triangle",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert_error(&o, 2, "not a directory");
+    // A copy of the shaders whose triangle.frag includes a file including itself: a clear
+    // error naming the cycle, not a hang.
+    let dir = d.join("shaders");
+    std::fs::create_dir_all(dir.join("ch09")).unwrap();
+    std::fs::create_dir_all(dir.join("common")).unwrap();
+    std::fs::write(dir.join("common/self.glsl"), "#include \"self.glsl\"\n").unwrap();
+    std::fs::write(
+        dir.join("ch09/triangle.frag"),
+        "#version 450\n#extension GL_GOOGLE_include_directive : require\n#include \"self.glsl\"\nlayout(location = 0) out vec4 c;\nvoid main() { c = vec4(1.0); }\n",
+    )
+    .unwrap();
+    let o = ashlar(&[
+        "--shader-dir",
+        dir.to_str().unwrap(),
+        "capture",
+        "triangle",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert_error(&o, 1, "include cycle");
+    assert!(!out.exists());
+}

@@ -509,6 +509,15 @@ fn pipeline_cache_path(props: &vk::PhysicalDeviceProperties) -> Option<PathBuf> 
 
 impl Context {
     pub fn new(options: &ContextOptions) -> Result<Context> {
+        // A shader directory that is not there would silently fall back to the built-in SPIR-V.
+        if let Some(dir) = &options.shader_dir {
+            if !dir.is_dir() {
+                return Err(Error::Parameter(format!(
+                    "--shader-dir {}: not a directory",
+                    dir.display()
+                )));
+            }
+        }
         let entry = load_entry()?;
         let layers = unsafe { entry.enumerate_instance_layer_properties() }
             .call("vkEnumerateInstanceLayerProperties")?;

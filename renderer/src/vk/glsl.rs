@@ -3,6 +3,11 @@
 // Self-contained on purpose: it may only use `std` and `shaderc`.
 use std::path::{Path, PathBuf};
 
+/// Deepest `#include` nesting accepted (a cycle is reported as such before this).
+pub const MAX_INCLUDE_DEPTH: usize = 32;
+/// Largest included file accepted.
+pub const MAX_INCLUDE_BYTES: u64 = 1 << 20;
+
 /// Shader stage from the file extension: .vert .tesc .tese .geom .frag .comp.
 pub fn stage_of(path: &Path) -> Option<shaderc::ShaderKind> {
     Some(match path.extension()?.to_str()? {
@@ -17,7 +22,9 @@ pub fn stage_of(path: &Path) -> Option<shaderc::ShaderKind> {
 }
 
 /// Compiles one GLSL 450 file. `name` is the path shown in messages ("dir/file.frag");
-/// `#include "x.glsl"` is looked up next to the including file, then in `include_dirs`.
+/// `#include "x.glsl"` is looked up next to the including file, then in `include_dirs`; it must
+/// resolve inside one of `include_dirs` (the shader roots), nest at most `MAX_INCLUDE_DEPTH`
+/// deep and form no cycle (errors name the chain of files).
 /// Errors are glslang's messages, one per line, as `name:line: error: message`.
 pub fn compile_glsl(
     compiler: &shaderc::Compiler,
@@ -39,7 +46,35 @@ pub fn compile_glsl(
     options.set_optimization_level(shaderc::OptimizationLevel::Performance);
     let base = base_dir.to_path_buf();
     let dirs = include_dirs.to_vec();
-    options.set_include_callback(move |requested, kind, requester, _depth| {
+    // Includes resolve only inside the shader roots (no absolute paths, no `..` out of them).
+    let roots: Vec<PathBuf> = include_dirs
+        .iter()
+        .filter_map(|d| d.canonicalize().ok())
+        .collect();
+    // Who included each resolved file, to name the chain of a cycle or of too deep a nesting.
+    let parents = std::cell::RefCell::new(std::collections::HashMap::<String, String>::new());
+    options.set_include_callback(move |requested, kind, requester, depth| {
+        let chain = |last: &str| {
+            let parents = parents.borrow();
+            let mut names = vec![last.to_string(), requester.to_string()];
+            let mut at = requester.to_string();
+            while let Some(p) = parents.get(&at) {
+                if names.contains(p) || names.len() > MAX_INCLUDE_DEPTH + 2 {
+                    names.push(p.clone());
+                    break;
+                }
+                names.push(p.clone());
+                at = p.clone();
+            }
+            names.reverse();
+            names.join(" -> ")
+        };
+        if depth > MAX_INCLUDE_DEPTH {
+            return Err(format!(
+                "includes nested deeper than {MAX_INCLUDE_DEPTH}: {}",
+                chain(requested)
+            ));
+        }
         let mut tries = Vec::new();
         if kind == shaderc::IncludeType::Relative {
             let req_dir = Path::new(requester)
@@ -50,10 +85,47 @@ pub fn compile_glsl(
         }
         tries.extend(dirs.iter().map(|d| d.join(requested)));
         for p in &tries {
-            if let Ok(content) = std::fs::read_to_string(p) {
-                ascii_only(&content, &p.to_string_lossy())?;
+            let Ok(real) = p.canonicalize() else {
+                continue;
+            };
+            if !roots.iter().any(|r| real.starts_with(r)) {
+                return Err(format!(
+                    "include \"{requested}\" resolves to {} outside the shader roots {roots:?}",
+                    real.display()
+                ));
+            }
+            let resolved = real.to_string_lossy().into_owned();
+            // A cycle: the file is already one of the includer's ancestors (or itself).
+            {
+                let parents = parents.borrow();
+                let mut at = Some(requester.to_string());
+                let mut steps = 0;
+                while let Some(a) = at {
+                    if a == resolved {
+                        drop(parents);
+                        return Err(format!("include cycle: {}", chain(&resolved)));
+                    }
+                    steps += 1;
+                    if steps > MAX_INCLUDE_DEPTH + 1 {
+                        break;
+                    }
+                    at = parents.get(&a).cloned();
+                }
+            }
+            let size = std::fs::metadata(&real).map(|m| m.len()).unwrap_or(0);
+            if size > MAX_INCLUDE_BYTES {
+                return Err(format!(
+                    "include \"{requested}\" ({}) is {size} bytes, more than {MAX_INCLUDE_BYTES}",
+                    real.display()
+                ));
+            }
+            if let Ok(content) = std::fs::read_to_string(&real) {
+                ascii_only(&content, &resolved)?;
+                parents
+                    .borrow_mut()
+                    .insert(resolved.clone(), requester.to_string());
                 return Ok(shaderc::ResolvedInclude {
-                    resolved_name: p.to_string_lossy().into_owned(),
+                    resolved_name: resolved,
                     content,
                 });
             }
@@ -78,5 +150,131 @@ fn ascii_only(source: &str, name: &str) -> Result<(), String> {
             i + 1
         )),
         None => Ok(()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A fresh shader root under the system temp dir with `files` (path, text).
+    fn root(tag: &str, files: &[(&str, &str)]) -> PathBuf {
+        let dir = std::env::temp_dir().join(format!("ashlar-glsl-{tag}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        for (p, text) in files {
+            let path = dir.join(p);
+            std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+            std::fs::write(path, text).unwrap();
+        }
+        dir
+    }
+
+    fn compile(dir: &Path, name: &str) -> Result<Vec<u32>, String> {
+        let compiler = shaderc::Compiler::new().unwrap();
+        let source = std::fs::read_to_string(dir.join(name)).unwrap();
+        let includes = [dir.join("common"), dir.to_path_buf()];
+        compile_glsl(
+            &compiler,
+            &source,
+            name,
+            stage_of(Path::new(name)).unwrap(),
+            dir,
+            &includes,
+        )
+    }
+
+    const MAIN: &str = "#version 450\n#extension GL_GOOGLE_include_directive : require\n";
+
+    #[test]
+    fn an_include_cycle_is_an_error_naming_the_chain() {
+        let dir = root(
+            "cycle",
+            &[
+                (
+                    "t.frag",
+                    &format!("{MAIN}#include \"a.glsl\"\nvoid main() {{}}\n"),
+                ),
+                ("common/a.glsl", "#include \"b.glsl\"\n"),
+                ("common/b.glsl", "#include \"a.glsl\"\n"),
+                (
+                    "s.frag",
+                    &format!("{MAIN}#include \"self.glsl\"\nvoid main() {{}}\n"),
+                ),
+                ("common/self.glsl", "#include \"self.glsl\"\n"),
+            ],
+        );
+        let e = compile(&dir, "t.frag").unwrap_err();
+        assert!(
+            e.contains("include cycle") && e.contains("a.glsl") && e.contains("b.glsl"),
+            "{e}"
+        );
+        let e = compile(&dir, "s.frag").unwrap_err();
+        assert!(
+            e.contains("include cycle") && e.contains("self.glsl"),
+            "{e}"
+        );
+        let _ = std::fs::remove_dir_all(dir);
+    }
+
+    #[test]
+    fn includes_nest_at_most_the_limit() {
+        let mut files: Vec<(String, String)> = (0..MAX_INCLUDE_DEPTH + 4)
+            .map(|i| {
+                (
+                    format!("common/n{i}.glsl"),
+                    format!("#include \"n{}.glsl\"\n", i + 1),
+                )
+            })
+            .collect();
+        files.push((
+            format!("common/n{}.glsl", MAX_INCLUDE_DEPTH + 4),
+            String::new(),
+        ));
+        files.push((
+            "t.frag".into(),
+            format!("{MAIN}#include \"n0.glsl\"\nvoid main() {{}}\n"),
+        ));
+        let refs: Vec<(&str, &str)> = files
+            .iter()
+            .map(|(a, b)| (a.as_str(), b.as_str()))
+            .collect();
+        let dir = root("deep", &refs);
+        let e = compile(&dir, "t.frag").unwrap_err();
+        assert!(e.contains("deeper than") && e.contains("n0.glsl"), "{e}");
+        let _ = std::fs::remove_dir_all(dir);
+    }
+
+    #[test]
+    fn includes_resolve_only_inside_the_roots() {
+        let outside = root("outside", &[("secret.glsl", "const int SECRET = 1;\n")]);
+        let abs = outside.join("secret.glsl");
+        let dir = root(
+            "roots",
+            &[
+                (
+                    "abs.frag",
+                    &format!("{MAIN}#include \"{}\"\nvoid main() {{}}\n", abs.display()),
+                ),
+                (
+                    "up.frag",
+                    &format!(
+                        "{MAIN}#include \"../{}/secret.glsl\"\nvoid main() {{}}\n",
+                        outside.file_name().unwrap().to_string_lossy()
+                    ),
+                ),
+                (
+                    "ok.frag",
+                    &format!("{MAIN}#include \"fine.glsl\"\nvoid main() {{}}\n"),
+                ),
+                ("common/fine.glsl", "const int FINE = 1;\n"),
+            ],
+        );
+        for f in ["abs.frag", "up.frag"] {
+            let e = compile(&dir, f).unwrap_err();
+            assert!(e.contains("outside the shader roots"), "{f}: {e}");
+        }
+        compile(&dir, "ok.frag").unwrap();
+        let _ = std::fs::remove_dir_all(dir);
+        let _ = std::fs::remove_dir_all(outside);
     }
 }
