@@ -260,18 +260,9 @@ fn report_path(first_image: &Path, sequence: bool) -> PathBuf {
     first_image.with_file_name(format!("{stem}.txt"))
 }
 
-/// Writes `text` through a temporary file and a rename: no half-written report is left.
+/// Writes `text` through the one atomic writer: no half-written report is left.
 fn write_atomic_text(path: &Path, text: &str) -> Result<()> {
-    let ext = path
-        .extension()
-        .map(|e| e.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let tmp = path.with_extension(format!("{ext}.tmp"));
-    std::fs::write(&tmp, text).map_err(|e| Error::io(&tmp, e))?;
-    std::fs::rename(&tmp, path).map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        Error::io(path, e)
-    })
+    crate::files::write_bytes_atomic(path, text.as_bytes())
 }
 
 /// `dir/name.png` → `dir/name-depth.exr`.
@@ -536,5 +527,5 @@ img{width:256px;height:auto;border:1px solid #555;background:#000}figcaption{fon
     }
     html.push_str("</body></html>\n");
     let path = dir.join("index.html");
-    std::fs::write(&path, html).map_err(|e| Error::io(&path, e))
+    crate::files::write_bytes_atomic(&path, html.as_bytes())
 }

@@ -13,6 +13,7 @@ pub mod capture;
 pub mod color;
 pub mod curves;
 pub mod error;
+pub mod files;
 pub mod frames;
 pub mod geometry;
 pub mod lighting;

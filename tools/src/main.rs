@@ -530,8 +530,12 @@ fn run(cli: &Cli) -> Result<(), Failure> {
             ctx.check_validation_if_enabled()?;
             if let Some(path) = json {
                 let v = json!({"device": ctx.device_name(), "allocator": format!("{:?}", ctx.allocator_kind()), "results": out});
-                std::fs::write(path, serde_json::to_string_pretty(&v).unwrap_or_default())
-                    .map_err(|e| Failure::Runtime(format!("{}: {e}", path.display())))?;
+                renderer::files::write_bytes_atomic(
+                    path,
+                    serde_json::to_string_pretty(&v)
+                        .unwrap_or_default()
+                        .as_bytes(),
+                )?;
             }
             Ok(())
         }

@@ -583,3 +583,40 @@ fn shader_dir_must_exist_and_includes_stay_inside_it() {
     assert_error(&o, 1, "include cycle");
     assert!(!out.exists());
 }
+
+#[test]
+fn a_failed_write_leaves_no_temporary() {
+    let d = scratch("failed-write");
+    // -o naming an existing directory: an error, and no temporary beside it.
+    let target = d.join("taken");
+    std::fs::create_dir(&target).unwrap();
+    let o = ashlar(&[
+        "capture",
+        "triangle",
+        "--size",
+        "16x16",
+        "-o",
+        target.to_str().unwrap(),
+    ]);
+    assert!(!o.status.success());
+    // bench --json into a directory: the same.
+    let o = ashlar(&[
+        "bench",
+        "triangle",
+        "--size",
+        "16x16",
+        "--frames",
+        "1",
+        "--warmup",
+        "0",
+        "--json",
+        target.to_str().unwrap(),
+    ]);
+    assert!(!o.status.success());
+    let left: Vec<String> = std::fs::read_dir(&d)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n != "taken")
+        .collect();
+    assert!(left.is_empty(), "left behind: {left:?}");
+}

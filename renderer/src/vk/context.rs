@@ -1057,10 +1057,11 @@ impl Context {
         if let Some(dir) = path.parent() {
             let _ = std::fs::create_dir_all(dir);
         }
-        // Write-then-rename so a concurrent reader never sees half a file.
-        let tmp = path.with_extension(format!("tmp{}", std::process::id()));
-        if std::fs::write(&tmp, &data).is_ok() {
-            let _ = std::fs::rename(&tmp, path);
+        // Through the atomic writer: a concurrent reader never sees half a file, and a failed
+        // write or rename (the path is a directory, the disk is full) leaves no temporary. A
+        // cache that cannot be saved only costs the next run its compile time.
+        if let Err(e) = crate::files::write_bytes_atomic(path, &data) {
+            log::warn!("pipeline cache not saved: {e}");
         }
     }
 }

@@ -239,27 +239,8 @@ impl FileFormat {
     }
 }
 
-/// Runs `write` on a temporary file next to `path`, then renames it into place: no
-/// half-written file is left behind on error.
-fn write_atomic(
-    path: &Path,
-    write: impl FnOnce(std::io::BufWriter<std::fs::File>) -> Result<()>,
-) -> Result<()> {
-    let tmp = path.with_extension(format!(
-        "{}.part",
-        path.extension().and_then(|e| e.to_str()).unwrap_or("out")
-    ));
-    let result = std::fs::File::create(&tmp)
-        .map_err(|e| Error::io(&tmp, e))
-        .and_then(|f| write(std::io::BufWriter::with_capacity(1 << 20, f)));
-    match result {
-        Ok(()) => std::fs::rename(&tmp, path).map_err(|e| Error::io(path, e)),
-        Err(e) => {
-            let _ = std::fs::remove_file(&tmp);
-            Err(e)
-        }
-    }
-}
+// Every image goes through the one atomic writer (unique temporary, flush, sync, rename).
+use crate::files::write_atomic;
 
 /// Writes tightly packed 8-bit RGBA rows (sRGB-encoded) to a PNG at `path`, atomically.
 pub fn save_png_rgba8(rgba: &[u8], width: u32, height: u32, path: &Path) -> Result<()> {
