@@ -114,10 +114,33 @@ enum Command {
     },
 }
 
-/// Errors the user caused (exit 2) versus errors while running (exit 1).
+/// Errors the user caused (exit 2) versus errors while running (exit 1); `Quiet`: stdout was
+/// closed by its reader (`ashlar list | head -1`), which ends the run silently.
 enum Failure {
     Usage(String),
     Runtime(String),
+    Quiet,
+}
+
+fn stdout_error(e: std::io::Error) -> Failure {
+    if e.kind() == std::io::ErrorKind::BrokenPipe {
+        Failure::Quiet
+    } else {
+        Failure::Runtime(format!("cannot write to standard output: {e}"))
+    }
+}
+
+/// `println!` that returns the write error (a closed pipe, a full disk) instead of panicking.
+macro_rules! out {
+    ($($t:tt)*) => {
+        writeln!(std::io::stdout(), $($t)*).map_err(stdout_error)?
+    };
+}
+/// `print!` likewise.
+macro_rules! outp {
+    ($($t:tt)*) => {
+        write!(std::io::stdout(), $($t)*).map_err(stdout_error)?
+    };
 }
 
 impl From<Error> for Failure {
@@ -184,7 +207,7 @@ fn kind_json(k: ParamKind) -> serde_json::Value {
     }
 }
 
-fn list(as_json: bool) {
+fn list(as_json: bool) -> Result<(), Failure> {
     if as_json {
         let v: Vec<_> = registry()
             .iter()
@@ -197,17 +220,17 @@ fn list(as_json: bool) {
                 })
             })
             .collect();
-        println!("{}", serde_json::to_string_pretty(&v).unwrap_or_default());
-        return;
+        out!("{}", serde_json::to_string_pretty(&v).unwrap_or_default());
+        return Ok(());
     }
     for t in registry() {
-        println!("{:<16} §{:<12} {}", t.name, t.section, t.description);
+        out!("{:<16} §{:<12} {}", t.name, t.section, t.description);
         if !t.features.is_empty() {
             let n: Vec<&str> = t.features.iter().map(|f| f.name()).collect();
-            println!("    needs device features: {}", n.join(", "));
+            out!("    needs device features: {}", n.join(", "));
         }
         if let renderer::technique::Msaa::No(why) = t.msaa {
-            println!("    --msaa does not apply: {why}");
+            out!("    --msaa does not apply: {why}");
         }
         for p in t.params {
             let d = if p.default.is_empty() {
@@ -215,7 +238,7 @@ fn list(as_json: bool) {
             } else {
                 p.default
             };
-            println!(
+            out!(
                 "    --set {}=<{}>  default {}  — {}",
                 p.name,
                 p.domain(),
@@ -224,6 +247,7 @@ fn list(as_json: bool) {
             );
         }
     }
+    Ok(())
 }
 
 fn info(cli: &Cli, as_json: bool) -> Result<(), Failure> {
@@ -239,12 +263,12 @@ fn info(cli: &Cli, as_json: bool) -> Result<(), Failure> {
                 "limits": d.limits.iter().map(|(n, v)| (n.to_string(), json!(v))).collect::<serde_json::Map<_, _>>(),
             })).collect::<Vec<_>>(),
         });
-        println!("{}", serde_json::to_string_pretty(&v).unwrap_or_default());
+        out!("{}", serde_json::to_string_pretty(&v).unwrap_or_default());
         return Ok(());
     }
-    println!("Vulkan loader {loader}");
+    out!("Vulkan loader {loader}");
     for d in &devices {
-        println!(
+        out!(
             "{} [{}] {} ({}, Vulkan {}, {} {})",
             if d.selected { "*" } else { " " },
             d.index,
@@ -260,7 +284,7 @@ fn info(cli: &Cli, as_json: bool) -> Result<(), Failure> {
             .iter()
             .map(|(n, on)| format!("{n}{}", if *on { "" } else { " (no)" }))
             .collect();
-        println!("    features: {}", f.join(", "));
+        out!("    features: {}", f.join(", "));
         let unavailable: Vec<String> = registry()
             .iter()
             .filter_map(|t| {
@@ -272,10 +296,10 @@ fn info(cli: &Cli, as_json: bool) -> Result<(), Failure> {
             })
             .collect();
         if !unavailable.is_empty() {
-            println!("    techniques unavailable: {}", unavailable.join("; "));
+            out!("    techniques unavailable: {}", unavailable.join("; "));
         }
         for (n, v) in &d.limits {
-            println!("    {n}: {v}");
+            out!("    {n}: {v}");
         }
     }
     Ok(())
@@ -306,10 +330,7 @@ impl Progress {
 
 fn run(cli: &Cli) -> Result<(), Failure> {
     match &cli.command {
-        Command::List { json } => {
-            list(*json);
-            Ok(())
-        }
+        Command::List { json } => list(*json),
         Command::Info { json } => info(cli, *json),
         Command::Capture {
             names,
@@ -387,7 +408,7 @@ fn run(cli: &Cli) -> Result<(), Failure> {
                     }
                     _ => " (read in place)".into(),
                 };
-                println!(
+                out!(
                     "{:<16} §{:<12} {}x{}  {} frame(s)  GPU {:.2} ms/frame{readback}  {:.0} ms ({:.1} frames/s)  {}{}",
                     r.name,
                     r.section,
@@ -403,7 +424,7 @@ fn run(cli: &Cli) -> Result<(), Failure> {
             }
             if opts.contact_sheet {
                 if let Output::Dir(d) = &opts.output {
-                    println!("contact sheet: {}", d.join("index.html").display());
+                    out!("contact sheet: {}", d.join("index.html").display());
                 }
             }
             ctx.check_validation_if_enabled()?;
@@ -431,20 +452,20 @@ fn run(cli: &Cli) -> Result<(), Failure> {
             let (seams, passes) = fl.explain(2)?;
             drop(fl);
             ctx.check_validation_if_enabled()?;
-            println!("{} ({}): {}", info.name, info.section, info.description);
-            println!("passes of one frame: {}", passes.join(", "));
+            out!("{} ({}): {}", info.name, info.section, info.description);
+            out!("passes of one frame: {}", passes.join(", "));
             let hand: Vec<&str> = passes
                 .iter()
                 .filter(|p| !seams.iter().any(|s| &s.pass == *p))
                 .map(String::as_str)
                 .collect();
             if !hand.is_empty() {
-                println!(
+                out!(
                     "declared nothing to the tracker (barriers written in the technique): {}",
                     hand.join(", ")
                 );
             }
-            print!("{}", renderer::vk::passes::explain(&seams));
+            outp!("{}", renderer::vk::passes::explain(&seams));
             Ok(())
         }
         Command::Bench {
@@ -470,7 +491,7 @@ fn run(cli: &Cli) -> Result<(), Failure> {
                 warmup: *warmup,
                 samples: cli.msaa,
             };
-            println!(
+            out!(
                 "device: {}  allocator: {:?}  size: {}x{}  frames: {}  msaa: {}",
                 ctx.device_name(),
                 ctx.allocator_kind(),
@@ -479,15 +500,21 @@ fn run(cli: &Cli) -> Result<(), Failure> {
                 frames,
                 cli.msaa
             );
-            println!(
+            out!(
                 "{:<16} {:<12} {:>10} {:>10} {:>10} {:>10} {:>8}",
-                "technique", "pass", "gpu med", "gpu p95", "cpu rec", "frame", "fps"
+                "technique",
+                "pass",
+                "gpu med",
+                "gpu p95",
+                "cpu rec",
+                "frame",
+                "fps"
             );
             let mut out = Vec::new();
             for (t, p) in techniques.iter().zip(&params) {
                 let r = renderer::bench::bench(&ctx, t, p, &opts)?;
                 for pass in &r.setup {
-                    println!(
+                    out!(
                         "{:<16} {:<12} {:>8.3}ms  (set-up, once)",
                         r.name,
                         pass.name,
@@ -495,12 +522,15 @@ fn run(cli: &Cli) -> Result<(), Failure> {
                     );
                 }
                 for pass in &r.passes {
-                    println!(
+                    out!(
                         "{:<16} {:<12} {:>8.3}ms {:>8.3}ms",
-                        r.name, pass.name, pass.gpu_ms.median, pass.gpu_ms.p95
+                        r.name,
+                        pass.name,
+                        pass.gpu_ms.median,
+                        pass.gpu_ms.p95
                     );
                 }
-                println!(
+                out!(
                     "{:<16} {:<12} {:>8.3}ms {:>8.3}ms {:>8.3}ms {:>8.3}ms {:>8.1}",
                     r.name,
                     "(frame)",
@@ -576,5 +606,7 @@ fn main() -> ExitCode {
             eprintln!("error: {m}");
             ExitCode::from(1)
         }
+        // The reader of stdout went away: nothing more to say to anyone.
+        Err(Failure::Quiet) => ExitCode::SUCCESS,
     }
 }

@@ -620,3 +620,33 @@ fn a_failed_write_leaves_no_temporary() {
         .collect();
     assert!(left.is_empty(), "left behind: {left:?}");
 }
+
+#[test]
+fn a_closed_or_full_stdout_is_not_a_panic() {
+    use std::process::Stdio;
+    // The reader goes away before ashlar writes (`ashlar list | true`): its writes fail with
+    // EPIPE (Rust ignores SIGPIPE), and it exits quietly with 0.
+    let mut child = Command::new(env!("CARGO_BIN_EXE_ashlar"))
+        .arg("list")
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("run ashlar");
+    drop(child.stdout.take());
+    let o = child.wait_with_output().expect("wait");
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!err.contains("panicked"), "{err}");
+    assert_eq!(o.status.code(), Some(0), "{err}");
+    // A full stdout is an error with a message, exit 1.
+    if let Ok(full) = std::fs::OpenOptions::new().write(true).open("/dev/full") {
+        let o = Command::new(env!("CARGO_BIN_EXE_ashlar"))
+            .arg("list")
+            .stdout(full)
+            .output()
+            .expect("run ashlar");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(!err.contains("panicked"), "{err}");
+        assert_eq!(o.status.code(), Some(1), "{err}");
+        assert!(err.contains("standard output"), "{err}");
+    }
+}
