@@ -70,8 +70,9 @@ enum Command {
         /// key=value technique parameter (repeatable).
         #[arg(long = "set", value_name = "KEY=VALUE")]
         sets: Vec<String>,
-        #[arg(long, default_value = "png")]
-        format: String,
+        /// png (8-bit sRGB) or exr (linear float); default: what `-o`'s extension says, else png.
+        #[arg(long)]
+        format: Option<String>,
         /// Output file (one technique).
         #[arg(short = 'o', conflicts_with = "out")]
         output: Option<PathBuf>,
@@ -152,6 +153,48 @@ impl From<Error> for Failure {
             | Error::DeviceNotFound { .. } => Failure::Usage(e.to_string()),
             other => Failure::Runtime(other.to_string()),
         }
+    }
+}
+
+/// The file format from `--format` and `-o`'s extension, which must agree.
+fn file_format(
+    format: Option<&str>,
+    output: Option<&std::path::Path>,
+) -> Result<FileFormat, Failure> {
+    let parse = |f: &str| match f.to_ascii_lowercase().as_str() {
+        "png" => Some(FileFormat::Png),
+        "exr" => Some(FileFormat::Exr),
+        _ => None,
+    };
+    let given = match format {
+        Some(f) => Some(
+            parse(f)
+                .ok_or_else(|| Failure::Usage(format!("unknown format '{f}'; valid: png, exr")))?,
+        ),
+        None => None,
+    };
+    let ext = output
+        .and_then(|o| o.extension())
+        .map(|e| e.to_string_lossy());
+    let from_ext = match &ext {
+        Some(e) => Some(parse(e).ok_or_else(|| {
+            Failure::Usage(format!(
+                "-o {}: the extension must be .png or .exr",
+                output.map(|o| o.display().to_string()).unwrap_or_default()
+            ))
+        })?),
+        None => None,
+    };
+    match (given, from_ext) {
+        (Some(g), Some(e)) if g != e => Err(Failure::Usage(format!(
+            "-o {} names a .{} file, but --format is {}",
+            output.map(|o| o.display().to_string()).unwrap_or_default(),
+            ext.unwrap_or_default(),
+            format.unwrap_or_default()
+        ))),
+        (Some(g), _) => Ok(g),
+        (None, Some(e)) => Ok(e),
+        (None, None) => Ok(FileFormat::Png),
     }
 }
 
@@ -357,15 +400,7 @@ fn run(cli: &Cli) -> Result<(), Failure> {
                     )))
                 }
             };
-            let format = match format.as_str() {
-                "png" => FileFormat::Png,
-                "exr" => FileFormat::Exr,
-                f => {
-                    return Err(Failure::Usage(format!(
-                        "unknown format '{f}'; valid: png, exr"
-                    )))
-                }
-            };
+            let format = file_format(format.as_deref(), output.as_deref())?;
             let output = match (output, out) {
                 (Some(o), _) => Output::File(o.clone()),
                 (None, Some(d)) => Output::Dir(d.clone()),

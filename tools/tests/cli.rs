@@ -650,3 +650,43 @@ fn a_closed_or_full_stdout_is_not_a_panic() {
         assert!(err.contains("standard output"), "{err}");
     }
 }
+
+#[test]
+fn format_and_extension_must_agree() {
+    let d = scratch("format-ext");
+    let exr = d.join("x.exr");
+    let o = ashlar(&[
+        "capture",
+        "triangle",
+        "--size",
+        "8x8",
+        "--format",
+        "png",
+        "-o",
+        exr.to_str().unwrap(),
+    ]);
+    assert_error(&o, 2, "names a .exr file, but --format is png");
+    let jpg = d.join("x.jpg");
+    let o = ashlar(&[
+        "capture",
+        "triangle",
+        "--size",
+        "8x8",
+        "-o",
+        jpg.to_str().unwrap(),
+    ]);
+    assert_error(&o, 2, "the extension must be .png or .exr");
+    // Without --format, the extension says what to write.
+    let o = ashlar(&[
+        "capture",
+        "triangle",
+        "--size",
+        "8x8",
+        "-o",
+        exr.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let bytes = std::fs::read(&exr).unwrap();
+    assert_eq!(&bytes[..4], &[0x76, 0x2f, 0x31, 0x01], "an OpenEXR file");
+    assert!(!jpg.exists());
+}
