@@ -21,11 +21,16 @@ pub fn write_atomic(
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_else(|| "output".into());
-    let mut tmp = tempfile::Builder::new()
-        .prefix(&format!(".{name}."))
-        .suffix(".part")
-        .tempfile_in(dir)
-        .map_err(|e| Error::io(dir, e))?;
+    let prefix = format!(".{name}.");
+    let mut builder = tempfile::Builder::new();
+    builder.prefix(&prefix).suffix(".part");
+    // The mode an ordinary create would give (0666 less the umask), not a temporary's 0600.
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        builder.permissions(std::fs::Permissions::from_mode(0o666));
+    }
+    let mut tmp = builder.tempfile_in(dir).map_err(|e| Error::io(dir, e))?;
     {
         let mut w = BufWriter::with_capacity(1 << 20, tmp.as_file_mut());
         write(&mut w)?;
@@ -86,6 +91,19 @@ mod tests {
             got.len()
         );
         assert!(leftovers(&d).is_empty(), "{:?}", leftovers(&d));
+        let _ = std::fs::remove_dir_all(d);
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn files_get_the_usual_mode() {
+        use std::os::unix::fs::PermissionsExt;
+        let d = scratch("mode");
+        let path = d.join("m.txt");
+        write_bytes_atomic(&path, b"x").unwrap();
+        let mode = std::fs::metadata(&path).unwrap().permissions().mode() & 0o777;
+        // Readable by others under any usual umask (022, 002), never the temporary's 0600.
+        assert!(mode & 0o044 == 0o044, "mode {mode:o}");
         let _ = std::fs::remove_dir_all(d);
     }
 

@@ -492,9 +492,14 @@ pub fn enumerate_devices(selector: Option<&str>) -> Result<(String, Vec<DeviceRe
     result.map(|r| (loader_version, r))
 }
 
+/// Largest pipeline-cache file read back (lavapipe's for every technique is a few MiB).
+pub const MAX_PIPELINE_CACHE_BYTES: u64 = 256 << 20;
+
 fn pipeline_cache_path(props: &vk::PhysicalDeviceProperties) -> Option<PathBuf> {
+    // The XDG base-directory spec: a relative XDG_CACHE_HOME is invalid and ignored.
     let base = std::env::var_os("XDG_CACHE_HOME")
         .map(PathBuf::from)
+        .filter(|p| p.is_absolute())
         .or_else(|| std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".cache")))?;
     let uuid: String = props
         .pipeline_cache_uuid
@@ -505,6 +510,54 @@ fn pipeline_cache_path(props: &vk::PhysicalDeviceProperties) -> Option<PathBuf> 
         "pipelines-{uuid}-{:08x}-{:08x}.bin",
         props.device_id, props.driver_version
     )))
+}
+
+/// The pipeline cache at `path`, or nothing (a miss, logged) when the file is not a regular
+/// file, is larger than [`MAX_PIPELINE_CACHE_BYTES`], cannot be read, or its header (Vulkan's
+/// `VkPipelineCacheHeaderVersionOne`) is not this device's.
+fn read_pipeline_cache(path: &std::path::Path, props: &vk::PhysicalDeviceProperties) -> Vec<u8> {
+    use std::io::Read;
+    let miss = |why: String| {
+        log::warn!("pipeline cache {} ignored: {why}", path.display());
+        Vec::new()
+    };
+    let meta = match std::fs::metadata(path) {
+        Ok(m) => m,
+        // No cache yet: the usual first run, not worth a warning.
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Vec::new(),
+        Err(e) => return miss(e.to_string()),
+    };
+    if !meta.is_file() {
+        return miss("not a regular file".into());
+    }
+    if meta.len() > MAX_PIPELINE_CACHE_BYTES {
+        return miss(format!(
+            "{} bytes, more than {MAX_PIPELINE_CACHE_BYTES}",
+            meta.len()
+        ));
+    }
+    let mut data = Vec::new();
+    let read = std::fs::File::open(path)
+        .and_then(|f| f.take(MAX_PIPELINE_CACHE_BYTES + 1).read_to_end(&mut data));
+    if let Err(e) = read {
+        return miss(e.to_string());
+    }
+    if data.len() as u64 > MAX_PIPELINE_CACHE_BYTES {
+        return miss("it grew while being read".into());
+    }
+    let word = |i: usize| {
+        data.get(4 * i..4 * i + 4)
+            .map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+    };
+    let header_ok = word(0).is_some_and(|len| len >= 32 && len as usize <= data.len())
+        && word(1) == Some(1)
+        && word(2) == Some(props.vendor_id)
+        && word(3) == Some(props.device_id)
+        && data.get(16..32) == Some(&props.pipeline_cache_uuid[..]);
+    if !header_ok {
+        return miss("its header is not this device's".into());
+    }
+    data
 }
 
 impl Context {
@@ -731,7 +784,7 @@ impl Context {
         };
         let cache_data = cache_path
             .as_ref()
-            .and_then(|p| std::fs::read(p).ok())
+            .map(|p| read_pipeline_cache(p, &cand.properties))
             .unwrap_or_default();
         let cache_info = vk::PipelineCacheCreateInfo::default().initial_data(&cache_data);
         let pipeline_cache =
@@ -1158,5 +1211,59 @@ mod tests {
         assert_eq!(all.len(), f.list().len() + 2);
         assert!(all.contains(&("fragmentStoresAndAtomics", true)));
         assert!(all.contains(&("geometryStreams", true)));
+    }
+}
+
+#[cfg(test)]
+mod cache_tests {
+    use super::*;
+
+    fn props() -> vk::PhysicalDeviceProperties {
+        vk::PhysicalDeviceProperties {
+            vendor_id: 0x10005,
+            device_id: 7,
+            pipeline_cache_uuid: [3; 16],
+            ..Default::default()
+        }
+    }
+
+    fn header(p: &vk::PhysicalDeviceProperties) -> Vec<u8> {
+        let mut h = Vec::new();
+        for w in [32u32, 1, p.vendor_id, p.device_id] {
+            h.extend_from_slice(&w.to_le_bytes());
+        }
+        h.extend_from_slice(&p.pipeline_cache_uuid);
+        h
+    }
+
+    #[test]
+    fn the_pipeline_cache_is_bounded_and_checked() {
+        let d = std::env::temp_dir().join(format!("ashlar-cache-{}", std::process::id()));
+        std::fs::create_dir_all(&d).unwrap();
+        let p = props();
+        // A good header with some payload is read back whole.
+        let good = d.join("good.bin");
+        let mut bytes = header(&p);
+        bytes.extend_from_slice(&[9; 100]);
+        std::fs::write(&good, &bytes).unwrap();
+        assert_eq!(read_pipeline_cache(&good, &p), bytes);
+        // Another device's cache, a truncated one, a directory, /dev/zero, a huge sparse file:
+        // misses, read at most to the limit (the /dev/zero case used to grow without bound).
+        let other = vk::PhysicalDeviceProperties {
+            device_id: 8,
+            ..props()
+        };
+        assert!(read_pipeline_cache(&good, &other).is_empty());
+        let short = d.join("short.bin");
+        std::fs::write(&short, &bytes[..20]).unwrap();
+        assert!(read_pipeline_cache(&short, &p).is_empty());
+        assert!(read_pipeline_cache(&d, &p).is_empty());
+        assert!(read_pipeline_cache(std::path::Path::new("/dev/zero"), &p).is_empty());
+        let huge = d.join("huge.bin");
+        let f = std::fs::File::create(&huge).unwrap();
+        f.set_len(MAX_PIPELINE_CACHE_BYTES + 1).unwrap();
+        assert!(read_pipeline_cache(&huge, &p).is_empty());
+        assert!(read_pipeline_cache(&d.join("missing.bin"), &p).is_empty());
+        let _ = std::fs::remove_dir_all(d);
     }
 }
