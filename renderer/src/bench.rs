@@ -9,6 +9,9 @@ use crate::vk::{Context, FileFormat, PassTiming, PipelineStats};
 use ash::vk;
 use std::time::Instant;
 
+/// Most frames (timed or warm-up) one bench renders.
+pub const MAX_FRAMES: u32 = 1_000_000;
+
 #[derive(Clone, Debug)]
 pub struct BenchOptions {
     pub extent: vk::Extent2D,
@@ -101,6 +104,12 @@ pub fn bench(
 ) -> Result<BenchReport> {
     if opts.frames == 0 {
         return Err(Error::Parameter("--frames must be at least 1".into()));
+    }
+    // Bounds: every input has one (a typo must not mean a day-long run).
+    if opts.frames > MAX_FRAMES || opts.warmup > MAX_FRAMES {
+        return Err(Error::Parameter(format!(
+            "--frames and --warmup must be at most {MAX_FRAMES}"
+        )));
     }
     let mut fl = FrameLoop::new_msaa(
         ctx,

@@ -92,6 +92,12 @@ pub fn resolve(names: &[String], all: bool) -> Result<Vec<&'static TechniqueInfo
             "name at least one technique, or --all".into(),
         ));
     }
+    for (i, n) in names.iter().enumerate() {
+        if names[..i].contains(n) {
+            // Both would render into the same files.
+            return Err(Error::Parameter(format!("technique '{n}' is named twice")));
+        }
+    }
     names.iter().map(|n| find(n)).collect()
 }
 
@@ -292,6 +298,14 @@ pub fn capture(
     }
     if !opts.time.is_finite() {
         return Err(Error::Parameter("--time must be a finite number".into()));
+    }
+    // Every frame's time must be a number (a tiny --fps made t = inf).
+    let last = frame_time(opts, opts.frames - 1);
+    if !last.is_finite() || last.abs() > 1e9 {
+        return Err(Error::Parameter(format!(
+            "--fps {} with --frames {} puts the last frame at t = {last}: too far",
+            opts.fps, opts.frames
+        )));
     }
     if let Output::File(_) = opts.output {
         if techniques.len() > 1 {

@@ -515,6 +515,18 @@ fn run(cli: &Cli) -> Result<(), Failure> {
             let techniques = capture::resolve(names, *all)?;
             let extent = parse_size(size)?;
             let sets = sets(raw)?;
+            // Checked before the bench runs, not after it.
+            if let Some(dir) = json.as_ref().and_then(|p| p.parent()) {
+                if !dir.as_os_str().is_empty() && !dir.is_dir() {
+                    return Err(Failure::Usage(format!(
+                        "--json {}: {} is not a directory",
+                        json.as_ref()
+                            .map(|p| p.display().to_string())
+                            .unwrap_or_default(),
+                        dir.display()
+                    )));
+                }
+            }
             let params = techniques
                 .iter()
                 .map(|t| capture::params_for(t, &sets, &techniques))

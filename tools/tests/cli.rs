@@ -690,3 +690,62 @@ fn format_and_extension_must_agree() {
     assert_eq!(&bytes[..4], &[0x76, 0x2f, 0x31, 0x01], "an OpenEXR file");
     assert!(!jpg.exists());
 }
+
+#[test]
+fn small_input_bounds() {
+    let d = scratch("small-bounds");
+    let out = d.join("t.png");
+    let o = ashlar(&[
+        "capture",
+        "torus",
+        "torus",
+        "--size",
+        "8x8",
+        "--out",
+        d.to_str().unwrap(),
+    ]);
+    assert_error(&o, 2, "named twice");
+    let o = ashlar(&[
+        "capture",
+        "triangle",
+        "--size",
+        "8x8",
+        "--frames",
+        "2",
+        "--fps",
+        "1e-45",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert_error(&o, 2, "too far");
+    let o = ashlar(&[
+        "bench",
+        "triangle",
+        "--size",
+        "8x8",
+        "--warmup",
+        "4000000000",
+    ]);
+    assert_error(&o, 2, "at most");
+    let missing = d.join("no-dir").join("b.json");
+    let o = ashlar(&[
+        "bench",
+        "triangle",
+        "--size",
+        "8x8",
+        "--frames",
+        "1",
+        "--json",
+        missing.to_str().unwrap(),
+    ]);
+    assert_error(&o, 2, "is not a directory");
+    // Empty means unset.
+    let o = Command::new(env!("CARGO_BIN_EXE_ashlar"))
+        .args(["--device", "", "capture", "triangle", "--size", "8x8", "-o"])
+        .arg(&out)
+        .env("ASHLAR_VULKAN_LOADER", "")
+        .env("XDG_CACHE_HOME", scratch("cache"))
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+}

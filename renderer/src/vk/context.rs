@@ -276,7 +276,8 @@ fn c_name(raw: &[c_char]) -> String {
 /// Loads the system's Vulkan loader, or the library named by `ASHLAR_VULKAN_LOADER`.
 fn load_entry() -> Result<ash::Entry> {
     // SAFETY: loading a Vulkan loader library; no other thread is initialising it.
-    match std::env::var_os("ASHLAR_VULKAN_LOADER") {
+    // An empty variable means unset, as for every ashlar variable.
+    match std::env::var_os("ASHLAR_VULKAN_LOADER").filter(|p| !p.is_empty()) {
         Some(path) => unsafe { ash::Entry::load_from(&path) }
             .map_err(|e| Error::Loader(format!("{}: {e}", path.to_string_lossy()))),
         None => unsafe { ash::Entry::load() }.map_err(|e| Error::Loader(e.to_string())),
@@ -463,8 +464,13 @@ pub fn enumerate_devices(selector: Option<&str>) -> Result<(String, Vec<DeviceRe
         .unwrap_or_else(|| "1.0".into());
     let result = (|| {
         let cands = candidates(&instance)?;
-        let env = std::env::var("ASHLAR_DEVICE").ok();
-        let chosen = choose(&cands, selector.or(env.as_deref()))?;
+        let env = std::env::var("ASHLAR_DEVICE")
+            .ok()
+            .filter(|s| !s.is_empty());
+        let chosen = choose(
+            &cands,
+            selector.filter(|s| !s.is_empty()).or(env.as_deref()),
+        )?;
         Ok(cands
             .iter()
             .enumerate()
@@ -677,8 +683,15 @@ impl Context {
                 return Err(e);
             }
         };
-        let env = std::env::var("ASHLAR_DEVICE").ok();
-        let selector = options.device.as_deref().or(env.as_deref());
+        // An empty --device or ASHLAR_DEVICE means unset.
+        let env = std::env::var("ASHLAR_DEVICE")
+            .ok()
+            .filter(|s| !s.is_empty());
+        let selector = options
+            .device
+            .as_deref()
+            .filter(|s| !s.is_empty())
+            .or(env.as_deref());
         let chosen = match choose(&cands, selector) {
             Ok(c) => c,
             Err(e) => {
