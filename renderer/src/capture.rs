@@ -8,6 +8,7 @@ use crate::util::lock;
 use crate::vk::{readback, Context, FileFormat};
 use ash::vk;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{mpsc, Condvar, Mutex};
 use std::time::Instant;
 
@@ -178,7 +179,15 @@ fn encoder_threads() -> usize {
         .clamp(1, SLOTS_IN_PLACE - 2)
 }
 
-type Job = (FrameImage, PathBuf);
+/// A frame to write: its pixels, its file, its frame number (1-based).
+type Job = (FrameImage, PathBuf, u32);
+
+/// The first write error of a capture: where and what (later frames are not written).
+struct WriteFailure {
+    frame: u32,
+    path: PathBuf,
+    error: Error,
+}
 
 /// Frames sent to the encoders and not yet written.
 #[derive(Default)]
@@ -208,12 +217,19 @@ impl Outstanding {
 
 fn encoder_loop(
     rx: &Mutex<mpsc::Receiver<Job>>,
-    errors: &Mutex<Vec<Error>>,
+    errors: &Mutex<Vec<WriteFailure>>,
+    failed: &AtomicBool,
     outstanding: &Outstanding,
 ) {
     loop {
         let job = lock(rx).recv();
-        let Ok((image, path)) = job else { break };
+        let Ok((image, path, frame)) = job else { break };
+        // After the first write error nothing more is written (no holes in a sequence).
+        if failed.load(Ordering::SeqCst) {
+            drop(image);
+            outstanding.done();
+            continue;
+        }
         let t0 = Instant::now();
         let r = encode(image, &path);
         log::debug!(
@@ -221,8 +237,9 @@ fn encoder_loop(
             path.display(),
             t0.elapsed().as_secs_f64() * 1e3
         );
-        if let Err(e) = r {
-            lock(errors).push(e);
+        if let Err(error) = r {
+            failed.store(true, Ordering::SeqCst);
+            lock(errors).push(WriteFailure { frame, path, error });
         }
         outstanding.done();
     }
@@ -328,23 +345,25 @@ pub fn capture(
     }
     let total = techniques.len() as u64 * opts.frames as u64;
     let mut done = 0u64;
-    let errors: Mutex<Vec<Error>> = Mutex::new(Vec::new());
+    let errors: Mutex<Vec<WriteFailure>> = Mutex::new(Vec::new());
+    let failed = AtomicBool::new(false);
     let outstanding = Outstanding::default();
     let workers = encoder_threads();
     let mut records = Vec::new();
     // Bounded: rendering may run at most a few frames ahead of encoding.
     let (tx, rx) = mpsc::sync_channel::<Job>(workers * 2);
     let rx = Mutex::new(rx);
-    std::thread::scope(|scope| -> Result<()> {
+    let result = std::thread::scope(|scope| -> Result<()> {
         for i in 0..workers {
             let rx = &rx;
             let errors = &errors;
+            let failed = &failed;
             let outstanding = &outstanding;
             std::thread::Builder::new()
                 .name(format!("ashlar-encode{i}"))
                 .spawn_scoped(scope, move || {
                     background_priority();
-                    encoder_loop(rx, errors, outstanding)
+                    encoder_loop(rx, errors, failed, outstanding)
                 })
                 .map_err(|e| Error::Pipeline(format!("cannot start an encoder thread: {e}")))?;
         }
@@ -379,6 +398,10 @@ pub fn capture(
                 let mut readback = Vec::new();
                 let mut files = Vec::new();
                 let mut handle = |r: crate::frames::FrameResult| -> Result<()> {
+                    // The first write error stops the run (reported below).
+                    if failed.load(Ordering::SeqCst) {
+                        return Err(Error::Pipeline("stopped after a write error".into()));
+                    }
                     // Render time: the technique's passes, not the copy to the host.
                     gpu.push(
                         r.passes
@@ -407,12 +430,12 @@ pub fn capture(
                         let p = depth_path(&path);
                         files.push(p.clone());
                         outstanding.add();
-                        tx.send((FrameImage::Pixels(depth), p))
+                        tx.send((FrameImage::Pixels(depth), p, r.index as u32 + 1))
                             .map_err(|_| Error::Pipeline("encoder threads stopped".into()))?;
                     }
                     if let Some(image) = r.image {
                         outstanding.add();
-                        tx.send((image, path))
+                        tx.send((image, path, r.index as u32 + 1))
                             .map_err(|_| Error::Pipeline("encoder threads stopped".into()))?;
                     }
                     done += 1;
@@ -473,10 +496,53 @@ pub fn capture(
         })();
         drop(tx);
         result
-    })?;
-    if let Some(e) = lock(&errors).drain(..).next() {
-        return Err(e);
+    });
+    outstanding.wait_zero();
+    let mut failures: Vec<WriteFailure> = lock(&errors).drain(..).collect();
+    if !failures.is_empty() {
+        failures.sort_by_key(|f| f.frame);
+        let first = failures.remove(0);
+        // Frames after the failed one that another encoder finished are removed: what is left
+        // is frames 1..k-1, whole, with no hole.
+        let technique = techniques
+            .iter()
+            .find(|t| {
+                first
+                    .path
+                    .file_name()
+                    .is_some_and(|n| n.to_string_lossy().starts_with(t.name))
+            })
+            .map(|t| t.name)
+            .unwrap_or_default();
+        for f in first.frame..=opts.frames {
+            for p in [frame_path(opts, technique, f)] {
+                if p != first.path {
+                    let _ = std::fs::remove_file(depth_path(&p));
+                    let _ = std::fs::remove_file(&p);
+                }
+            }
+        }
+        let written = first.frame - 1;
+        // The cause without its own copy of the path.
+        let cause = match &first.error {
+            Error::Io { source, .. } => source.to_string(),
+            Error::Image { message, .. } => message.clone(),
+            e => e.to_string(),
+        };
+        return Err(Error::Io {
+            path: first.path.clone(),
+            source: std::io::Error::other(format!(
+                "{cause}; frames 1-{written} of {} were written{}",
+                opts.frames,
+                if written == 0 {
+                    " (none)".to_string()
+                } else {
+                    String::new()
+                }
+            )),
+        });
     }
+    result?;
     if opts.contact_sheet {
         write_contact_sheet(&dir, &records, ctx)?;
     }

@@ -749,3 +749,50 @@ fn small_input_bounds() {
         .unwrap();
     assert!(o.status.success(), "{}", stderr(&o));
 }
+
+#[test]
+fn a_full_disk_stops_the_sequence_without_holes() {
+    let d = scratch("disk-full");
+    // A small tmpfs, where the machine allows mounting one (root); else skip, saying so.
+    let mounted = Command::new("mount")
+        .args(["-t", "tmpfs", "-o", "size=96k", "tmpfs"])
+        .arg(&d)
+        .status()
+        .is_ok_and(|s| s.success());
+    if !mounted {
+        eprintln!("skipped: cannot mount a tmpfs here");
+        return;
+    }
+    let o = ashlar(&[
+        "capture",
+        "knot-textured",
+        "--size",
+        "64x64",
+        "--frames",
+        "60",
+        "--out",
+        d.to_str().unwrap(),
+    ]);
+    let mut names: Vec<String> = std::fs::read_dir(&d)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    let _ = Command::new("umount").arg(&d).status();
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert!(
+        err.contains("No space left") && err.contains("were written"),
+        "{err}"
+    );
+    // Frames 1..k exactly, nothing after the first failure, no temporaries.
+    assert!(!names.is_empty() && names.len() < 60, "{names:?}");
+    for (i, n) in names.iter().enumerate() {
+        assert_eq!(n, &format!("knot-textured-{:04}.png", i + 1), "{names:?}");
+    }
+    assert!(
+        err.contains(&format!("frames 1-{} of 60", names.len())),
+        "{err} vs {} files",
+        names.len()
+    );
+}
