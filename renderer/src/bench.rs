@@ -124,13 +124,27 @@ pub fn bench(
     let samples = fl.samples();
     let setup = fl.setup_passes().to_vec();
     let (warmup, timed) = frame_times(opts);
+    let stopped = || {
+        let signal = crate::capture::STOP.load(std::sync::atomic::Ordering::SeqCst);
+        (signal != 0).then(|| Error::Interrupted {
+            signal,
+            message: format!("interrupted: bench of '{}' stopped", info.name),
+        })
+    };
     for &t in &warmup {
+        if let Some(e) = stopped() {
+            return Err(e);
+        }
         fl.submit(t)?;
     }
     fl.finish()?;
     let mut results: Vec<FrameResult> = Vec::new();
     let start = Instant::now();
     for &t in &timed {
+        if let Some(e) = stopped() {
+            fl.finish()?;
+            return Err(e);
+        }
         if let Some(r) = fl.submit(t)? {
             results.push(r);
         }

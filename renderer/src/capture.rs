@@ -179,6 +179,10 @@ fn encoder_threads() -> usize {
         .clamp(1, SLOTS_IN_PLACE - 2)
 }
 
+/// Set (to the signal's number) by a SIGINT/SIGTERM handler: a capture stops submitting,
+/// finishes and writes the frames in flight, and returns `Error::Interrupted`.
+pub static STOP: std::sync::atomic::AtomicI32 = std::sync::atomic::AtomicI32::new(0);
+
 /// A frame to write: its pixels, its file, its frame number (1-based).
 type Job = (FrameImage, PathBuf, u32);
 
@@ -442,14 +446,36 @@ pub fn capture(
                     progress(done, total, info.name);
                     Ok(())
                 };
+                let mut submitted = 0;
                 for f in 0..opts.frames {
+                    if STOP.load(Ordering::SeqCst) != 0 {
+                        break;
+                    }
                     let t = frame_time(opts, f);
+                    submitted += 1;
                     if let Some(r) = fl.submit(t)? {
                         handle(r)?;
                     }
                 }
                 for r in fl.finish()? {
                     handle(r)?;
+                }
+                let signal = STOP.load(Ordering::SeqCst);
+                if signal != 0 {
+                    // Every submitted frame is written (or being written) whole.
+                    outstanding.wait_zero();
+                    let dir = files
+                        .first()
+                        .and_then(|p| p.parent())
+                        .map(|p| p.display().to_string())
+                        .unwrap_or_else(|| ".".into());
+                    return Err(Error::Interrupted {
+                        signal,
+                        message: format!(
+                            "interrupted: wrote frames 1-{submitted} of {} of '{}' to {dir}",
+                            opts.frames, info.name
+                        ),
+                    });
                 }
                 let report = fl.report();
                 let results = fl.results();

@@ -50,6 +50,9 @@ pub enum Error {
     Validation { count: usize, messages: String },
     #[error("{0}")]
     Unsupported(String),
+    /// A run stopped by SIGINT/SIGTERM after finishing the frames in flight.
+    #[error("{message}")]
+    Interrupted { signal: i32, message: String },
 }
 
 pub type Result<T, E = Error> = std::result::Result<T, E>;

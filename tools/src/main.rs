@@ -121,6 +121,8 @@ enum Failure {
     Usage(String),
     Runtime(String),
     Quiet,
+    /// Stopped by a signal: the message, and exit 128 + signal.
+    Signal(i32, String),
 }
 
 fn stdout_error(e: std::io::Error) -> Failure {
@@ -147,6 +149,7 @@ macro_rules! outp {
 impl From<Error> for Failure {
     fn from(e: Error) -> Self {
         match e {
+            Error::Interrupted { signal, message } => Failure::Signal(signal, message),
             Error::UnknownTechnique { .. }
             | Error::Parameter(_)
             | Error::Size(_)
@@ -632,7 +635,30 @@ fn default_lavapipe_threads() {
     }
 }
 
+/// SIGINT/SIGTERM: ask the capture to stop (async-signal-safe: one atomic store). A second
+/// signal gets the default action, so a stuck run can still be killed.
+extern "C" fn on_signal(sig: libc::c_int) {
+    renderer::capture::STOP.store(sig, std::sync::atomic::Ordering::SeqCst);
+    // SAFETY: restoring the default disposition is async-signal-safe.
+    unsafe {
+        libc::signal(sig, libc::SIG_DFL);
+    }
+}
+
+fn install_signal_handlers() {
+    for sig in [libc::SIGINT, libc::SIGTERM] {
+        // SAFETY: on_signal only stores to an atomic and calls signal(2).
+        unsafe {
+            libc::signal(
+                sig,
+                on_signal as extern "C" fn(libc::c_int) as libc::sighandler_t,
+            );
+        }
+    }
+}
+
 fn main() -> ExitCode {
+    install_signal_handlers();
     default_lavapipe_threads();
     env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).init();
     let cli = match Cli::try_parse() {
@@ -655,5 +681,9 @@ fn main() -> ExitCode {
         }
         // The reader of stdout went away: nothing more to say to anyone.
         Err(Failure::Quiet) => ExitCode::SUCCESS,
+        Err(Failure::Signal(sig, m)) => {
+            eprintln!("{m}");
+            ExitCode::from((128 + sig).clamp(0, 255) as u8)
+        }
     }
 }

@@ -796,3 +796,47 @@ fn a_full_disk_stops_the_sequence_without_holes() {
         names.len()
     );
 }
+
+#[test]
+fn sigint_and_sigterm_stop_a_capture_cleanly() {
+    use std::process::Stdio;
+    for (sig, code) in [(libc::SIGINT, 130), (libc::SIGTERM, 143)] {
+        let d = scratch(&format!("signal-{sig}"));
+        let child = Command::new(env!("CARGO_BIN_EXE_ashlar"))
+            .args([
+                "capture", "torus", "--size", "48x48", "--frames", "5000", "--out",
+            ])
+            .arg(&d)
+            .env("XDG_CACHE_HOME", scratch("cache"))
+            .stderr(Stdio::piped())
+            .spawn()
+            .expect("run ashlar");
+        // Wait until it is writing frames, then signal it.
+        let start = std::time::Instant::now();
+        while std::fs::read_dir(&d).map(|r| r.count()).unwrap_or(0) < 5 {
+            assert!(start.elapsed().as_secs() < 120, "no frames appeared");
+            std::thread::sleep(std::time::Duration::from_millis(20));
+        }
+        // SAFETY: signalling our own child.
+        unsafe { libc::kill(child.id() as libc::pid_t, sig) };
+        let o = child.wait_with_output().expect("wait");
+        let err = String::from_utf8_lossy(&o.stderr).into_owned();
+        assert_eq!(o.status.code(), Some(code), "{err}");
+        let n: usize = err
+            .split("wrote frames 1-")
+            .nth(1)
+            .and_then(|r| r.split(' ').next())
+            .and_then(|n| n.parse().ok())
+            .unwrap_or_else(|| panic!("no count in: {err}"));
+        let mut names: Vec<String> = std::fs::read_dir(&d)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        names.sort();
+        assert!(n >= 5 && n < 5000, "{err}");
+        assert_eq!(names.len(), n, "{names:?} vs {err}");
+        for (i, name) in names.iter().enumerate() {
+            assert_eq!(name, &format!("torus-{:04}.png", i + 1));
+        }
+    }
+}
