@@ -833,7 +833,7 @@ fn sigint_and_sigterm_stop_a_capture_cleanly() {
             .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
             .collect();
         names.sort();
-        assert!(n >= 5 && n < 5000, "{err}");
+        assert!((5..5000).contains(&n), "{err}");
         assert_eq!(names.len(), n, "{names:?} vs {err}");
         for (i, name) in names.iter().enumerate() {
             assert_eq!(name, &format!("torus-{:04}.png", i + 1));
