@@ -813,7 +813,18 @@ fn sigint_and_sigterm_stop_a_capture_cleanly() {
             .expect("run ashlar");
         // Wait until it is writing frames, then signal it.
         let start = std::time::Instant::now();
-        while std::fs::read_dir(&d).map(|r| r.count()).unwrap_or(0) < 5 {
+        let written = |d: &std::path::Path| {
+            std::fs::read_dir(d)
+                .map(|r| {
+                    r.filter(|e| {
+                        e.as_ref()
+                            .is_ok_and(|e| e.file_name().to_string_lossy().ends_with(".png"))
+                    })
+                    .count()
+                })
+                .unwrap_or(0)
+        };
+        while written(&d) < 5 {
             assert!(start.elapsed().as_secs() < 120, "no frames appeared");
             std::thread::sleep(std::time::Duration::from_millis(20));
         }
