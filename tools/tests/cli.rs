@@ -851,3 +851,38 @@ fn sigint_and_sigterm_stop_a_capture_cleanly() {
         }
     }
 }
+
+#[test]
+fn a_texture_too_large_for_the_device_is_a_file_error() {
+    let d = scratch("wide-texture");
+    let wide = d.join("wide.png");
+    // Wider than any device's 2D limit that ashlar runs on here (lavapipe: 16384).
+    image::RgbaImage::new(32769, 1).save(&wide).unwrap();
+    let out = d.join("k.png");
+    let o = ashlar(&[
+        "capture",
+        "knot-textured",
+        "--size",
+        "16x16",
+        "--set",
+        &format!("texture={}", wide.display()),
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert_error(&o, 1, "larger than this device's largest texture");
+    assert!(!out.exists());
+    // An OBJ whose face has two vertices names the line (it rendered an empty frame).
+    let obj = d.join("two.obj");
+    std::fs::write(&obj, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2\n").unwrap();
+    let o = ashlar(&[
+        "capture",
+        "torus",
+        "--size",
+        "16x16",
+        "--set",
+        &format!("mesh={}", obj.display()),
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert_error(&o, 1, "line 4: a face needs at least 3 vertices");
+}

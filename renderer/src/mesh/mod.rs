@@ -446,6 +446,20 @@ fn load_obj(name: &str, path: &Path, bytes: &[u8]) -> Result<Mesh, MeshError> {
         path: path.to_path_buf(),
         message,
     };
+    // tobj accepts a face of fewer than three vertices silently (it rendered as nothing).
+    for (n, line) in bytes.split(|&b| b == b'\n').enumerate() {
+        let line = String::from_utf8_lossy(line);
+        let mut tokens = line.split_whitespace();
+        if tokens.next() == Some("f") {
+            let k = tokens.take_while(|t| !t.starts_with('#')).count();
+            if k < 3 {
+                return Err(obj_err(format!(
+                    "line {}: a face needs at least 3 vertices, this one has {k}",
+                    n + 1
+                )));
+            }
+        }
+    }
     let options = tobj::LoadOptions {
         triangulate: true,
         single_index: true,
@@ -543,6 +557,23 @@ fn obj_part(m: &tobj::Mesh) -> Result<Mesh, String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_face_of_fewer_than_three_vertices_is_an_error() {
+        let v = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+        for (text, line) in [
+            (format!("{v}f 1 2 3\nf 1 2\n"), 5),
+            (format!("{v}f 1 2\n"), 4),
+            (format!("{v}f 1 # 2 3\n"), 4),
+        ] {
+            let e = Mesh::from_obj_str("t.obj", &text).unwrap_err().to_string();
+            assert!(
+                e.contains(&format!("line {line}")) && e.contains("at least 3"),
+                "{e}"
+            );
+        }
+        assert!(Mesh::from_obj_str("t.obj", &format!("{v}f 1 2 3\n")).is_ok());
+    }
     use std::collections::HashMap;
 
     fn vec(a: [f32; 3]) -> Vec3 {

@@ -12,8 +12,13 @@ pub struct Texture {
     pub image: Image,
 }
 
+/// Most memory the decoder of a texture file may allocate.
+pub const MAX_TEXTURE_DECODE_BYTES: u64 = 1 << 30;
+
 impl Texture {
     /// Loads an image file (PNG, EXR, ...).
+    /// Loads an image file as a texture; its size is checked against the device before it is
+    /// decoded.
     pub fn load(ctx: &Context, path: &Path, srgb: bool) -> Result<Texture> {
         if !path.is_file() {
             return Err(Error::Image {
@@ -21,10 +26,34 @@ impl Texture {
                 message: "texture file not found".into(),
             });
         }
-        let img = image::open(path).map_err(|e| Error::Image {
+        let bad = |message: String| Error::Image {
             path: path.to_path_buf(),
-            message: e.to_string(),
-        })?;
+            message,
+        };
+        let reader = || {
+            image::ImageReader::open(path)
+                .map_err(|e| bad(e.to_string()))?
+                .with_guessed_format()
+                .map_err(|e| bad(e.to_string()))
+        };
+        // Bounded before decoding: the header's size against the device's limit (a file error,
+        // not a usage error), and the decoder's allocations.
+        let max = ctx.limits().max_image_dimension2_d;
+        let (w, h) = reader()?
+            .into_dimensions()
+            .map_err(|e| bad(e.to_string()))?;
+        if w > max || h > max {
+            return Err(bad(format!(
+                "{w}x{h} is larger than this device's largest texture, {max}x{max}"
+            )));
+        }
+        let mut r = reader()?;
+        let mut limits = image::Limits::default();
+        limits.max_image_width = Some(max);
+        limits.max_image_height = Some(max);
+        limits.max_alloc = Some(MAX_TEXTURE_DECODE_BYTES);
+        r.limits(limits);
+        let img = r.decode().map_err(|e| bad(e.to_string()))?;
         let name = path
             .file_name()
             .map(|n| n.to_string_lossy().into_owned())
