@@ -183,11 +183,12 @@ fn encoder_threads() -> usize {
 /// finishes and writes the frames in flight, and returns `Error::Interrupted`.
 pub static STOP: std::sync::atomic::AtomicI32 = std::sync::atomic::AtomicI32::new(0);
 
-/// A frame to write: its pixels, its file, its frame number (1-based).
-type Job = (FrameImage, PathBuf, u32);
+/// A frame to write: its pixels, its file, its frame number (1-based), its technique.
+type Job = (FrameImage, PathBuf, u32, &'static str);
 
 /// The first write error of a capture: where and what (later frames are not written).
 struct WriteFailure {
+    technique: &'static str,
     frame: u32,
     path: PathBuf,
     error: Error,
@@ -227,7 +228,9 @@ fn encoder_loop(
 ) {
     loop {
         let job = lock(rx).recv();
-        let Ok((image, path, frame)) = job else { break };
+        let Ok((image, path, frame, technique)) = job else {
+            break;
+        };
         // After the first write error nothing more is written (no holes in a sequence).
         if failed.load(Ordering::SeqCst) {
             drop(image);
@@ -243,7 +246,12 @@ fn encoder_loop(
         );
         if let Err(error) = r {
             failed.store(true, Ordering::SeqCst);
-            lock(errors).push(WriteFailure { frame, path, error });
+            lock(errors).push(WriteFailure {
+                technique,
+                frame,
+                path,
+                error,
+            });
         }
         outstanding.done();
     }
@@ -285,11 +293,6 @@ fn report_path(first_image: &Path, sequence: bool) -> PathBuf {
         _ => stem,
     };
     first_image.with_file_name(format!("{stem}.txt"))
-}
-
-/// Writes `text` through the one atomic writer: no half-written report is left.
-fn write_atomic_text(path: &Path, text: &str) -> Result<()> {
-    crate::files::write_bytes_atomic(path, text.as_bytes())
 }
 
 /// `dir/name.png` → `dir/name-depth.exr`.
@@ -434,12 +437,12 @@ pub fn capture(
                         let p = depth_path(&path);
                         files.push(p.clone());
                         outstanding.add();
-                        tx.send((FrameImage::Pixels(depth), p, r.index as u32 + 1))
+                        tx.send((FrameImage::Pixels(depth), p, r.index as u32 + 1, info.name))
                             .map_err(|_| Error::Pipeline("encoder threads stopped".into()))?;
                     }
                     if let Some(image) = r.image {
                         outstanding.add();
-                        tx.send((image, path, r.index as u32 + 1))
+                        tx.send((image, path, r.index as u32 + 1, info.name))
                             .map_err(|_| Error::Pipeline("encoder threads stopped".into()))?;
                     }
                     done += 1;
@@ -482,7 +485,7 @@ pub fn capture(
                 drop(fl);
                 if let (Some(text), Some(first)) = (&report, files.first()) {
                     let path = report_path(first, opts.frames > 1);
-                    write_atomic_text(&path, text)?;
+                    crate::files::write_bytes_atomic(&path, text.as_bytes())?;
                     files.push(path);
                 }
                 // A kernel's results, as data: NAME.json beside NAME.txt.
@@ -496,7 +499,7 @@ pub fn capture(
                     let text = serde_json::to_string_pretty(&doc).map_err(|e| {
                         Error::Parameter(format!("{}: results are not JSON: {e}", info.name))
                     })?;
-                    write_atomic_text(&path, &text)?;
+                    crate::files::write_bytes_atomic(&path, text.as_bytes())?;
                     files.push(path);
                 }
                 // The wall time includes writing this technique's files.
@@ -530,22 +533,11 @@ pub fn capture(
         let first = failures.remove(0);
         // Frames after the failed one that another encoder finished are removed: what is left
         // is frames 1..k-1, whole, with no hole.
-        let technique = techniques
-            .iter()
-            .find(|t| {
-                first
-                    .path
-                    .file_name()
-                    .is_some_and(|n| n.to_string_lossy().starts_with(t.name))
-            })
-            .map(|t| t.name)
-            .unwrap_or_default();
         for f in first.frame..=opts.frames {
-            for p in [frame_path(opts, technique, f)] {
-                if p != first.path {
-                    let _ = std::fs::remove_file(depth_path(&p));
-                    let _ = std::fs::remove_file(&p);
-                }
+            let p = frame_path(opts, first.technique, f);
+            if p != first.path {
+                let _ = std::fs::remove_file(depth_path(&p));
+                let _ = std::fs::remove_file(&p);
             }
         }
         let written = first.frame - 1;

@@ -223,22 +223,12 @@ impl Tracker {
         self.states.insert(key_buffer(buffer), s);
     }
 
-    /// Forgets every state (a technique re-created its resources).
-    pub fn clear(&mut self) {
-        self.states.clear();
-    }
-
     /// Starts recording what is derived (for `ashlar explain`).
     pub fn start_log(&mut self) {
         self.log = Some(Vec::new());
     }
     pub fn take_log(&mut self) -> Vec<Seam> {
         self.log.take().unwrap_or_default()
-    }
-
-    /// The state the tracker knows `image` is in.
-    pub fn image_state(&self, image: &Image) -> Option<Access> {
-        self.states.get(&key_image(image)).map(|s| s.last)
     }
 
     pub(crate) fn next_frame(&mut self) {
@@ -252,6 +242,8 @@ impl Tracker {
         let mut buffer_barriers = Vec::new();
         let mut src_stages = vk::PipelineStageFlags::empty();
         let mut dst_stages = vk::PipelineStageFlags::empty();
+        // What `explain` prints is only collected while logging: no per-frame allocations.
+        let logging = self.log.is_some();
         let mut derived = Vec::new();
         let mut declared = Vec::new();
         // A resource declared several times in one pass (a storage buffer written by both the
@@ -262,7 +254,9 @@ impl Tracker {
                 Use::Image(i, a) => (key_image(i), i.name(), a, true),
                 Use::Buffer(b, a) => (key_buffer(b), b.name(), a, false),
             };
-            declared.push((name.to_string(), to));
+            if logging {
+                declared.push((name.to_string(), to));
+            }
             let t = to.info();
             if is_image && t.layout == vk::ImageLayout::UNDEFINED {
                 return Err(Error::Pipeline(format!(
@@ -290,8 +284,8 @@ impl Tracker {
         }
         for &(key, u, t) in &merged {
             let (name, to, is_image) = match u {
-                Use::Image(i, a) => (i.name().to_string(), a, true),
-                Use::Buffer(b, a) => (b.name().to_string(), a, false),
+                Use::Image(i, a) => (i.name(), a, true),
+                Use::Buffer(b, a) => (b.name(), a, false),
             };
             let writes = t.access.intersects(WRITE_ACCESS);
             let s = match self.states.get(&key) {
@@ -353,16 +347,18 @@ impl Tracker {
                             .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED),
                     ),
                 }
-                derived.push(DerivedBarrier {
-                    resource: name,
-                    from: s.last,
-                    to,
-                    src_stage,
-                    src_access,
-                    dst_stage: t.stage,
-                    dst_access: t.access,
-                    layouts: is_image.then_some((old, t.layout)),
-                });
+                if logging {
+                    derived.push(DerivedBarrier {
+                        resource: name.to_string(),
+                        from: s.last,
+                        to,
+                        src_stage,
+                        src_access,
+                        dst_stage: t.stage,
+                        dst_access: t.access,
+                        layouts: is_image.then_some((old, t.layout)),
+                    });
+                }
                 if writes {
                     next = State::after_info(to, t, is_image);
                 } else {
@@ -458,7 +454,9 @@ impl Tracker {
                     s.visible_access = i.access;
                 }
                 self.states.insert(key, s);
-                attachments.push((img.name().to_string(), a.before, a.after));
+                if logging {
+                    attachments.push((img.name().to_string(), a.before, a.after));
+                }
             }
         }
         if let Some(log) = &mut self.log {

@@ -239,9 +239,6 @@ impl FileFormat {
     }
 }
 
-// Every image goes through the one atomic writer (unique temporary, flush, sync, rename).
-use crate::files::write_atomic;
-
 /// Writes tightly packed 8-bit RGBA rows (sRGB-encoded) to a PNG at `path`, atomically.
 pub fn save_png_rgba8(rgba: &[u8], width: u32, height: u32, path: &Path) -> Result<()> {
     if rgba.len() != width as usize * height as usize * 4 {
@@ -250,7 +247,7 @@ pub fn save_png_rgba8(rgba: &[u8], width: u32, height: u32, path: &Path) -> Resu
             rgba.len()
         )));
     }
-    write_atomic(path, |w| {
+    crate::files::write_atomic(path, |w| {
         encode_png(w, width, height, rgba).map_err(|e| Error::Image {
             path: path.to_path_buf(),
             message: e.to_string(),
@@ -266,7 +263,7 @@ pub fn save(pixels: &Pixels, path: &Path) -> Result<()> {
         path: path.to_path_buf(),
         message: e.to_string(),
     };
-    write_atomic(path, |w| {
+    crate::files::write_atomic(path, |w| {
         let is_exr = path
             .extension()
             .is_some_and(|e| e.eq_ignore_ascii_case("exr"));

@@ -7,7 +7,7 @@ use super::lighting_err;
 use crate::error::{Error, Result};
 use crate::lighting::models::{Model, ModelParams};
 use crate::technique::{Frame, Msaa, ParamKind, ParamSpec, Setup, Technique, TechniqueInfo};
-use crate::techniques::kit::slot_framebuffers;
+use crate::techniques::kit::ColorTarget;
 use crate::vk::Pass;
 use crate::vk::{Buffer, Framebuffer, GraphicsPipelineDesc, Pipeline, RenderPass, RenderPassDesc};
 use ash::vk;
@@ -132,7 +132,9 @@ fn create_brdf_grid(setup: &Setup) -> Result<Box<dyn Technique>> {
         ctx,
         RenderPassDesc::single(name, vec![setup.output_attachment([0.0; 4])]),
     )?;
-    let framebuffers = slot_framebuffers(setup, &render_pass, None, name)?;
+    // Single-sampled (`--msaa` does not apply): the slot's output is the only attachment.
+    let framebuffers =
+        ColorTarget::new(setup, name)?.framebuffers(setup, &render_pass, None, name)?;
     let pipeline = Pipeline::graphics(
         ctx,
         &GraphicsPipelineDesc::new(name, &["common/fullscreen.vert", "ch13/brdf-grid.frag"]),

@@ -11,4 +11,4 @@ pub use fixtures::{
     MESH_PARAM, MESH_TEXTURE_PARAMS, TEXTURE_PARAM,
 };
 pub use mesh_pass::{lit_material, Geometry, LineVertex, MeshScene, SceneOptions, Transform};
-pub use targets::{depth_attachment, depth_image, slot_framebuffers, ColorTarget, DEPTH_FORMAT};
+pub use targets::{depth_attachment, depth_image, ColorTarget, DEPTH_FORMAT};

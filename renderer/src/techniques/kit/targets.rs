@@ -134,22 +134,3 @@ impl ColorTarget {
             .collect()
     }
 }
-
-/// One framebuffer per output slot: the slot's output image, then `depth` if any.
-pub fn slot_framebuffers(
-    setup: &Setup,
-    render_pass: &RenderPass,
-    depth: Option<&Image>,
-    name: &str,
-) -> Result<Vec<Framebuffer>> {
-    setup
-        .outputs
-        .iter()
-        .enumerate()
-        .map(|(i, out)| {
-            let mut views = vec![out.view()];
-            views.extend(depth.map(|d| d.view()));
-            render_pass.framebuffer(&views, setup.extent, &format!("{name}.fb{i}"))
-        })
-        .collect()
-}
