@@ -19,6 +19,8 @@ pub struct BenchOptions {
     pub warmup: u32,
     /// Samples per pixel of the output pass (`--msaa`; 1 = off).
     pub samples: u32,
+    /// Soak: sample the process's resident set size every this many timed frames (0: off).
+    pub soak_every: u32,
 }
 
 impl Default for BenchOptions {
@@ -31,6 +33,7 @@ impl Default for BenchOptions {
             frames: 60,
             warmup: 5,
             samples: 1,
+            soak_every: 0,
         }
     }
 }
@@ -80,6 +83,25 @@ pub struct BenchReport {
     pub setup: Vec<PassTiming>,
     /// Samples per pixel the output pass used (1 where `--msaa` does not apply).
     pub samples: u32,
+    /// Soak only: (timed frames completed, resident set size in bytes), from frame 0 (after
+    /// the warm-up) to the last frame.
+    pub rss: Vec<(u32, u64)>,
+}
+
+impl BenchReport {
+    /// Soak only: growth of the resident set from frame 0 (after the warm-up) to the last
+    /// sample, in percent of frame 0's, and in bytes per 1000 frames.
+    pub fn rss_growth(&self) -> Option<(f64, f64)> {
+        let (&(f0, r0), &(f1, r1)) = (self.rss.first()?, self.rss.last()?);
+        if f1 <= f0 || r0 == 0 {
+            return None;
+        }
+        let grown = r1 as f64 - r0 as f64;
+        Some((
+            grown / r0 as f64 * 100.0,
+            grown / f64::from(f1 - f0) * 1000.0,
+        ))
+    }
 }
 
 /// The times bench renders: the warm-up frames, then the timed frames. The timed frames are
@@ -138,61 +160,91 @@ pub fn bench(
         fl.submit(t)?;
     }
     fl.finish()?;
-    let mut results: Vec<FrameResult> = Vec::new();
+    // Per frame only the numbers the summaries need (8 bytes a pass): a soak of a million
+    // frames must not be measuring the bench's own bookkeeping.
+    let mut acc = Accumulator::default();
+    let mut rss = Vec::new();
+    let sample = |rss: &mut Vec<(u32, u64)>, frame: u32| {
+        if let Some(b) = crate::util::rss_bytes() {
+            rss.push((frame, b));
+        }
+    };
+    if opts.soak_every > 0 {
+        sample(&mut rss, 0);
+    }
     let start = Instant::now();
-    for &t in &timed {
+    for (i, &t) in (1u32..).zip(&timed) {
         if let Some(e) = stopped() {
             fl.finish()?;
             return Err(e);
         }
         if let Some(r) = fl.submit(t)? {
-            results.push(r);
+            acc.add(r);
+        }
+        if opts.soak_every > 0 && (i % opts.soak_every == 0 || i == opts.frames) {
+            sample(&mut rss, i);
         }
     }
-    results.extend(fl.finish()?);
+    for r in fl.finish()? {
+        acc.add(r);
+    }
     let wall = start.elapsed().as_secs_f64();
     drop(fl);
     ctx.save_pipeline_cache();
-    let names: Vec<String> = results
-        .first()
-        .map(|r| r.passes.iter().map(|p| p.name.clone()).collect())
-        .unwrap_or_default();
-    let passes = names
+    let passes = acc
+        .names
         .iter()
-        .enumerate()
-        .map(|(i, n)| PassReport {
-            name: n.clone(),
-            gpu_ms: Summary::of(
-                &results
-                    .iter()
-                    .filter_map(|r| r.passes.get(i))
-                    .map(|p| p.gpu_ns / 1e6)
-                    .collect::<Vec<_>>(),
-            ),
-            stats: results
-                .last()
-                .and_then(|r| r.passes.get(i))
-                .and_then(|p| p.stats),
+        .zip(&acc.pass_ms)
+        .zip(&acc.stats)
+        .map(|((name, ms), stats)| PassReport {
+            name: name.clone(),
+            gpu_ms: Summary::of(ms),
+            stats: *stats,
         })
         .collect();
-    let frame_gpu: Vec<f64> = results
-        .iter()
-        .map(|r| r.passes.iter().map(|p| p.gpu_ns).sum::<f64>() / 1e6)
-        .collect();
-    let record: Vec<f64> = results.iter().map(|r| r.record_ns as f64 / 1e6).collect();
     Ok(BenchReport {
         name: info.name,
         section: info.section,
         extent: opts.extent,
         frames: opts.frames,
         passes,
-        gpu_ms: Summary::of(&frame_gpu),
-        cpu_record_ms: Summary::of(&record),
+        gpu_ms: Summary::of(&acc.frame_ms),
+        cpu_record_ms: Summary::of(&acc.record_ms),
         wall_ms_per_frame: wall * 1e3 / opts.frames as f64,
         fps: opts.frames as f64 / wall,
         setup,
         samples,
+        rss,
     })
+}
+
+/// The timed frames' numbers, one entry a frame: pass names and statistics are kept once.
+#[derive(Default)]
+struct Accumulator {
+    /// The first frame's pass names; a later frame's passes are matched by position.
+    names: Vec<String>,
+    pass_ms: Vec<Vec<f64>>,
+    /// The last frame's pipeline statistics of each pass.
+    stats: Vec<Option<PipelineStats>>,
+    frame_ms: Vec<f64>,
+    record_ms: Vec<f64>,
+}
+
+impl Accumulator {
+    fn add(&mut self, r: FrameResult) {
+        if self.frame_ms.is_empty() {
+            self.names = r.passes.iter().map(|p| p.name.clone()).collect();
+            self.pass_ms = vec![Vec::new(); self.names.len()];
+            self.stats = vec![None; self.names.len()];
+        }
+        for ((ms, stats), p) in self.pass_ms.iter_mut().zip(&mut self.stats).zip(&r.passes) {
+            ms.push(p.gpu_ns / 1e6);
+            *stats = p.stats;
+        }
+        self.frame_ms
+            .push(r.passes.iter().map(|p| p.gpu_ns).sum::<f64>() / 1e6);
+        self.record_ms.push(r.record_ns as f64 / 1e6);
+    }
 }
 
 #[cfg(test)]

@@ -519,7 +519,26 @@ pub fn capture(
                     readout,
                     report,
                 });
-                ctx.check_validation_if_enabled()?;
+                if let Err(Error::Validation {
+                    count, messages, ..
+                }) = ctx.check_validation_if_enabled()
+                {
+                    // Frames the validation layer objected to are not a capture: none of this
+                    // technique's files stay (the techniques before it were clean).
+                    let removed = records.pop().map(|r| r.files).unwrap_or_default();
+                    for f in &removed {
+                        let _ = std::fs::remove_file(f);
+                    }
+                    return Err(Error::Validation {
+                        count,
+                        note: format!(
+                            " in '{}'; its {} file(s) were removed",
+                            info.name,
+                            removed.len()
+                        ),
+                        messages,
+                    });
+                }
             }
             Ok(())
         })();

@@ -46,8 +46,13 @@ pub enum Error {
     Parameter(String),
     #[error("bad size {0}")]
     Size(String),
-    #[error("{count} validation message(s):\n{messages}")]
-    Validation { count: usize, messages: String },
+    /// `note`: what the run did about it (e.g. which files it removed), on the first line.
+    #[error("{count} validation message(s){note}:\n{messages}")]
+    Validation {
+        count: usize,
+        note: String,
+        messages: String,
+    },
     #[error("{0}")]
     Unsupported(String),
     /// A run stopped by SIGINT/SIGTERM after finishing the frames in flight.

@@ -25,7 +25,7 @@ pub mod spatial;
 pub mod technique;
 pub mod techniques;
 pub mod texture;
-pub(crate) mod util;
+pub mod util;
 pub mod vk;
 
 pub use error::{Error, Result};

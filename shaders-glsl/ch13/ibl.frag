@@ -6,11 +6,15 @@
 #include "sh.glsl"
 #include "tonemap.glsl"
 
+// The diffuse source (0 irradiance map, 1 SH) is a specialization constant, not a uniform: a
+// branch on a uniform makes lavapipe recompile the shader whenever its buffer is rebound.
+layout(constant_id = 0) const int DIFFUSE_SOURCE = 0;
+
 layout(set = 0, binding = 0) uniform Ibl {
     vec4 sh[9];          // radiance SH coefficients (rgb), bands 0-2
     mat4 eyeToWorld;     // rotates eye-space vectors back to the world
     vec4 albedo;         // rgb: diffuse colour; a: specular weight
-    vec4 params;         // x: diffuse source (0 irradiance map, 1 SH), y: roughness,
+    vec4 params;         // x: diffuse source (as DIFFUSE_SOURCE, for reports), y: roughness,
                          // z: prefiltered mip levels, w: exposure
     vec4 f0;             // rgb: Fresnel reflectance at normal incidence; a: diffuse weight
 } ibl;
@@ -34,7 +38,7 @@ void main() {
     vec3 nw = normalize(toWorld * n);
     vec3 rw = normalize(toWorld * reflect(-v, n));
     vec3 irradiance;
-    if (ibl.params.x < 0.5) {
+    if (DIFFUSE_SOURCE == 0) {
         irradiance = texture(irradianceMap, nw).rgb;
     } else {
         vec3 c[9];

@@ -3,6 +3,10 @@
 // per pixel in eye space by common/lighting.glsl (the Rust twin is renderer::lighting).
 #include "lighting.glsl"
 
+// The model is fixed for the pipeline's life, so it is a specialization constant: the driver
+// compiles only its branch (params.model.x carries the same id, for the CPU twin).
+layout(constant_id = 0) const int MODEL = 0;
+
 layout(set = 0, binding = 0) uniform Shading {
     ModelParams params;
     vec4 lightEye;   // xyz: light position in eye space
@@ -25,5 +29,5 @@ void main() {
     // Gram-Schmidt: the interpolated tangent is re-orthogonalized against the normal.
     vec3 t = normalize(vTangentEye - n * dot(n, vTangentEye));
     vec3 b = cross(n, t);
-    color = vec4(shade_model(shading.params, n, v, l, t, b), 1.0);
+    color = vec4(shade_model_id(MODEL, shading.params, n, v, l, t, b), 1.0);
 }

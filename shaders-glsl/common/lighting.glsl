@@ -328,7 +328,10 @@ vec3 ashikhmin_shirley(vec3 n, vec3 v, vec3 l, vec3 t, vec3 b, vec3 cd, vec3 rs,
 
 // ---- dispatch --------------------------------------------------------------------------------
 
-vec3 shade_model(ModelParams p, vec3 n, vec3 v, vec3 l, vec3 t, vec3 b) {
+// shade_model_id takes the model apart from p so that a shader can pass a specialization
+// constant: a model chosen by a uniform is a branch on a uniform, which lavapipe answers by
+// recompiling the shader whenever the uniform's buffer is rebound (uniform inlining).
+vec3 shade_model_id(int model, ModelParams p, vec3 n, vec3 v, vec3 l, vec3 t, vec3 b) {
     vec3 c = p.surface.rgb;
     vec3 cs = p.specular.rgb;
     float ka = p.k.x;
@@ -337,7 +340,7 @@ vec3 shade_model(ModelParams p, vec3 n, vec3 v, vec3 l, vec3 t, vec3 b) {
     float e = p.k.w;
     float rough = p.shape.x;
     vec3 direct;
-    switch (p.model.x) {
+    switch (model) {
     case MODEL_LAMBERT:
         direct = c * (kd * lambert(n, l));
         break;
@@ -395,6 +398,10 @@ vec3 shade_model(ModelParams p, vec3 n, vec3 v, vec3 l, vec3 t, vec3 b) {
     }
     float att = attenuation(p.atten.w, p.atten.x, p.atten.y, p.atten.z);
     return p.ambient.rgb * ka + (p.light.rgb * att) * direct;
+}
+
+vec3 shade_model(ModelParams p, vec3 n, vec3 v, vec3 l, vec3 t, vec3 b) {
+    return shade_model_id(p.model.x, p, n, v, l, t, b);
 }
 
 #endif

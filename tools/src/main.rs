@@ -33,7 +33,12 @@ struct Cli {
     validation: bool,
     /// Samples per pixel of each technique's output pass: 1, 2, 4 or 8 (multisampled color and
     /// depth resolved in the render pass; `ashlar list` names the techniques it does not apply to).
-    #[arg(long, global = true, default_value_t = 1)]
+    #[arg(
+        long,
+        global = true,
+        default_value_t = 1,
+        allow_negative_numbers = true
+    )]
     msaa: u32,
     #[command(subcommand)]
     command: Command,
@@ -63,9 +68,9 @@ enum Command {
         #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
         time: f32,
         /// Number of frames (a numbered sequence when > 1).
-        #[arg(long, default_value_t = 1)]
+        #[arg(long, default_value_t = 1, allow_negative_numbers = true)]
         frames: u32,
-        #[arg(long, default_value_t = 60.0)]
+        #[arg(long, default_value_t = 60.0, allow_negative_numbers = true)]
         fps: f32,
         /// key=value technique parameter (repeatable).
         #[arg(long = "set", value_name = "KEY=VALUE")]
@@ -103,15 +108,28 @@ enum Command {
         all: bool,
         #[arg(long, default_value = "1920x1080")]
         size: String,
-        #[arg(long, default_value_t = 60)]
+        #[arg(long, default_value_t = 60, allow_negative_numbers = true)]
         frames: u32,
-        #[arg(long, default_value_t = 5)]
+        #[arg(long, default_value_t = 5, allow_negative_numbers = true)]
         warmup: u32,
         #[arg(long = "set", value_name = "KEY=VALUE")]
         sets: Vec<String>,
         /// Also write the results as JSON to this file.
         #[arg(long)]
         json: Option<PathBuf>,
+        /// Soak: sample the resident set size through the timed frames (six times) and report
+        /// each technique's growth; fails if one grows more than --soak-limit.
+        #[arg(long)]
+        soak: bool,
+        /// Soak: the most a technique's resident set may grow, in percent of its size at frame 0
+        /// (after the warm-up).
+        #[arg(
+            long,
+            default_value_t = 1.0,
+            value_name = "PERCENT",
+            allow_negative_numbers = true
+        )]
+        soak_limit: f64,
     },
 }
 
@@ -514,8 +532,15 @@ fn run(cli: &Cli) -> Result<(), Failure> {
             warmup,
             sets: raw,
             json,
+            soak,
+            soak_limit,
         } => {
             let techniques = capture::resolve(names, *all)?;
+            if !(soak_limit.is_finite() && *soak_limit >= 0.0) {
+                return Err(Failure::Usage(format!(
+                    "--soak-limit {soak_limit}: expected a percentage >= 0"
+                )));
+            }
             let extent = parse_size(size)?;
             let sets = sets(raw)?;
             // Checked before the bench runs, not after it.
@@ -540,6 +565,7 @@ fn run(cli: &Cli) -> Result<(), Failure> {
                 frames: *frames,
                 warmup: *warmup,
                 samples: cli.msaa,
+                soak_every: if *soak { (*frames / 6).max(1) } else { 0 },
             };
             out!(
                 "device: {}  allocator: {:?}  size: {}x{}  frames: {}  msaa: {}",
@@ -561,6 +587,7 @@ fn run(cli: &Cli) -> Result<(), Failure> {
                 "fps"
             );
             let mut out = Vec::new();
+            let mut soaked = Vec::new();
             for (t, p) in techniques.iter().zip(&params) {
                 let r = renderer::bench::bench(&ctx, t, p, &opts)?;
                 for pass in &r.setup {
@@ -605,7 +632,11 @@ fn run(cli: &Cli) -> Result<(), Failure> {
                             "compute_shader_invocations": s.compute_shader_invocations,
                         })),
                     })).collect::<Vec<_>>(),
+                    "rss": r.rss.iter().map(|&(frame, bytes)| json!({"frame": frame, "bytes": bytes})).collect::<Vec<_>>(),
                 }));
+                if *soak {
+                    soaked.push(r.clone());
+                }
             }
             ctx.check_validation_if_enabled()?;
             if let Some(path) = json {
@@ -617,8 +648,69 @@ fn run(cli: &Cli) -> Result<(), Failure> {
                         .as_bytes(),
                 )?;
             }
+            if *soak {
+                return soak_report(&soaked, *frames, *soak_limit);
+            }
             Ok(())
         }
+    }
+}
+
+/// The soak table: each technique's resident set at timed frame 0 (after the warm-up), half-way
+/// and at the end, and its growth; an error naming every technique that grew past `limit` %.
+fn soak_report(
+    soaked: &[renderer::bench::BenchReport],
+    frames: u32,
+    limit: f64,
+) -> Result<(), Failure> {
+    let mib = |b: u64| b as f64 / (1024.0 * 1024.0);
+    out!(
+        "soak: resident set (MiB) at timed frame 0, {}, {}; growth after the warm-up (limit {limit}%)",
+        frames / 2,
+        frames
+    );
+    out!(
+        "{:<16} {:>9} {:>9} {:>9} {:>9} {:>16}",
+        "technique",
+        "0",
+        frames / 2,
+        frames,
+        "growth",
+        "per 1000 frames"
+    );
+    let mut over = Vec::new();
+    for r in soaked {
+        let (name, rss) = (r.name, &r.rss);
+        let (Some(first), Some(last), Some((pct, per_1000))) =
+            (rss.first(), rss.last(), r.rss_growth())
+        else {
+            out!("{name:<16} (no resident-set figures on this system)");
+            continue;
+        };
+        let mid = rss
+            .iter()
+            .min_by_key(|(f, _)| f.abs_diff(frames / 2))
+            .unwrap_or(first);
+        out!(
+            "{:<16} {:>9.1} {:>9.1} {:>9.1} {:>+8.2}% {:>+12.1} KiB",
+            name,
+            mib(first.1),
+            mib(mid.1),
+            mib(last.1),
+            pct,
+            per_1000 / 1024.0
+        );
+        if pct > limit {
+            over.push(format!("{name} {pct:+.2}%"));
+        }
+    }
+    if over.is_empty() {
+        Ok(())
+    } else {
+        Err(Failure::Runtime(format!(
+            "soak: resident set grew more than {limit}% over {frames} frames: {}",
+            over.join(", ")
+        )))
     }
 }
 

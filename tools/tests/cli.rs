@@ -334,6 +334,66 @@ fn list_and_info_report() {
     );
 }
 
+/// `bench --soak` samples the resident set six times through the timed frames, prints each
+/// technique's row and writes the samples to the JSON; a limit no run can meet (growth below
+/// -100 % is impossible, so -100 fails every technique that has figures) is an error naming it.
+#[test]
+fn bench_soak_reports_resident_set_growth() {
+    let d = scratch("soak");
+    let j = d.join("s.json");
+    let args = [
+        "bench", "triangle", "torus", "--size", "16x16", "--frames", "60", "--warmup", "2",
+        "--soak", "--json",
+    ];
+    let mut with_json: Vec<&str> = args.to_vec();
+    with_json.push(j.to_str().unwrap());
+    let o = ashlar(&with_json);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        out.contains("soak: resident set (MiB) at timed frame 0, 30, 60"),
+        "{out}"
+    );
+    for t in ["triangle", "torus"] {
+        assert!(
+            out.lines().any(|l| l.starts_with(t) && l.contains("KiB")),
+            "no soak row for {t}: {out}"
+        );
+    }
+    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&j).unwrap()).unwrap();
+    let rss = v["results"][0]["rss"].as_array().unwrap();
+    let frames: Vec<u64> = rss.iter().map(|s| s["frame"].as_u64().unwrap()).collect();
+    assert_eq!(frames, [0, 10, 20, 30, 40, 50, 60]);
+    assert!(rss.iter().all(|s| s["bytes"].as_u64().unwrap() > 1 << 20));
+
+    let o = ashlar(&[
+        "bench",
+        "triangle",
+        "--size",
+        "16x16",
+        "--frames",
+        "12",
+        "--soak",
+        "--soak-limit",
+        "-1",
+    ]);
+    assert_error(&o, 2, "--soak-limit -1");
+    // Without --soak there are no samples.
+    let o = ashlar(&[
+        "bench",
+        "triangle",
+        "--size",
+        "16x16",
+        "--frames",
+        "3",
+        "--json",
+        j.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&j).unwrap()).unwrap();
+    assert_eq!(v["results"][0]["rss"].as_array().map(Vec::len), Some(0));
+}
+
 #[test]
 fn bench_reports_passes() {
     let d = scratch("bench");
@@ -404,6 +464,55 @@ fn shader_dir_compiles_edited_glsl_at_run_time() {
     )
     .unwrap();
     assert_error(&capture(false), 1, "ch09/triangle.frag:3: error: non-ASCII");
+}
+
+/// A capture the validation layer objected to is not left on disk: here the triangle's shader
+/// uses doubles without the device feature (VUID-VkShaderModuleCreateInfo-pCode-01091). The
+/// technique before it, validated clean, keeps its file; the run exits 1.
+#[test]
+fn failed_validation_removes_that_techniques_files() {
+    let d = scratch("validation-fails");
+    let src = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shaders-glsl");
+    let dst = d.join("glsl");
+    for sub in ["ch01", "ch09", "common"] {
+        std::fs::create_dir_all(dst.join(sub)).unwrap();
+        for e in std::fs::read_dir(src.join(sub)).unwrap() {
+            let p = e.unwrap().path();
+            std::fs::copy(&p, dst.join(sub).join(p.file_name().unwrap())).unwrap();
+        }
+    }
+    std::fs::write(
+        dst.join("ch09/triangle.frag"),
+        "#version 450\nlayout(location = 0) out vec4 c;\nvoid main() {\n  double d = double(gl_FragCoord.x);\n  c = vec4(float(d) * 0.0 + 1.0);\n}\n",
+    )
+    .unwrap();
+    let out = d.join("out");
+    let o = ashlar(&[
+        "--validation",
+        "--shader-dir",
+        dst.to_str().unwrap(),
+        "capture",
+        "torus",
+        "triangle",
+        "--size",
+        "16x16",
+        "--frames",
+        "2",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_error(
+        &o,
+        1,
+        "1 validation message(s) in 'triangle'; its 2 file(s) were removed",
+    );
+    assert!(stderr(&o).contains("VUID-VkShaderModuleCreateInfo-pCode-01091"));
+    let mut left: Vec<String> = std::fs::read_dir(&out)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    left.sort();
+    assert_eq!(left, ["torus-0001.png", "torus-0002.png"]);
 }
 
 #[test]
@@ -885,4 +994,32 @@ fn a_texture_too_large_for_the_device_is_a_file_error() {
         out.to_str().unwrap(),
     ]);
     assert_error(&o, 1, "line 4: a face needs at least 3 vertices");
+}
+
+/// A negative number is a bad value of its option, not "unexpected argument '-1'".
+#[test]
+fn negative_numbers_are_bad_values_of_their_option() {
+    for (args, needle) in [
+        (
+            &["capture", "torus", "--frames", "-1"][..],
+            "invalid value '-1' for '--frames",
+        ),
+        (
+            &["bench", "torus", "--warmup", "-3"][..],
+            "invalid value '-3' for '--warmup",
+        ),
+        (
+            &["--msaa", "-2", "capture", "torus"][..],
+            "invalid value '-2' for '--msaa",
+        ),
+        (
+            &["capture", "torus", "--fps", "-5"][..],
+            "--fps must be positive, got -5",
+        ),
+        (&["capture", "torus", "--time", "-1e40"][..], "--time"),
+    ] {
+        let o = ashlar(args);
+        assert_error(&o, 2, needle);
+        assert!(!stderr(&o).contains("unexpected argument"), "{args:?}");
+    }
 }

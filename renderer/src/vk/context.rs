@@ -936,6 +936,7 @@ impl Context {
         } else {
             Err(Error::Validation {
                 count: m.len(),
+                note: String::new(),
                 messages: m.join("\n"),
             })
         }

@@ -269,6 +269,9 @@ pub struct GraphicsPipelineDesc {
     pub samples: vk::SampleCountFlags,
     /// Alpha to coverage: the fragment's alpha decides how many samples it covers (MSAA).
     pub alpha_to_coverage: bool,
+    /// Specialization constants `(constant_id, value)`, given to every stage (an id a stage
+    /// does not declare has no effect there).
+    pub specialization: Vec<(u32, u32)>,
 }
 
 impl GraphicsPipelineDesc {
@@ -293,7 +296,18 @@ impl GraphicsPipelineDesc {
             instance: None,
             samples: vk::SampleCountFlags::TYPE_1,
             alpha_to_coverage: false,
+            specialization: Vec::new(),
         }
+    }
+    /// Sets specialization constant `constant_id` (`layout(constant_id = N) const int/uint/bool`)
+    /// to `value`. A choice fixed for the pipeline's life belongs here, not in a uniform: the
+    /// driver compiles only the branch taken, and a uniform that steers control flow can make
+    /// a driver recompile per draw (lavapipe's uniform inlining; see
+    /// tests/tests/driver_inline_uniforms.rs).
+    pub fn specialize(mut self, constant_id: u32, value: u32) -> Self {
+        self.specialization.retain(|&(id, _)| id != constant_id);
+        self.specialization.push((constant_id, value));
+        self
     }
     /// Adds a per-instance vertex binding (binding 1, input rate INSTANCE): bind its buffer
     /// with `cmd_bind_vertex_buffers(cmd, 1, ..)` and draw with `instance_count` > 1. Only the
@@ -452,6 +466,36 @@ fn blend_state(b: Blend) -> vk::PipelineColorBlendAttachmentState {
     }
 }
 
+/// The map entries and data of a stage's `VkSpecializationInfo`: 4-byte values, packed.
+struct Specialization {
+    entries: Vec<vk::SpecializationMapEntry>,
+    data: Vec<u8>,
+}
+
+impl Specialization {
+    fn new(constants: &[(u32, u32)]) -> Self {
+        let entries = (0u32..)
+            .zip(constants)
+            .map(|(i, &(id, _))| vk::SpecializationMapEntry {
+                constant_id: id,
+                offset: i * 4,
+                size: 4,
+            })
+            .collect();
+        let data = constants
+            .iter()
+            .flat_map(|&(_, v)| v.to_ne_bytes())
+            .collect();
+        Specialization { entries, data }
+    }
+
+    fn info(&self) -> vk::SpecializationInfo<'_> {
+        vk::SpecializationInfo::default()
+            .map_entries(&self.entries)
+            .data(&self.data)
+    }
+}
+
 impl Pipeline {
     /// Builds a graphics pipeline for `subpass` of `render_pass`. Viewport and scissor are dynamic.
     pub fn graphics(
@@ -491,6 +535,8 @@ impl Pipeline {
             .iter()
             .map(|s| Module::new(ctx, s))
             .collect::<Result<_>>()?;
+        let spec = Specialization::new(&desc.specialization);
+        let spec_info = spec.info();
         let stages: Vec<vk::PipelineShaderStageCreateInfo> = spirv
             .iter()
             .zip(&modules)
@@ -499,6 +545,7 @@ impl Pipeline {
                     .stage(s.stage)
                     .module(m.raw)
                     .name(c"main")
+                    .specialization_info(&spec_info)
             })
             .collect();
         // Only the attributes the vertex shader declares (a mesh carries more than most use).

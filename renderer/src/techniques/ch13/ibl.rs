@@ -64,11 +64,7 @@ fn create_ibl(setup: &Setup) -> Result<Box<dyn Technique>> {
     let ctx = setup.ctx;
     let env = Environment::new(ctx, env_size(setup, name)?, 3)?;
     let mesh = lit_mesh(setup, name)?;
-    let source = if setup.params.text("diffuse") == "sh" {
-        1.0
-    } else {
-        0.0
-    };
+    let source: u32 = u32::from(setup.params.text("diffuse") == "sh");
     let (kd, ks) = match setup.params.text("show") {
         "diffuse" => (1.0, 0.0),
         "specular" => (0.0, 1.0),
@@ -83,7 +79,7 @@ fn create_ibl(setup: &Setup) -> Result<Box<dyn Technique>> {
         eye_to_world: camera.view().inverse(),
         albedo: Vec4::new(0.8, 0.8, 0.8, ks),
         params: Vec4::new(
-            source,
+            source as f32,
             setup.params.f32("roughness"),
             crate::techniques::kit::environment::PREFILTER_LEVELS as f32,
             exposure,
@@ -106,6 +102,8 @@ fn create_ibl(setup: &Setup) -> Result<Box<dyn Technique>> {
         &GraphicsPipelineDesc::new(name, &["common/mesh.vert", "ch13/ibl.frag"])
             .vertex(crate::vk::VertexLayout::mesh())
             .samples(setup.samples)
+            // constant_id 0 of ibl.frag: the diffuse source, fixed for the pipeline's life.
+            .specialize(0, source)
             .depth(),
         render_pass.raw,
         0,

@@ -2,7 +2,8 @@
 //! `--set model=<name>` (the GLSL of common/lighting.glsl, twin of `renderer::lighting`), with the
 //! model's own parameters settable. The Vulkan code: the mesh pass of the kit with a vertex stage
 //! that passes the mesh's whole tangent frame in eye space (the anisotropic models need t and b);
-//! one uniform block carries the model's parameters.
+//! one uniform block carries the model's parameters, and the model itself is a specialization
+//! constant (a uniform that chooses a branch makes lavapipe recompile the shader every frame).
 use super::{lighting_err, model_params};
 use crate::error::Result;
 use crate::lighting::models::{Model, ModelParams};
@@ -39,7 +40,11 @@ fn create_lighting(setup: &Setup) -> Result<Box<dyn Technique>> {
         "ch13/lighting.frag",
         bytemuck::bytes_of(&shading),
         None,
-        SceneOptions::default(),
+        SceneOptions {
+            // constant_id 0 of lighting.frag: the model id (see shade_model_id).
+            specialization: vec![(0, model.id())],
+            ..SceneOptions::default()
+        },
     )?))
 }
 

@@ -84,6 +84,8 @@ pub struct SceneOptions {
     /// Depth bias (constant, slope) of the surface, so that an overlay of its own edges,
     /// drawn with LESS_OR_EQUAL, wins over it.
     pub depth_bias: Option<(f32, f32)>,
+    /// Specialization constants `(constant_id, value)` of the surface pipeline.
+    pub specialization: Vec<(u32, u32)>,
 }
 
 impl Default for SceneOptions {
@@ -94,6 +96,7 @@ impl Default for SceneOptions {
             overlay: Vec::new(),
             slot_uniform: 0,
             depth_bias: None,
+            specialization: Vec::new(),
         }
     }
 }
@@ -180,6 +183,9 @@ impl MeshScene {
             .depth();
         if let Some((constant, slope)) = opts.depth_bias {
             desc = desc.depth_bias(constant, slope);
+        }
+        for &(id, value) in &opts.specialization {
+            desc = desc.specialize(id, value);
         }
         let pipeline = Pipeline::graphics(ctx, &desc, render_pass.raw, 0)?;
         let vertices = Buffer::with_data(
