@@ -118,12 +118,8 @@ pub fn frame_times(opts: &BenchOptions) -> (Vec<f32>, Vec<f32>) {
     (warmup, timed)
 }
 
-pub fn bench(
-    ctx: &Context,
-    info: &TechniqueInfo,
-    params: &Params,
-    opts: &BenchOptions,
-) -> Result<BenchReport> {
+/// The checks of [`bench`]'s options that need no device.
+pub fn check_options(opts: &BenchOptions) -> Result<()> {
     if opts.frames == 0 {
         return Err(Error::Parameter("--frames must be at least 1".into()));
     }
@@ -133,6 +129,16 @@ pub fn bench(
             "--frames and --warmup must be at most {MAX_FRAMES}"
         )));
     }
+    Ok(())
+}
+
+pub fn bench(
+    ctx: &Context,
+    info: &TechniqueInfo,
+    params: &Params,
+    opts: &BenchOptions,
+) -> Result<BenchReport> {
+    check_options(opts)?;
     let mut fl = FrameLoop::new_msaa(
         ctx,
         info,

@@ -304,13 +304,9 @@ fn depth_path(color: &Path) -> PathBuf {
     color.with_file_name(format!("{stem}-depth.exr"))
 }
 
-/// Captures each technique; `progress(done, total, label)` is called after every frame.
-pub fn capture(
-    ctx: &Context,
-    techniques: &[&'static TechniqueInfo],
-    opts: &CaptureOptions,
-    progress: &mut dyn FnMut(u64, u64, &str),
-) -> Result<Vec<CaptureRecord>> {
+/// The checks of [`capture`]'s options that need no device: frames, times, `-o` with several
+/// techniques and every technique's parameters.
+pub fn check_options(techniques: &[&'static TechniqueInfo], opts: &CaptureOptions) -> Result<()> {
     if opts.frames == 0 {
         return Err(Error::Parameter("--frames must be at least 1".into()));
     }
@@ -338,6 +334,20 @@ pub fn capture(
             ));
         }
     }
+    for t in techniques {
+        params_for(t, &opts.sets, techniques)?;
+    }
+    Ok(())
+}
+
+/// Captures each technique; `progress(done, total, label)` is called after every frame.
+pub fn capture(
+    ctx: &Context,
+    techniques: &[&'static TechniqueInfo],
+    opts: &CaptureOptions,
+    progress: &mut dyn FnMut(u64, u64, &str),
+) -> Result<Vec<CaptureRecord>> {
+    check_options(techniques, opts)?;
     // Validate every parameter before rendering anything.
     let params: Vec<Params> = techniques
         .iter()

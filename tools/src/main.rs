@@ -1,147 +1,16 @@
 //! `ashlar`: list, inspect, capture and benchmark the techniques. This crate only parses
 //! arguments and calls `renderer`.
-use clap::{Parser, Subcommand};
-use renderer::capture::{self, CaptureOptions, Output};
+use clap::Parser;
+use renderer::capture::{self, Output};
 use renderer::frames::Readout;
-use renderer::technique::{parse_set, ParamKind};
+use renderer::technique::ParamKind;
 use renderer::techniques::registry;
-use renderer::vk::{vk, AllocatorKind, Context, ContextOptions, FileFormat};
+use renderer::vk::{vk, AllocatorKind, Context, ContextOptions};
 use renderer::Error;
 use serde_json::json;
 use std::io::{IsTerminal, Write};
-use std::path::PathBuf;
 use std::process::ExitCode;
-
-#[derive(Parser)]
-#[command(
-    name = "ashlar",
-    version,
-    about = "Explicit Vulkan renderer of Boreskov & Shikin's Computer Graphics: headless capture and GPU benchmarks"
-)]
-struct Cli {
-    /// Device index or name substring (else ASHLAR_DEVICE, else discrete > integrated > virtual > CPU).
-    #[arg(long, global = true)]
-    device: Option<String>,
-    /// Memory allocator: gpu (gpu-allocator) or vma (vk-mem).
-    #[arg(long, global = true, default_value = "gpu")]
-    allocator: String,
-    /// Compile shaders from this directory of GLSL sources instead of the built-in SPIR-V.
-    #[arg(long, global = true)]
-    shader_dir: Option<PathBuf>,
-    /// Enable the Khronos validation layer (with synchronization validation); any message fails.
-    #[arg(long, global = true)]
-    validation: bool,
-    /// Samples per pixel of each technique's output pass: 1, 2, 4 or 8 (multisampled color and
-    /// depth resolved in the render pass; `ashlar list` names the techniques it does not apply to).
-    #[arg(
-        long,
-        global = true,
-        default_value_t = 1,
-        allow_negative_numbers = true
-    )]
-    msaa: u32,
-    #[command(subcommand)]
-    command: Command,
-}
-
-#[derive(Subcommand)]
-enum Command {
-    /// The techniques, their book sections, descriptions and parameters.
-    List {
-        #[arg(long)]
-        json: bool,
-    },
-    /// Vulkan devices, the chosen one, its driver, features and limits.
-    Info {
-        #[arg(long)]
-        json: bool,
-    },
-    /// Render techniques headless to PNG/EXR.
-    Capture {
-        names: Vec<String>,
-        #[arg(long)]
-        all: bool,
-        /// WIDTHxHEIGHT
-        #[arg(long, default_value = "512x512")]
-        size: String,
-        /// Seconds; drives animation.
-        #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
-        time: f32,
-        /// Number of frames (a numbered sequence when > 1).
-        #[arg(long, default_value_t = 1, allow_negative_numbers = true)]
-        frames: u32,
-        #[arg(long, default_value_t = 60.0, allow_negative_numbers = true)]
-        fps: f32,
-        /// key=value technique parameter (repeatable).
-        #[arg(long = "set", value_name = "KEY=VALUE")]
-        sets: Vec<String>,
-        /// png (8-bit sRGB) or exr (linear float); default: what `-o`'s extension says, else png.
-        #[arg(long)]
-        format: Option<String>,
-        /// Output file (one technique).
-        #[arg(short = 'o', conflicts_with = "out")]
-        output: Option<PathBuf>,
-        /// Output directory.
-        #[arg(long)]
-        out: Option<PathBuf>,
-        /// How frames reach the host: in-place (the host reads linear output images where the
-        /// GPU wrote them; unified memory only), copy (a copy into a buffer), auto.
-        #[arg(long, default_value = "auto")]
-        readout: String,
-        /// Also write each frame's depth buffer (0..1, in R, G and B) as NAME-depth.exr.
-        #[arg(long)]
-        depth: bool,
-    },
-    /// The passes of a technique and the barriers the tracker derived at each seam (stages,
-    /// access masks, layouts), for the first frame and the steady state after it.
-    Explain {
-        name: String,
-        #[arg(long, default_value = "256x256")]
-        size: String,
-        #[arg(long = "set", value_name = "KEY=VALUE")]
-        sets: Vec<String>,
-    },
-    /// GPU benchmark: per-pass GPU time (median, p95), CPU recording time, frame time, frames/s.
-    Bench {
-        names: Vec<String>,
-        #[arg(long)]
-        all: bool,
-        #[arg(long, default_value = "1920x1080")]
-        size: String,
-        #[arg(long, default_value_t = 60, allow_negative_numbers = true)]
-        frames: u32,
-        #[arg(long, default_value_t = 5, allow_negative_numbers = true)]
-        warmup: u32,
-        #[arg(long = "set", value_name = "KEY=VALUE")]
-        sets: Vec<String>,
-        /// Also write the results as JSON to this file.
-        #[arg(long)]
-        json: Option<PathBuf>,
-        /// Soak: sample the resident set size through the timed frames (six times) and report
-        /// each technique's growth; fails if one grows more than --soak-limit.
-        #[arg(long)]
-        soak: bool,
-        /// Soak: the most a technique's resident set may grow, in percent of its size at frame 0
-        /// (after the warm-up).
-        #[arg(
-            long,
-            default_value_t = 1.0,
-            value_name = "PERCENT",
-            allow_negative_numbers = true
-        )]
-        soak_limit: f64,
-    },
-}
-
-/// Errors the user caused (exit 2) versus errors while running (exit 1); `Quiet`: stdout was
-/// closed by its reader (`ashlar list | head -1`), which ends the run silently.
-enum Failure {
-    Usage(String),
-    Runtime(String),
-    Quiet,
-    /// Stopped by a signal: the message, and exit 128 + signal.
-    Signal(i32, String),
-}
+use tools::{parse_size, sets, Cli, Command, Failure};
 
 fn stdout_error(e: std::io::Error) -> Failure {
     if e.kind() == std::io::ErrorKind::BrokenPipe {
@@ -164,83 +33,6 @@ macro_rules! outp {
     };
 }
 
-impl From<Error> for Failure {
-    fn from(e: Error) -> Self {
-        match e {
-            Error::Interrupted { signal, message } => Failure::Signal(signal, message),
-            Error::UnknownTechnique { .. }
-            | Error::Parameter(_)
-            | Error::Size(_)
-            | Error::DeviceNotFound { .. } => Failure::Usage(e.to_string()),
-            other => Failure::Runtime(other.to_string()),
-        }
-    }
-}
-
-/// The file format from `--format` and `-o`'s extension, which must agree.
-fn file_format(
-    format: Option<&str>,
-    output: Option<&std::path::Path>,
-) -> Result<FileFormat, Failure> {
-    let parse = |f: &str| match f.to_ascii_lowercase().as_str() {
-        "png" => Some(FileFormat::Png),
-        "exr" => Some(FileFormat::Exr),
-        _ => None,
-    };
-    let given = match format {
-        Some(f) => Some(
-            parse(f)
-                .ok_or_else(|| Failure::Usage(format!("unknown format '{f}'; valid: png, exr")))?,
-        ),
-        None => None,
-    };
-    let ext = output
-        .and_then(|o| o.extension())
-        .map(|e| e.to_string_lossy());
-    let from_ext = match &ext {
-        Some(e) => Some(parse(e).ok_or_else(|| {
-            Failure::Usage(format!(
-                "-o {}: the extension must be .png or .exr",
-                output.map(|o| o.display().to_string()).unwrap_or_default()
-            ))
-        })?),
-        None => None,
-    };
-    match (given, from_ext) {
-        (Some(g), Some(e)) if g != e => Err(Failure::Usage(format!(
-            "-o {} names a .{} file, but --format is {}",
-            output.map(|o| o.display().to_string()).unwrap_or_default(),
-            ext.unwrap_or_default(),
-            format.unwrap_or_default()
-        ))),
-        (Some(g), _) => Ok(g),
-        (None, Some(e)) => Ok(e),
-        (None, None) => Ok(FileFormat::Png),
-    }
-}
-
-fn parse_size(s: &str) -> Result<vk::Extent2D, Failure> {
-    let bad = || {
-        Failure::Usage(format!(
-            "bad size '{s}': expected WIDTHxHEIGHT, e.g. 256x256"
-        ))
-    };
-    let (w, h) = s.split_once(['x', 'X']).ok_or_else(bad)?;
-    let (w, h): (u32, u32) = (
-        w.trim().parse().map_err(|_| bad())?,
-        h.trim().parse().map_err(|_| bad())?,
-    );
-    if w == 0 || h == 0 {
-        return Err(Failure::Usage(format!(
-            "bad size '{s}': width and height must be at least 1"
-        )));
-    }
-    Ok(vk::Extent2D {
-        width: w,
-        height: h,
-    })
-}
-
 fn context(cli: &Cli) -> Result<Context, Failure> {
     let allocator: AllocatorKind = cli
         .allocator
@@ -253,12 +45,6 @@ fn context(cli: &Cli) -> Result<Context, Failure> {
         shader_dir: cli.shader_dir.clone(),
         no_pipeline_cache_file: false,
     })?)
-}
-
-fn sets(raw: &[String]) -> Result<Vec<(String, String)>, Failure> {
-    raw.iter()
-        .map(|s| parse_set(s).map_err(Failure::from))
-        .collect()
 }
 
 fn kind_json(k: ParamKind) -> serde_json::Value {
@@ -393,6 +179,8 @@ impl Progress {
 }
 
 fn run(cli: &Cli) -> Result<(), Failure> {
+    // Every argument is checked before any device work.
+    tools::check(cli)?;
     match &cli.command {
         Command::List { json } => list(*json),
         Command::Info { json } => info(cli, *json),
@@ -410,40 +198,10 @@ fn run(cli: &Cli) -> Result<(), Failure> {
             readout,
             depth,
         } => {
-            let techniques = capture::resolve(names, *all)?;
-            let readout = match readout.as_str() {
-                "auto" => Readout::Auto,
-                "copy" => Readout::Copy,
-                "in-place" => Readout::InPlace,
-                r => {
-                    return Err(Failure::Usage(format!(
-                        "unknown readout '{r}'; valid: auto, copy, in-place"
-                    )))
-                }
-            };
-            let format = file_format(format.as_deref(), output.as_deref())?;
-            let output = match (output, out) {
-                (Some(o), _) => Output::File(o.clone()),
-                (None, Some(d)) => Output::Dir(d.clone()),
-                (None, None) => Output::Dir(PathBuf::from("captures")),
-            };
-            let opts = CaptureOptions {
-                extent: parse_size(size)?,
-                time: *time,
-                frames: *frames,
-                fps: *fps,
-                sets: sets(raw)?,
-                format,
-                output,
-                contact_sheet: *all,
-                readout,
-                depth: *depth,
-                samples: cli.msaa,
-            };
-            // Parameters are checked before any device work.
-            for t in &techniques {
-                capture::params_for(t, &opts.sets, &techniques)?;
-            }
+            let (techniques, opts) = tools::capture_plan(
+                names, *all, size, *time, *frames, *fps, raw, format, output, out, readout, *depth,
+                cli.msaa,
+            )?;
             let ctx = context(cli)?;
             let progress = Progress {
                 on: std::io::stderr().is_terminal(),
@@ -535,38 +293,20 @@ fn run(cli: &Cli) -> Result<(), Failure> {
             soak,
             soak_limit,
         } => {
-            let techniques = capture::resolve(names, *all)?;
-            if !(soak_limit.is_finite() && *soak_limit >= 0.0) {
-                return Err(Failure::Usage(format!(
-                    "--soak-limit {soak_limit}: expected a percentage >= 0"
-                )));
-            }
-            let extent = parse_size(size)?;
-            let sets = sets(raw)?;
-            // Checked before the bench runs, not after it.
-            if let Some(dir) = json.as_ref().and_then(|p| p.parent()) {
-                if !dir.as_os_str().is_empty() && !dir.is_dir() {
-                    return Err(Failure::Usage(format!(
-                        "--json {}: {} is not a directory",
-                        json.as_ref()
-                            .map(|p| p.display().to_string())
-                            .unwrap_or_default(),
-                        dir.display()
-                    )));
-                }
-            }
-            let params = techniques
-                .iter()
-                .map(|t| capture::params_for(t, &sets, &techniques))
-                .collect::<Result<Vec<_>, Error>>()?;
+            let (techniques, params, opts) = tools::bench_plan(
+                names,
+                *all,
+                size,
+                *frames,
+                *warmup,
+                raw,
+                json.as_deref(),
+                *soak,
+                *soak_limit,
+                cli.msaa,
+            )?;
+            let extent = opts.extent;
             let ctx = context(cli)?;
-            let opts = renderer::bench::BenchOptions {
-                extent,
-                frames: *frames,
-                warmup: *warmup,
-                samples: cli.msaa,
-                soak_every: if *soak { (*frames / 6).max(1) } else { 0 },
-            };
             out!(
                 "device: {}  allocator: {:?}  size: {}x{}  frames: {}  msaa: {}",
                 ctx.device_name(),

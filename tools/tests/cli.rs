@@ -1023,3 +1023,145 @@ fn negative_numbers_are_bad_values_of_their_option() {
         assert!(!stderr(&o).contains("unexpected argument"), "{args:?}");
     }
 }
+
+/// Runs ashlar with `XDG_CACHE_HOME=cache`, killing it after 120 s (a cache read that blocks,
+/// as on a FIFO, must fail the test, not hang it).
+fn ashlar_with_cache(cache: &Path, args: &[&str]) -> Output {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_ashlar"))
+        .args(args)
+        .env("XDG_CACHE_HOME", cache)
+        .env("RUST_LOG", "warn")
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("run ashlar");
+    let start = std::time::Instant::now();
+    while child.try_wait().unwrap().is_none() {
+        if start.elapsed() > std::time::Duration::from_secs(120) {
+            let _ = child.kill();
+            panic!("ashlar {args:?} hung with the cache at {}", cache.display());
+        }
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+    child.wait_with_output().unwrap()
+}
+
+/// The pipeline cache made unreadable in each way a disk can hold it: garbage, a directory, a
+/// FIFO (opening one for reading would block), a link to /dev/zero (endless), and a cache
+/// folder that is a file. Each run renders its image, exits 0 and warns; what is left in the
+/// cache folder is either a valid cache (the next run's) or the obstacle itself, never a
+/// temporary.
+#[test]
+fn an_unreadable_pipeline_cache_is_a_logged_miss() {
+    let d = scratch("cache-faults");
+    let cache = d.join("xdg");
+    let out = d.join("t.png");
+    let capture = |cache: &Path| {
+        ashlar_with_cache(
+            cache,
+            &[
+                "capture",
+                "triangle",
+                "--size",
+                "8x8",
+                "-o",
+                out.to_str().unwrap(),
+            ],
+        )
+    };
+    // A first run writes the cache: find its name.
+    let o = capture(&cache);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let dir = cache.join("ashlar");
+    let files = no_files_left(&dir);
+    assert_eq!(files.len(), 1, "{files:?}");
+    let file = files[0].clone();
+    let good = std::fs::read(&file).unwrap();
+    assert!(
+        good.len() >= 32 && good[4..8] == 1u32.to_le_bytes(),
+        "not a Vulkan cache header"
+    );
+    let temporaries = |dir: &Path| -> Vec<PathBuf> {
+        no_files_left(dir)
+            .into_iter()
+            .filter(|p| p != &file)
+            .collect()
+    };
+
+    type Make = fn(&Path);
+    let cases: [(&str, Make, &str); 4] = [
+        (
+            "garbage",
+            |p| std::fs::write(p, b"not a pipeline cache at all, just bytes").unwrap(),
+            "its header is not this device's",
+        ),
+        (
+            "directory",
+            |p| std::fs::create_dir(p).unwrap(),
+            "not a regular file",
+        ),
+        (
+            "fifo",
+            |p| {
+                let c = std::ffi::CString::new(p.to_str().unwrap()).unwrap();
+                // SAFETY: a valid NUL-terminated path.
+                assert_eq!(unsafe { libc::mkfifo(c.as_ptr(), 0o644) }, 0);
+            },
+            "not a regular file",
+        ),
+        (
+            "dev-zero",
+            |p| std::os::unix::fs::symlink("/dev/zero", p).unwrap(),
+            "not a regular file",
+        ),
+    ];
+    for (what, make, warning) in cases {
+        if file.is_dir() {
+            std::fs::remove_dir_all(&file).unwrap();
+        } else {
+            let _ = std::fs::remove_file(&file);
+        }
+        make(&file);
+        let _ = std::fs::remove_file(&out);
+        let o = capture(&cache);
+        let e = stderr(&o);
+        assert!(o.status.success(), "{what}: {e}");
+        assert!(out.is_file(), "{what}: no image");
+        assert!(
+            e.contains("pipeline cache") && e.contains(warning),
+            "{what}: {e}"
+        );
+        assert!(
+            temporaries(&dir).is_empty(),
+            "{what}: left {:?}",
+            temporaries(&dir)
+        );
+        if what == "directory" {
+            // Nothing can be renamed onto a directory: it stays, and the save is a warning.
+            assert!(file.is_dir(), "{what}");
+            assert!(e.contains("pipeline cache not saved"), "{what}: {e}");
+        } else {
+            // The obstacle was replaced by this run's valid cache.
+            let meta = std::fs::symlink_metadata(&file).unwrap();
+            assert!(meta.is_file(), "{what}: {meta:?}");
+            assert_eq!(std::fs::read(&file).unwrap()[..32], good[..32], "{what}");
+        }
+    }
+
+    // A cache folder that is a file: nothing is read or saved, the run still succeeds.
+    let blocked = d.join("blocked");
+    std::fs::create_dir_all(&blocked).unwrap();
+    std::fs::write(blocked.join("ashlar"), b"a file where the folder goes").unwrap();
+    let o = capture(&blocked);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("pipeline cache not saved"),
+        "{}",
+        stderr(&o)
+    );
+    // (Mesa keeps its own shader cache beside it.)
+    assert_eq!(
+        std::fs::read(blocked.join("ashlar")).unwrap(),
+        b"a file where the folder goes"
+    );
+}

@@ -339,12 +339,27 @@ impl Mesh {
         }
     }
 
-    /// Loads a Wavefront OBJ file (materials ignored); see [`Mesh::from_obj_str`].
+    /// Loads a Wavefront OBJ file (materials ignored; at most [`MAX_OBJ_BYTES`]); see
+    /// [`Mesh::from_obj_str`].
     pub fn from_obj(path: &Path) -> Result<Mesh, MeshError> {
-        let bytes = std::fs::read(path).map_err(|source| MeshError::Io {
+        use std::io::Read;
+        let io = |source| MeshError::Io {
             path: path.to_path_buf(),
             source,
-        })?;
+        };
+        let file = std::fs::File::open(path).map_err(io)?;
+        let mut bytes = Vec::new();
+        // Read one byte past the bound to tell a file of exactly the bound from a larger one
+        // (the length from metadata is not trusted: a pipe or /dev/zero has none).
+        file.take(MAX_OBJ_BYTES + 1)
+            .read_to_end(&mut bytes)
+            .map_err(io)?;
+        if bytes.len() as u64 > MAX_OBJ_BYTES {
+            return Err(MeshError::Obj {
+                path: path.to_path_buf(),
+                message: format!("larger than {MAX_OBJ_BYTES} bytes"),
+            });
+        }
         let name = path
             .file_stem()
             .map(|s| s.to_string_lossy().into_owned())
@@ -357,6 +372,11 @@ impl Mesh {
     /// always computed.
     pub fn from_obj_str(name: &str, text: &str) -> Result<Mesh, MeshError> {
         load_obj(name, Path::new(name), text.as_bytes())
+    }
+
+    /// [`Mesh::from_obj_str`] of raw bytes (what a file holds; need not be UTF-8).
+    pub fn from_obj_bytes(name: &str, bytes: &[u8]) -> Result<Mesh, MeshError> {
+        load_obj(name, Path::new(name), bytes)
     }
 
     /// Book 9.9: each vertex normal is the normalized sum of the normals of
@@ -440,6 +460,9 @@ fn grid_indices(nu: u32, nv: u32) -> Vec<u32> {
     }
     indices
 }
+
+/// Largest OBJ file read.
+pub const MAX_OBJ_BYTES: u64 = 256 << 20;
 
 fn load_obj(name: &str, path: &Path, bytes: &[u8]) -> Result<Mesh, MeshError> {
     let obj_err = |message: String| MeshError::Obj {

@@ -15,8 +15,39 @@ pub struct Texture {
 /// Most memory the decoder of a texture file may allocate.
 pub const MAX_TEXTURE_DECODE_BYTES: u64 = 1 << 30;
 
+/// Decodes an image file's bytes (PNG, EXR, ...; the format is guessed from its contents) to
+/// RGBA8. Bounded before decoding: the header's size against `max_dim` (the device's largest
+/// 2D image), and the decoder's allocations ([`MAX_TEXTURE_DECODE_BYTES`]).
+pub fn decode<R: std::io::BufRead + std::io::Seek>(
+    mut source: R,
+    max_dim: u32,
+) -> std::result::Result<image::RgbaImage, String> {
+    let start = source.stream_position().map_err(|e| e.to_string())?;
+    let (w, h) = image::ImageReader::new(&mut source)
+        .with_guessed_format()
+        .map_err(|e| e.to_string())?
+        .into_dimensions()
+        .map_err(|e| e.to_string())?;
+    if w > max_dim || h > max_dim {
+        return Err(format!(
+            "{w}x{h} is larger than this device's largest texture, {max_dim}x{max_dim}"
+        ));
+    }
+    source
+        .seek(std::io::SeekFrom::Start(start))
+        .map_err(|e| e.to_string())?;
+    let mut r = image::ImageReader::new(source)
+        .with_guessed_format()
+        .map_err(|e| e.to_string())?;
+    let mut limits = image::Limits::default();
+    limits.max_image_width = Some(max_dim);
+    limits.max_image_height = Some(max_dim);
+    limits.max_alloc = Some(MAX_TEXTURE_DECODE_BYTES);
+    r.limits(limits);
+    Ok(r.decode().map_err(|e| e.to_string())?.to_rgba8())
+}
+
 impl Texture {
-    /// Loads an image file (PNG, EXR, ...).
     /// Loads an image file as a texture; its size is checked against the device before it is
     /// decoded.
     pub fn load(ctx: &Context, path: &Path, srgb: bool) -> Result<Texture> {
@@ -30,35 +61,17 @@ impl Texture {
             path: path.to_path_buf(),
             message,
         };
-        let reader = || {
-            image::ImageReader::open(path)
-                .map_err(|e| bad(e.to_string()))?
-                .with_guessed_format()
-                .map_err(|e| bad(e.to_string()))
-        };
-        // Bounded before decoding: the header's size against the device's limit (a file error,
-        // not a usage error), and the decoder's allocations.
-        let max = ctx.limits().max_image_dimension2_d;
-        let (w, h) = reader()?
-            .into_dimensions()
-            .map_err(|e| bad(e.to_string()))?;
-        if w > max || h > max {
-            return Err(bad(format!(
-                "{w}x{h} is larger than this device's largest texture, {max}x{max}"
-            )));
-        }
-        let mut r = reader()?;
-        let mut limits = image::Limits::default();
-        limits.max_image_width = Some(max);
-        limits.max_image_height = Some(max);
-        limits.max_alloc = Some(MAX_TEXTURE_DECODE_BYTES);
-        r.limits(limits);
-        let img = r.decode().map_err(|e| bad(e.to_string()))?;
+        let file = std::fs::File::open(path).map_err(|e| bad(e.to_string()))?;
+        let img = decode(
+            std::io::BufReader::new(file),
+            ctx.limits().max_image_dimension2_d,
+        )
+        .map_err(bad)?;
         let name = path
             .file_name()
             .map(|n| n.to_string_lossy().into_owned())
             .unwrap_or_default();
-        Self::from_rgba8(ctx, &img.to_rgba8(), srgb, &name)
+        Self::from_rgba8(ctx, &img, srgb, &name)
     }
 
     /// Uploads RGBA8 pixels and generates the mip chain on the GPU.

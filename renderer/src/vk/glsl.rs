@@ -53,7 +53,11 @@ pub fn compile_glsl(
         .collect();
     // Who included each resolved file, to name the chain of a cycle or of too deep a nesting.
     let parents = std::cell::RefCell::new(std::collections::HashMap::<String, String>::new());
-    options.set_include_callback(move |requested, kind, requester, depth| {
+    // glslang asks again as `#include <...>` when a `"..."` include fails; the first answer's
+    // reason (a cycle, a file outside the roots) must not turn into "cannot find".
+    let refused =
+        std::cell::RefCell::new(std::collections::HashMap::<(String, String), String>::new());
+    let resolve = move |requested: &str, kind, requester: &str, depth| {
         let chain = |last: &str| {
             let parents = parents.borrow();
             let mut names = vec![last.to_string(), requester.to_string()];
@@ -133,6 +137,21 @@ pub fn compile_glsl(
         Err(format!(
             "cannot find include \"{requested}\" (looked in {tries:?})"
         ))
+    };
+    options.set_include_callback(move |requested, kind, requester, depth| {
+        let key = (requester.to_string(), requested.to_string());
+        if kind == shaderc::IncludeType::Standard {
+            if let Some(reason) = refused.borrow_mut().remove(&key) {
+                return Err(reason);
+            }
+        }
+        let result = resolve(requested, kind, requester, depth);
+        if let (Err(reason), shaderc::IncludeType::Relative) = (&result, kind) {
+            if !reason.starts_with("cannot find include") {
+                refused.borrow_mut().insert(key, reason.clone());
+            }
+        }
+        result
     });
     match compiler.compile_into_spirv(source, kind, name, "main", Some(&options)) {
         Ok(artifact) => Ok(artifact.as_binary().to_vec()),
@@ -201,6 +220,14 @@ mod tests {
                     &format!("{MAIN}#include \"self.glsl\"\nvoid main() {{}}\n"),
                 ),
                 ("common/self.glsl", "#include \"self.glsl\"\n"),
+                // Found only next to its includer: glslang's second try (as <...>, in the
+                // roots) cannot find it, and must not hide the cycle (found by the fuzzer).
+                (
+                    "r.frag",
+                    &format!("{MAIN}#include \"x.glsl\"\nvoid main() {{}}\n"),
+                ),
+                ("common/x.glsl", "#include \"sub/y.glsl\"\n"),
+                ("common/sub/y.glsl", "#include \"../x.glsl\"\n"),
             ],
         );
         let e = compile(&dir, "t.frag").unwrap_err();
@@ -211,6 +238,11 @@ mod tests {
         let e = compile(&dir, "s.frag").unwrap_err();
         assert!(
             e.contains("include cycle") && e.contains("self.glsl"),
+            "{e}"
+        );
+        let e = compile(&dir, "r.frag").unwrap_err();
+        assert!(
+            e.contains("include cycle") && e.contains("sub/y.glsl") && !e.contains("cannot find"),
             "{e}"
         );
         let _ = std::fs::remove_dir_all(dir);

@@ -1,0 +1,396 @@
+//! The `ashlar` command line as a library: its arguments (clap), the checks every argument
+//! gets before any device work, and the fuzz harnesses (`fuzz/` drives them with libFuzzer;
+//! `tests/fuzz_corpora.rs` replays their corpora on stable Rust).
+pub mod fuzz;
+
+use clap::{Parser, Subcommand};
+use renderer::bench::BenchOptions;
+use renderer::capture::{self, CaptureOptions, Output};
+use renderer::frames::Readout;
+use renderer::technique::{parse_set, Params, TechniqueInfo};
+use renderer::vk::{vk, AllocatorKind, FileFormat};
+use renderer::Error;
+use std::path::{Path, PathBuf};
+
+#[derive(Parser)]
+#[command(
+    name = "ashlar",
+    version,
+    about = "Explicit Vulkan renderer of Boreskov & Shikin's Computer Graphics: headless capture and GPU benchmarks"
+)]
+pub struct Cli {
+    /// Device index or name substring (else ASHLAR_DEVICE, else discrete > integrated > virtual > CPU).
+    #[arg(long, global = true)]
+    pub device: Option<String>,
+    /// Memory allocator: gpu (gpu-allocator) or vma (vk-mem).
+    #[arg(long, global = true, default_value = "gpu")]
+    pub allocator: String,
+    /// Compile shaders from this directory of GLSL sources instead of the built-in SPIR-V.
+    #[arg(long, global = true)]
+    pub shader_dir: Option<PathBuf>,
+    /// Enable the Khronos validation layer (with synchronization validation); any message fails.
+    #[arg(long, global = true)]
+    pub validation: bool,
+    /// Samples per pixel of each technique's output pass: 1, 2, 4 or 8 (multisampled color and
+    /// depth resolved in the render pass; `ashlar list` names the techniques it does not apply to).
+    #[arg(
+        long,
+        global = true,
+        default_value_t = 1,
+        allow_negative_numbers = true
+    )]
+    pub msaa: u32,
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Subcommand)]
+pub enum Command {
+    /// The techniques, their book sections, descriptions and parameters.
+    List {
+        #[arg(long)]
+        json: bool,
+    },
+    /// Vulkan devices, the chosen one, its driver, features and limits.
+    Info {
+        #[arg(long)]
+        json: bool,
+    },
+    /// Render techniques headless to PNG/EXR.
+    Capture {
+        names: Vec<String>,
+        #[arg(long)]
+        all: bool,
+        /// WIDTHxHEIGHT
+        #[arg(long, default_value = "512x512")]
+        size: String,
+        /// Seconds; drives animation.
+        #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+        time: f32,
+        /// Number of frames (a numbered sequence when > 1).
+        #[arg(long, default_value_t = 1, allow_negative_numbers = true)]
+        frames: u32,
+        #[arg(long, default_value_t = 60.0, allow_negative_numbers = true)]
+        fps: f32,
+        /// key=value technique parameter (repeatable).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        sets: Vec<String>,
+        /// png (8-bit sRGB) or exr (linear float); default: what `-o`'s extension says, else png.
+        #[arg(long)]
+        format: Option<String>,
+        /// Output file (one technique).
+        #[arg(short = 'o', conflicts_with = "out")]
+        output: Option<PathBuf>,
+        /// Output directory.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// How frames reach the host: in-place (the host reads linear output images where the
+        /// GPU wrote them; unified memory only), copy (a copy into a buffer), auto.
+        #[arg(long, default_value = "auto")]
+        readout: String,
+        /// Also write each frame's depth buffer (0..1, in R, G and B) as NAME-depth.exr.
+        #[arg(long)]
+        depth: bool,
+    },
+    /// The passes of a technique and the barriers the tracker derived at each seam (stages,
+    /// access masks, layouts), for the first frame and the steady state after it.
+    Explain {
+        name: String,
+        #[arg(long, default_value = "256x256")]
+        size: String,
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        sets: Vec<String>,
+    },
+    /// GPU benchmark: per-pass GPU time (median, p95), CPU recording time, frame time, frames/s.
+    Bench {
+        names: Vec<String>,
+        #[arg(long)]
+        all: bool,
+        #[arg(long, default_value = "1920x1080")]
+        size: String,
+        #[arg(long, default_value_t = 60, allow_negative_numbers = true)]
+        frames: u32,
+        #[arg(long, default_value_t = 5, allow_negative_numbers = true)]
+        warmup: u32,
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        sets: Vec<String>,
+        /// Also write the results as JSON to this file.
+        #[arg(long)]
+        json: Option<PathBuf>,
+        /// Soak: sample the resident set size through the timed frames (six times) and report
+        /// each technique's growth; fails if one grows more than --soak-limit.
+        #[arg(long)]
+        soak: bool,
+        /// Soak: the most a technique's resident set may grow, in percent of its size at frame 0
+        /// (after the warm-up).
+        #[arg(
+            long,
+            default_value_t = 1.0,
+            value_name = "PERCENT",
+            allow_negative_numbers = true
+        )]
+        soak_limit: f64,
+    },
+}
+
+/// Errors the user caused (exit 2) versus errors while running (exit 1); `Quiet`: stdout was
+/// closed by its reader (`ashlar list | head -1`), which ends the run silently.
+pub enum Failure {
+    Usage(String),
+    Runtime(String),
+    Quiet,
+    /// Stopped by a signal: the message, and exit 128 + signal.
+    Signal(i32, String),
+}
+
+impl From<Error> for Failure {
+    fn from(e: Error) -> Self {
+        match e {
+            Error::Interrupted { signal, message } => Failure::Signal(signal, message),
+            Error::UnknownTechnique { .. }
+            | Error::Parameter(_)
+            | Error::Size(_)
+            | Error::DeviceNotFound { .. } => Failure::Usage(e.to_string()),
+            other => Failure::Runtime(other.to_string()),
+        }
+    }
+}
+
+/// The file format from `--format` and `-o`'s extension, which must agree.
+pub fn file_format(
+    format: Option<&str>,
+    output: Option<&std::path::Path>,
+) -> Result<FileFormat, Failure> {
+    let parse = |f: &str| match f.to_ascii_lowercase().as_str() {
+        "png" => Some(FileFormat::Png),
+        "exr" => Some(FileFormat::Exr),
+        _ => None,
+    };
+    let given = match format {
+        Some(f) => Some(
+            parse(f)
+                .ok_or_else(|| Failure::Usage(format!("unknown format '{f}'; valid: png, exr")))?,
+        ),
+        None => None,
+    };
+    let ext = output
+        .and_then(|o| o.extension())
+        .map(|e| e.to_string_lossy());
+    let from_ext = match &ext {
+        Some(e) => Some(parse(e).ok_or_else(|| {
+            Failure::Usage(format!(
+                "-o {}: the extension must be .png or .exr",
+                output.map(|o| o.display().to_string()).unwrap_or_default()
+            ))
+        })?),
+        None => None,
+    };
+    match (given, from_ext) {
+        (Some(g), Some(e)) if g != e => Err(Failure::Usage(format!(
+            "-o {} names a .{} file, but --format is {}",
+            output.map(|o| o.display().to_string()).unwrap_or_default(),
+            ext.unwrap_or_default(),
+            format.unwrap_or_default()
+        ))),
+        (Some(g), _) => Ok(g),
+        (None, Some(e)) => Ok(e),
+        (None, None) => Ok(FileFormat::Png),
+    }
+}
+
+pub fn parse_size(s: &str) -> Result<vk::Extent2D, Failure> {
+    let bad = || {
+        Failure::Usage(format!(
+            "bad size '{s}': expected WIDTHxHEIGHT, e.g. 256x256"
+        ))
+    };
+    let (w, h) = s.split_once(['x', 'X']).ok_or_else(bad)?;
+    let (w, h): (u32, u32) = (
+        w.trim().parse().map_err(|_| bad())?,
+        h.trim().parse().map_err(|_| bad())?,
+    );
+    if w == 0 || h == 0 {
+        return Err(Failure::Usage(format!(
+            "bad size '{s}': width and height must be at least 1"
+        )));
+    }
+    Ok(vk::Extent2D {
+        width: w,
+        height: h,
+    })
+}
+
+pub fn sets(raw: &[String]) -> Result<Vec<(String, String)>, Failure> {
+    raw.iter()
+        .map(|s| parse_set(s).map_err(Failure::from))
+        .collect()
+}
+
+/// `capture`'s arguments as the techniques and options it renders, every one checked.
+#[allow(clippy::too_many_arguments)]
+pub fn capture_plan(
+    names: &[String],
+    all: bool,
+    size: &str,
+    time: f32,
+    frames: u32,
+    fps: f32,
+    raw_sets: &[String],
+    format: &Option<String>,
+    output: &Option<PathBuf>,
+    out: &Option<PathBuf>,
+    readout: &str,
+    depth: bool,
+    samples: u32,
+) -> Result<(Vec<&'static TechniqueInfo>, CaptureOptions), Failure> {
+    let techniques = capture::resolve(names, all)?;
+    let readout = match readout {
+        "auto" => Readout::Auto,
+        "copy" => Readout::Copy,
+        "in-place" => Readout::InPlace,
+        r => {
+            return Err(Failure::Usage(format!(
+                "unknown readout '{r}'; valid: auto, copy, in-place"
+            )))
+        }
+    };
+    let format = file_format(format.as_deref(), output.as_deref())?;
+    let output = match (output, out) {
+        (Some(o), _) => Output::File(o.clone()),
+        (None, Some(d)) => Output::Dir(d.clone()),
+        (None, None) => Output::Dir(PathBuf::from("captures")),
+    };
+    let opts = CaptureOptions {
+        extent: parse_size(size)?,
+        time,
+        frames,
+        fps,
+        sets: sets(raw_sets)?,
+        format,
+        output,
+        contact_sheet: all,
+        readout,
+        depth,
+        samples,
+    };
+    capture::check_options(&techniques, &opts)?;
+    Ok((techniques, opts))
+}
+
+/// `bench`'s arguments as the techniques, their parameters and the bench options, every one
+/// checked (`--json`'s directory too: before the bench runs, not after it).
+#[allow(clippy::too_many_arguments)]
+pub fn bench_plan(
+    names: &[String],
+    all: bool,
+    size: &str,
+    frames: u32,
+    warmup: u32,
+    raw_sets: &[String],
+    json: Option<&Path>,
+    soak: bool,
+    soak_limit: f64,
+    samples: u32,
+) -> Result<(Vec<&'static TechniqueInfo>, Vec<Params>, BenchOptions), Failure> {
+    let techniques = capture::resolve(names, all)?;
+    if !(soak_limit.is_finite() && soak_limit >= 0.0) {
+        return Err(Failure::Usage(format!(
+            "--soak-limit {soak_limit}: expected a percentage >= 0"
+        )));
+    }
+    let extent = parse_size(size)?;
+    let sets = sets(raw_sets)?;
+    if let Some(path) = json {
+        if let Some(dir) = path.parent() {
+            if !dir.as_os_str().is_empty() && !dir.is_dir() {
+                return Err(Failure::Usage(format!(
+                    "--json {}: {} is not a directory",
+                    path.display(),
+                    dir.display()
+                )));
+            }
+        }
+    }
+    let params = techniques
+        .iter()
+        .map(|t| capture::params_for(t, &sets, &techniques))
+        .collect::<Result<Vec<_>, Error>>()?;
+    let opts = BenchOptions {
+        extent,
+        frames,
+        warmup,
+        samples,
+        soak_every: if soak { (frames / 6).max(1) } else { 0 },
+    };
+    renderer::bench::check_options(&opts)?;
+    Ok((techniques, params, opts))
+}
+
+/// Every check of the arguments that needs no device (what a run would refuse before it
+/// starts): the global options, then the command's own.
+pub fn check(cli: &Cli) -> Result<(), Failure> {
+    cli.allocator
+        .parse::<AllocatorKind>()
+        .map_err(|e: Error| Failure::Usage(e.to_string()))?;
+    if ![1, 2, 4, 8].contains(&cli.msaa) {
+        return Err(Failure::Usage(format!(
+            "--msaa {}: expected 1, 2, 4 or 8",
+            cli.msaa
+        )));
+    }
+    // --shader-dir is checked by Context::new, first thing.
+    match &cli.command {
+        Command::List { .. } | Command::Info { .. } => Ok(()),
+        Command::Capture {
+            names,
+            all,
+            size,
+            time,
+            frames,
+            fps,
+            sets,
+            format,
+            output,
+            out,
+            readout,
+            depth,
+        } => capture_plan(
+            names, *all, size, *time, *frames, *fps, sets, format, output, out, readout, *depth,
+            cli.msaa,
+        )
+        .map(drop),
+        Command::Explain {
+            name,
+            size,
+            sets: raw,
+        } => {
+            let info = renderer::techniques::find(name)?;
+            let _ = parse_size(size)?;
+            Params::new(info, &sets(raw)?)?;
+            Ok(())
+        }
+        Command::Bench {
+            names,
+            all,
+            size,
+            frames,
+            warmup,
+            sets,
+            json,
+            soak,
+            soak_limit,
+        } => bench_plan(
+            names,
+            *all,
+            size,
+            *frames,
+            *warmup,
+            sets,
+            json.as_deref(),
+            *soak,
+            *soak_limit,
+            cli.msaa,
+        )
+        .map(drop),
+    }
+}
