@@ -1165,3 +1165,60 @@ fn an_unreadable_pipeline_cache_is_a_logged_miss() {
         b"a file where the folder goes"
     );
 }
+
+/// Two runs writing one `-o` at once (the 6-in-25 splice): each run exits 0, the file
+/// is always one run's whole image (either technique's, byte for byte as written alone), and
+/// no temporary is left.
+#[test]
+fn concurrent_captures_to_one_file_never_splice() {
+    let d = scratch("concurrent-cli");
+    let shared = d.join("shared.png");
+    let alone = |name: &str| {
+        let p = d.join(format!("{name}-alone.png"));
+        let o = ashlar(&[
+            "capture",
+            name,
+            "--size",
+            "48x48",
+            "-o",
+            p.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        std::fs::read(p).unwrap()
+    };
+    let expected = [alone("torus"), alone("triangle")];
+    for round in 0..6 {
+        let spawn = |name: &str| {
+            Command::new(env!("CARGO_BIN_EXE_ashlar"))
+                .args([
+                    "capture",
+                    name,
+                    "--size",
+                    "48x48",
+                    "-o",
+                    shared.to_str().unwrap(),
+                ])
+                .env("XDG_CACHE_HOME", scratch("cache"))
+                .stderr(std::process::Stdio::piped())
+                .stdout(std::process::Stdio::null())
+                .spawn()
+                .unwrap()
+        };
+        let runs = [spawn("torus"), spawn("triangle")];
+        for r in runs {
+            let o = r.wait_with_output().unwrap();
+            assert!(o.status.success(), "round {round}: {}", stderr(&o));
+        }
+        let got = std::fs::read(&shared).unwrap();
+        assert!(
+            expected.contains(&got),
+            "round {round}: a {}-byte file that is neither run's image",
+            got.len()
+        );
+        let left: Vec<PathBuf> = no_files_left(&d)
+            .into_iter()
+            .filter(|p| p.extension().map_or(true, |e| e != "png"))
+            .collect();
+        assert!(left.is_empty(), "round {round}: left {left:?}");
+    }
+}
