@@ -19,6 +19,7 @@ pub const TARGETS: &[(&str, Harness)] = &[
     ("glsl_include", glsl_include),
     ("set", set),
     ("cli", cli),
+    ("spirv", spirv),
 ];
 
 /// The OBJ loader (`--set mesh=FILE`): parse, triangulate, validate, compute tangents.
@@ -109,6 +110,18 @@ pub fn cli(data: &[u8]) {
     let args = std::iter::once("ashlar").chain(text.split('\0'));
     if let Ok(cli) = Cli::try_parse_from(args) {
         let _ = check(&cli);
+    }
+}
+
+/// `ashlar shaders reflect|translate` on a `.spv` file: the header and entry-point scan, the
+/// reflection the pipelines use, and naga's reading and writing of it.
+pub fn spirv(data: &[u8]) {
+    use renderer::vk::study;
+    if let Ok(spv) = study::from_spv_bytes("fuzz.spv", data) {
+        if let Ok(r) = study::reflect_module(&spv) {
+            let _ = study::describe(&r);
+        }
+        let _ = study::translate(&spv, study::Language::Wgsl);
     }
 }
 

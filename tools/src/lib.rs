@@ -101,6 +101,12 @@ pub enum Command {
         #[arg(long = "set", value_name = "KEY=VALUE")]
         sets: Vec<String>,
     },
+    /// Shader study: each technique's shaders, a shader's interface as its pipeline sees it,
+    /// and the shader translated by naga.
+    Shaders {
+        #[command(subcommand)]
+        what: Shaders,
+    },
     /// GPU benchmark: per-pass GPU time (median, p95), CPU recording time, frame time, frames/s.
     Bench {
         names: Vec<String>,
@@ -130,6 +136,25 @@ pub enum Command {
             allow_negative_numbers = true
         )]
         soak_limit: f64,
+    },
+}
+
+#[derive(Subcommand)]
+pub enum Shaders {
+    /// Every technique's shader files and stages, as its pipelines load them (default parameters).
+    List {
+        #[arg(long)]
+        json: bool,
+    },
+    /// Descriptor sets, push constants, specialization constants, inputs and outputs of one
+    /// shader: a name under shaders-glsl/ (ch13/lighting.frag), a GLSL file or a .spv file.
+    Reflect { file: String },
+    /// The shader in another language, by naga (which names what it cannot translate).
+    Translate {
+        file: String,
+        /// wgsl, hlsl, msl or glsl
+        #[arg(long)]
+        to: String,
     },
 }
 
@@ -341,6 +366,13 @@ pub fn check(cli: &Cli) -> Result<(), Failure> {
     // --shader-dir is checked by Context::new, first thing.
     match &cli.command {
         Command::List { .. } | Command::Info { .. } => Ok(()),
+        Command::Shaders { what } => match what {
+            Shaders::Translate { to, .. } => to
+                .parse::<renderer::vk::study::Language>()
+                .map(drop)
+                .map_err(Failure::from),
+            Shaders::List { .. } | Shaders::Reflect { .. } => Ok(()),
+        },
         Command::Capture {
             names,
             all,

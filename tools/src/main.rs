@@ -8,9 +8,10 @@ use renderer::techniques::registry;
 use renderer::vk::{vk, AllocatorKind, Context, ContextOptions};
 use renderer::Error;
 use serde_json::json;
+use shaderc::ShaderKind as shaderc_kind;
 use std::io::{IsTerminal, Write};
 use std::process::ExitCode;
-use tools::{parse_size, sets, Cli, Command, Failure};
+use tools::{parse_size, sets, Cli, Command, Failure, Shaders};
 
 fn stdout_error(e: std::io::Error) -> Failure {
     if e.kind() == std::io::ErrorKind::BrokenPipe {
@@ -244,6 +245,7 @@ fn run(cli: &Cli) -> Result<(), Failure> {
             ctx.check_validation_if_enabled()?;
             Ok(())
         }
+        Command::Shaders { what } => shaders(cli, what),
         Command::Explain {
             name,
             size,
@@ -396,6 +398,90 @@ fn run(cli: &Cli) -> Result<(), Failure> {
     }
 }
 
+/// `ashlar shaders list|reflect|translate`.
+fn shaders(cli: &Cli, what: &Shaders) -> Result<(), Failure> {
+    use renderer::vk::study;
+    match what {
+        Shaders::Reflect { file } => {
+            let spv = study::open(file, cli.shader_dir.as_deref())?;
+            outp!("{}", study::describe(&study::reflect_module(&spv)?));
+            Ok(())
+        }
+        Shaders::Translate { file, to } => {
+            let to: study::Language = to.parse()?;
+            let spv = study::open(file, cli.shader_dir.as_deref())?;
+            outp!("{}", study::translate(&spv, to)?);
+            Ok(())
+        }
+        Shaders::List { json: as_json } => {
+            let ctx = context(cli)?;
+            let extent = vk::Extent2D {
+                width: 16,
+                height: 16,
+            };
+            let mut rows = Vec::new();
+            for info in registry() {
+                let _ = ctx.take_loaded_shaders();
+                let params = renderer::technique::Params::new(info, &[])?;
+                // Creating the technique loads exactly the shaders its pipelines use.
+                let made = renderer::frames::FrameLoop::new(
+                    &ctx,
+                    info,
+                    &params,
+                    extent,
+                    vk::Format::R8G8B8A8_SRGB,
+                    Readout::Off,
+                    false,
+                );
+                let files: Vec<(String, &str)> = ctx
+                    .take_loaded_shaders()
+                    .into_iter()
+                    .map(|f| {
+                        let stage = renderer::vk::glsl::stage_of(std::path::Path::new(&f))
+                            .map(|k| match k {
+                                shaderc_kind::Vertex => "vertex",
+                                shaderc_kind::TessControl => "tessellation control",
+                                shaderc_kind::TessEvaluation => "tessellation evaluation",
+                                shaderc_kind::Geometry => "geometry",
+                                shaderc_kind::Fragment => "fragment",
+                                shaderc_kind::Compute => "compute",
+                                _ => "other",
+                            })
+                            .unwrap_or("other");
+                        (f, stage)
+                    })
+                    .collect();
+                rows.push((info, files, made.err().map(|e| e.to_string())));
+            }
+            ctx.check_validation_if_enabled()?;
+            if *as_json {
+                let v: Vec<serde_json::Value> = rows
+                    .iter()
+                    .map(|(info, files, err)| {
+                        json!({
+                            "name": info.name, "section": info.section,
+                            "shaders": files.iter().map(|(f, s)| json!({"file": f, "stage": s})).collect::<Vec<_>>(),
+                            "error": err,
+                        })
+                    })
+                    .collect();
+                outp!("{}", serde_json::to_string_pretty(&v).unwrap_or_default());
+                return Ok(());
+            }
+            for (info, files, err) in &rows {
+                out!("{} ({})", info.name, info.section);
+                for (f, stage) in files {
+                    out!("  {stage:<24} shaders-glsl/{f}");
+                }
+                if let Some(e) = err {
+                    out!("  (not created on this device: {e})");
+                }
+            }
+            Ok(())
+        }
+    }
+}
+
 /// The soak table: each technique's resident set at timed frame 0 (after the warm-up), half-way
 /// and at the end, and its growth; an error naming every technique that grew past `limit` %.
 fn soak_report(
@@ -492,7 +578,8 @@ fn install_signal_handlers() {
 fn main() -> ExitCode {
     install_signal_handlers();
     default_lavapipe_threads();
-    env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn")).init();
+    env_logger::Builder::from_env(env_logger::Env::default().default_filter_or("warn,naga=error"))
+        .init();
     let cli = match Cli::try_parse() {
         Ok(c) => c,
         Err(e) => {

@@ -53,7 +53,7 @@ fn bad_set_names_the_valid_parameters() {
     assert_error(
         &ashlar(&["capture", "torus", "--set", "colour=1", "--out", out]),
         2,
-        "valid: mesh, r, g, b",
+        "valid: mesh, frame, up, r, g, b",
     );
     assert_error(
         &ashlar(&["capture", "torus", "--set", "r=7", "--out", out]),
@@ -1221,4 +1221,187 @@ fn concurrent_captures_to_one_file_never_splice() {
             .collect();
         assert!(left.is_empty(), "round {round}: left {left:?}");
     }
+}
+
+/// Pixel bounding box (x0, y0, x1, y1) of everything that differs from the corner pixel.
+fn silhouette(png: &Path) -> Option<(u32, u32, u32, u32)> {
+    let img = image::open(png).unwrap().to_rgba8();
+    let bg = *img.get_pixel(0, 0);
+    let mut b: Option<(u32, u32, u32, u32)> = None;
+    for (x, y, p) in img.enumerate_pixels() {
+        if p.0.iter().zip(bg.0).any(|(a, c)| a.abs_diff(c) > 8) {
+            b = Some(match b {
+                None => (x, y, x, y),
+                Some((x0, y0, x1, y1)) => (x0.min(x), y0.min(y), x1.max(x), y1.max(y)),
+            });
+        }
+    }
+    b
+}
+
+/// `--set mesh=` frames the OBJ like the built-in mesh. A sphere of radius 0.01 far off the
+/// origin becomes the torus's bounding sphere (centre 0, radius 2): from the torus camera (eye
+/// (3,3,3), 60 degrees) it projects to a centred disc of NDC radius tan(asin(2/sqrt(27))) /
+/// tan(30 degrees) = 0.7225, which its silhouette must match within 10 % of the view; with
+/// `frame=false` it stays out of sight.
+#[test]
+fn an_off_centre_obj_is_framed_like_the_builtin_mesh() {
+    let d = scratch("framing");
+    let obj = d.join("far-sphere.obj");
+    let (c, r) = ([100.0f32, -40.0, 7.0], 0.01f32);
+    let (slices, stacks) = (64, 32);
+    let mut text = String::new();
+    for i in 0..=stacks {
+        let th = std::f32::consts::PI * i as f32 / stacks as f32;
+        for j in 0..slices {
+            let ph = 2.0 * std::f32::consts::PI * j as f32 / slices as f32;
+            let p = [th.sin() * ph.cos(), th.cos(), th.sin() * ph.sin()];
+            text += &format!(
+                "v {} {} {}\n",
+                c[0] + r * p[0],
+                c[1] + r * p[1],
+                c[2] + r * p[2]
+            );
+        }
+    }
+    for i in 0..stacks {
+        for j in 0..slices {
+            let a = i * slices + j + 1;
+            let b = i * slices + (j + 1) % slices + 1;
+            text += &format!("f {a} {b} {} {}\n", b + slices, a + slices);
+        }
+    }
+    std::fs::write(&obj, text).unwrap();
+    let n = 128u32;
+    let capture = |extra: &[&str]| {
+        let out = d.join("f.png");
+        let mut args = vec![
+            "capture",
+            "torus",
+            "--size",
+            "128x128",
+            "-o",
+            out.to_str().unwrap(),
+        ];
+        let mesh = format!("mesh={}", obj.display());
+        args.extend(["--set", &mesh]);
+        args.extend(extra);
+        let o = ashlar(&args);
+        assert!(o.status.success(), "{}", stderr(&o));
+        silhouette(&out)
+    };
+    let expected = 0.7225 * n as f32; // the disc's diameter in pixels
+    for up in ["up=y", "up=z"] {
+        let (x0, y0, x1, y1) = capture(&["--set", up]).expect("the framed OBJ is not in view");
+        let (w, h) = ((x1 - x0 + 1) as f32, (y1 - y0 + 1) as f32);
+        let (cx, cy) = ((x0 + x1 + 1) as f32 / 2.0, (y0 + y1 + 1) as f32 / 2.0);
+        let tol = 0.1 * n as f32;
+        assert!(
+            (w - expected).abs() <= tol && (h - expected).abs() <= tol,
+            "{up}: {w}x{h} px, expected {expected} px across"
+        );
+        assert!(
+            (cx - n as f32 / 2.0).abs() <= tol && (cy - n as f32 / 2.0).abs() <= tol,
+            "{up}: centred at ({cx}, {cy})"
+        );
+    }
+    assert_eq!(
+        capture(&["--set", "frame=false"]),
+        None,
+        "raw coordinates are out of view"
+    );
+}
+
+/// `ashlar shaders`: every technique lists the files its pipelines load, a shader reflects as
+/// its pipeline sees it (the lighting model is a specialization constant), naga translates
+/// what it can read and names what it cannot.
+#[test]
+fn shaders_list_reflect_and_translate() {
+    let o = ashlar(&["shaders", "list", "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let rows = v.as_array().unwrap();
+    let names: Vec<&str> = rows.iter().map(|r| r["name"].as_str().unwrap()).collect();
+    let listed = ashlar(&["list", "--json"]);
+    let all: serde_json::Value = serde_json::from_slice(&listed.stdout).unwrap();
+    assert_eq!(names.len(), all.as_array().unwrap().len(), "{names:?}");
+    let lighting = rows.iter().find(|r| r["name"] == "lighting").unwrap();
+    let files: Vec<&str> = lighting["shaders"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s["file"].as_str().unwrap())
+        .collect();
+    assert_eq!(files, ["ch13/lighting.vert", "ch13/lighting.frag"]);
+    assert_eq!(lighting["shaders"][1]["stage"], "fragment");
+    // Every listed file reflects.
+    for r in rows {
+        for s in r["shaders"].as_array().unwrap() {
+            let o = ashlar(&["shaders", "reflect", s["file"].as_str().unwrap()]);
+            assert!(o.status.success(), "{s}: {}", stderr(&o));
+        }
+    }
+
+    let o = ashlar(&["shaders", "reflect", "ch13/lighting.frag"]);
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        text.contains("set 0 binding 0: UNIFORM_BUFFER x1 'shading'"),
+        "{text}"
+    );
+    assert!(
+        text.contains("specialization constant 0: i32 'MODEL'"),
+        "{text}"
+    );
+    assert!(text.contains("out location 0: vec4<f32> 'color'"), "{text}");
+
+    let o = ashlar(&["shaders", "translate", "ch09/triangle.frag", "--to", "wgsl"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let wgsl = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        wgsl.contains("@fragment") && wgsl.contains("@location(0)"),
+        "{wgsl}"
+    );
+    for to in ["hlsl", "msl", "glsl"] {
+        let o = ashlar(&["shaders", "translate", "ch09/triangle.vert", "--to", to]);
+        assert!(o.status.success(), "{to}: {}", stderr(&o));
+        assert!(!o.stdout.is_empty());
+    }
+    // A .spv file: the SPIR-V of an embedded shader written out by a GLSL compile.
+    let d = scratch("shaders-study");
+    let glsl = d.join("green.frag");
+    std::fs::write(
+        &glsl,
+        "#version 450\nlayout(location = 0) out vec4 c;\nvoid main() { c = vec4(0.0, 1.0, 0.0, 1.0); }\n",
+    )
+    .unwrap();
+    let o = ashlar(&["shaders", "reflect", glsl.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("(fragment shader)"));
+    let not_spv = d.join("x.spv");
+    std::fs::write(&not_spv, b"\x01\x02\x03\x04\x05\x06\x07\x08").unwrap();
+    assert_error(
+        &ashlar(&["shaders", "reflect", not_spv.to_str().unwrap()]),
+        1,
+        "not SPIR-V",
+    );
+    assert_error(
+        &ashlar(&["shaders", "translate", "test/layered.geom", "--to", "wgsl"]),
+        1,
+        "naga cannot read geometry shaders",
+    );
+    assert_error(
+        &ashlar(&["shaders", "translate", "ch13/lighting.frag", "--to", "wgsl"]),
+        1,
+        "CopyLogical",
+    );
+    assert_error(
+        &ashlar(&["shaders", "translate", "ch09/triangle.vert", "--to", "cg"]),
+        2,
+        "unknown shading language 'cg'",
+    );
+    assert_error(
+        &ashlar(&["shaders", "reflect", "nope.frag"]),
+        2,
+        "no shader 'nope.frag'",
+    );
 }

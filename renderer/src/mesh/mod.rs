@@ -111,6 +111,46 @@ impl Mesh {
         )
     }
 
+    /// A bounding sphere (centre, radius): the box's centre and the farthest vertex from it
+    /// (deterministic and within 2/sqrt(3) of the smallest sphere).
+    pub fn bounding_sphere(&self) -> (Vec3, f32) {
+        let (lo, hi) = self.bounds();
+        let c = (lo + hi) * 0.5;
+        let r = self
+            .vertices
+            .iter()
+            .map(|v| Vec3::from(v.pos).distance(c))
+            .fold(0.0f32, f32::max);
+        (c, r)
+    }
+
+    /// Moves and uniformly scales the mesh so that its bounding sphere becomes the sphere at
+    /// `center` with `radius` (normals and tangents keep their directions). A mesh of one
+    /// point only moves.
+    pub fn fit_to_sphere(&mut self, center: Vec3, radius: f32) {
+        let (c, r) = self.bounding_sphere();
+        let k = if r > 0.0 && r.is_finite() {
+            radius / r
+        } else {
+            1.0
+        };
+        for v in &mut self.vertices {
+            v.pos = ((Vec3::from(v.pos) - c) * k + center).to_array();
+        }
+    }
+
+    /// Turns a y-up mesh (the OBJ convention) into the book's z-up frame: a quarter turn about
+    /// x, (x, y, z) -> (x, -z, y), applied to positions, normals and tangent frames.
+    pub fn y_up_to_z_up(&mut self) {
+        let turn = |a: [f32; 3]| [a[0], -a[2], a[1]];
+        for v in &mut self.vertices {
+            v.pos = turn(v.pos);
+            v.normal = turn(v.normal);
+            v.tangent = turn(v.tangent);
+            v.binormal = turn(v.binormal);
+        }
+    }
+
     /// Checks the mesh is safe to draw: non-empty, whole triangles, indices
     /// in range and every float finite.
     pub fn validate(&self) -> Result<(), MeshError> {
@@ -792,6 +832,51 @@ f 2 3 7 6
 f 3 4 8 7
 f 4 1 5 8
 ";
+
+    #[test]
+    fn framing_moves_the_bounding_sphere_and_keeps_directions() {
+        let mut m = Mesh::cube(Vec3::new(10.0, -5.0, 3.0), Vec3::new(2.0, 4.0, 6.0));
+        let normals: Vec<[f32; 3]> = m.vertices.iter().map(|v| v.normal).collect();
+        let (c0, r0) = m.bounding_sphere();
+        assert!(c0.distance(Vec3::new(11.0, -3.0, 6.0)) < 1e-5, "{c0}");
+        assert!((r0 - (1.0f32 + 4.0 + 9.0).sqrt()).abs() < 1e-5, "{r0}");
+        m.fit_to_sphere(Vec3::new(0.0, 1.0, 0.0), 2.0);
+        let (c, r) = m.bounding_sphere();
+        assert!(
+            c.distance(Vec3::Y) < 1e-5 && (r - 2.0).abs() < 1e-5,
+            "{c} {r}"
+        );
+        let after: Vec<[f32; 3]> = m.vertices.iter().map(|v| v.normal).collect();
+        assert_eq!(normals, after);
+        // Shape kept: the box's proportions 2:4:6.
+        let (lo, hi) = m.bounds();
+        let e = hi - lo;
+        assert!(
+            (e.y / e.x - 2.0).abs() < 1e-4 && (e.z / e.x - 3.0).abs() < 1e-4,
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn y_up_becomes_z_up_as_a_rotation() {
+        let mut m = Mesh::cube(Vec3::ZERO, Vec3::ONE);
+        m.vertices[0].pos = [1.0, 2.0, 3.0];
+        m.vertices[0].normal = [0.0, 1.0, 0.0];
+        let before = m.clone();
+        m.y_up_to_z_up();
+        assert_eq!(m.vertices[0].pos, [1.0, -3.0, 2.0]);
+        assert_eq!(m.vertices[0].normal, [0.0, 0.0, 1.0], "y up is now z up");
+        // A rotation: lengths and the handedness of every tangent frame are kept.
+        for (a, b) in before.vertices.iter().zip(&m.vertices) {
+            let frame = |v: &Vertex| {
+                Vec3::from(v.tangent)
+                    .cross(Vec3::from(v.binormal))
+                    .dot(Vec3::from(v.normal))
+            };
+            assert!((frame(a) - frame(b)).abs() < 1e-5);
+            assert!((Vec3::from(a.pos).length() - Vec3::from(b.pos).length()).abs() < 1e-5);
+        }
+    }
 
     #[test]
     fn obj_cube() {

@@ -192,6 +192,8 @@ pub(crate) struct Shared {
     pub(crate) shader_dir: Option<PathBuf>,
     one_shot_pool: Mutex<vk::CommandPool>,
     pub(crate) unified_host_memory: bool,
+    /// Every shader loaded for a pipeline, in order (`ashlar shaders list`).
+    pub(crate) shaders_loaded: Mutex<Vec<String>>,
 }
 
 /// Handle to the Vulkan device and everything that lives as long as it.
@@ -832,6 +834,7 @@ impl Context {
             shader_dir: options.shader_dir.clone(),
             one_shot_pool: Mutex::new(one_shot_pool.unwrap_or_default()),
             unified_host_memory,
+            shaders_loaded: Mutex::new(Vec::new()),
         };
         // Errors of the last three creations are reported only now, so Shared cleans up.
         timeline.call("vkCreateSemaphore")?;
@@ -940,6 +943,17 @@ impl Context {
                 messages: m.join("\n"),
             })
         }
+    }
+
+    /// The shaders loaded for pipelines since the last call, in order, each once.
+    pub fn take_loaded_shaders(&self) -> Vec<String> {
+        let mut names: Vec<String> = Vec::new();
+        for n in lock(&self.shared.shaders_loaded).drain(..) {
+            if !names.contains(&n) {
+                names.push(n);
+            }
+        }
+        names
     }
 
     /// Like [`Context::check_validation`], a no-op when validation is off.

@@ -11,6 +11,7 @@ pub mod readback;
 pub mod reflect;
 pub mod render_pass;
 pub mod shader;
+pub mod study;
 pub mod sync;
 pub mod transform_feedback;
 

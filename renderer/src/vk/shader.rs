@@ -57,6 +57,7 @@ pub fn compile_file(dir: &Path, name: &str) -> Result<Spirv> {
 
 /// The SPIR-V of `name`: from the context's shader directory when it has the file, else embedded.
 pub fn load(ctx: &Context, name: &str) -> Result<Spirv> {
+    crate::util::lock(&ctx.shared.shaders_loaded).push(name.to_string());
     if let Some(dir) = &ctx.shared.shader_dir {
         if dir.join(name).is_file() {
             log::info!("compiling {name} from {}", dir.display());

@@ -4,7 +4,7 @@
 use super::unit;
 use crate::error::Result;
 use crate::technique::{Msaa, Setup, Technique, TechniqueInfo};
-use crate::techniques::kit::MESH_TEXTURE_PARAMS;
+use crate::techniques::kit::MESH_PARAMS;
 use crate::techniques::kit::{book_torus, torus_camera};
 use crate::techniques::kit::{mesh_or_obj, MeshScene};
 
@@ -28,7 +28,9 @@ pub(crate) const INFO: TechniqueInfo = TechniqueInfo {
     section: "1 (Fig. 1.1)",
     description: "the running example's torus in one flat color; time rotates it",
     params: &[
-        MESH_TEXTURE_PARAMS[0],
+        MESH_PARAMS[0],
+        MESH_PARAMS[1],
+        MESH_PARAMS[2],
         unit("r", "0.9", "red of the color"),
         unit("g", "0.55", "green of the color"),
         unit("b", "0.1", "blue of the color"),

@@ -4,9 +4,9 @@
 use super::unit;
 use crate::error::Result;
 use crate::technique::{Msaa, ParamKind, ParamSpec, Setup, Technique, TechniqueInfo};
-use crate::techniques::kit::MESH_TEXTURE_PARAMS;
 use crate::techniques::kit::{book_torus, torus_camera};
 use crate::techniques::kit::{mesh_or_obj, texture_or_file, MeshScene};
+use crate::techniques::kit::{MESH_PARAMS, MESH_TEXTURE_PARAMS};
 use glam::Vec4;
 
 fn create_torus_lit(setup: &Setup) -> Result<Box<dyn Technique>> {
@@ -47,7 +47,9 @@ pub(crate) const INFO: TechniqueInfo = TechniqueInfo {
     description:
         "the torus textured (procedural fieldstone) and lit by Blinn-Phong; time rotates it",
     params: &[
-        MESH_TEXTURE_PARAMS[0],
+        MESH_PARAMS[0],
+        MESH_PARAMS[1],
+        MESH_PARAMS[2],
         MESH_TEXTURE_PARAMS[1],
         unit("ka", "0.15", "ambient coefficient"),
         unit("kd", "0.85", "diffuse coefficient"),

@@ -3,7 +3,7 @@
 //! texture was uploaded and mip-mapped on the GPU (the kit's mesh pass); camera of 9.7-9.8.
 use crate::error::Result;
 use crate::technique::{Frame, Msaa, ParamKind, ParamSpec, Setup, Technique, TechniqueInfo};
-use crate::techniques::kit::{book_knot, knot_camera, MESH_PARAM, TEXTURE_PARAM};
+use crate::techniques::kit::{book_knot, knot_camera, MESH_PARAMS, TEXTURE_PARAM};
 use crate::techniques::kit::{mesh_or_obj, texture_or_file, MeshScene};
 use crate::vk::Image;
 
@@ -44,7 +44,9 @@ pub(crate) const INFO: TechniqueInfo = TechniqueInfo {
     description:
         "the book's knot (1, 4, 120, 30) with its texture repeated x(1,4); time rotates it",
     params: &[
-        MESH_PARAM,
+        MESH_PARAMS[0],
+        MESH_PARAMS[1],
+        MESH_PARAMS[2],
         TEXTURE_PARAM,
         ParamSpec {
             name: "repeat-u",

@@ -41,14 +41,39 @@ pub const TEXTURE_PARAM: ParamSpec = ParamSpec {
     help: "image file used instead of the procedural fieldstone",
 };
 pub const MESH_TEXTURE_PARAMS: [ParamSpec; 2] = [MESH_PARAM, TEXTURE_PARAM];
+pub const FRAME_PARAM: ParamSpec = ParamSpec {
+    name: "frame",
+    kind: ParamKind::Bool,
+    default: "true",
+    help: "centre and scale a --set mesh= OBJ to the built-in mesh's bounding sphere (false: raw coordinates)",
+};
+pub const UP_PARAM: ParamSpec = ParamSpec {
+    name: "up",
+    kind: ParamKind::Choice(&["y", "z"]),
+    default: "y",
+    help: "the OBJ's up axis: y (the OBJ convention; turned to the book's z up) or z",
+};
+/// `mesh` and how a loaded OBJ is placed: every technique with `mesh=` has all three.
+pub const MESH_PARAMS: [ParamSpec; 3] = [MESH_PARAM, FRAME_PARAM, UP_PARAM];
 
-/// The mesh a technique draws: `--set mesh=file.obj` replaces the built-in one.
+/// The mesh a technique draws: `--set mesh=file.obj` replaces the built-in one. The OBJ is
+/// turned z-up (`up=y`, the default) and framed like the built-in mesh: its bounding sphere
+/// becomes the built-in's, so the technique's camera sees it whole and centred wherever its
+/// file put it and whatever its units (`frame=false` keeps the file's coordinates).
 pub fn mesh_or_obj(setup: &Setup, builtin: impl FnOnce() -> Mesh) -> Result<Mesh> {
     let path = setup.params.text("mesh");
     let mesh = if path.is_empty() {
         builtin()
     } else {
-        Mesh::from_obj(std::path::Path::new(path))?
+        let mut mesh = Mesh::from_obj(std::path::Path::new(path))?;
+        if setup.params.text("up") == "y" {
+            mesh.y_up_to_z_up();
+        }
+        if setup.params.bool("frame") {
+            let (center, radius) = builtin().bounding_sphere();
+            mesh.fit_to_sphere(center, radius);
+        }
+        mesh
     };
     mesh.validate()?;
     Ok(mesh)

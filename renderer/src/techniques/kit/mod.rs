@@ -8,7 +8,7 @@ pub mod targets;
 
 pub use fixtures::{
     book_knot, book_torus, knot_camera, mesh_or_obj, model_at, texture_or_file, torus_camera,
-    MESH_PARAM, MESH_TEXTURE_PARAMS, TEXTURE_PARAM,
+    FRAME_PARAM, MESH_PARAM, MESH_PARAMS, MESH_TEXTURE_PARAMS, TEXTURE_PARAM, UP_PARAM,
 };
 pub use mesh_pass::{lit_material, Geometry, LineVertex, MeshScene, SceneOptions, Transform};
 pub use targets::{depth_attachment, depth_image, ColorTarget, DEPTH_FORMAT};
