@@ -23,6 +23,10 @@ pub fn decode<R: std::io::BufRead + std::io::Seek>(
     max_dim: u32,
 ) -> std::result::Result<image::RgbaImage, String> {
     let start = source.stream_position().map_err(|e| e.to_string())?;
+    check_exr(&mut source)?;
+    source
+        .seek(std::io::SeekFrom::Start(start))
+        .map_err(|e| e.to_string())?;
     let (w, h) = image::ImageReader::new(&mut source)
         .with_guessed_format()
         .map_err(|e| e.to_string())?
@@ -45,6 +49,52 @@ pub fn decode<R: std::io::BufRead + std::io::Seek>(
     limits.max_alloc = Some(MAX_TEXTURE_DECODE_BYTES);
     r.limits(limits);
     Ok(r.decode().map_err(|e| e.to_string())?.to_rgba8())
+}
+
+/// An EXR texture is one layer, one level, at most four channels: anything else is refused
+/// from its header, before `image` decodes it (an 828-byte file made the decoder touch 1.9 GB
+/// before failing; found by the fuzzer). Other formats pass untouched.
+fn check_exr<R: std::io::BufRead + std::io::Seek>(
+    source: &mut R,
+) -> std::result::Result<(), String> {
+    let mut magic = [0u8; 4];
+    let n = std::io::Read::read(source, &mut magic).map_err(|e| e.to_string())?;
+    if n < 4 || magic != [0x76, 0x2f, 0x31, 0x01] {
+        return Ok(());
+    }
+    source
+        .seek(std::io::SeekFrom::Current(-4))
+        .map_err(|e| e.to_string())?;
+    let bad = |why: String| format!("not a texture EXR: {why}");
+    let meta = exr::meta::MetaData::read_from_buffered(&mut *source, true)
+        .map_err(|e| bad(e.to_string()))?;
+    exr::meta::MetaData::validate(&meta.headers, true).map_err(|e| bad(e.to_string()))?;
+    let [h] = meta.headers.as_slice() else {
+        return Err(bad(format!("{} layers (one expected)", meta.headers.len())));
+    };
+    if h.deep {
+        return Err(bad("deep data".into()));
+    }
+    if h.channels.list.len() > 4 {
+        return Err(bad(format!(
+            "{} channels (at most 4)",
+            h.channels.list.len()
+        )));
+    }
+    if let exr::meta::BlockDescription::Tiles(t) = &h.blocks {
+        if t.level_mode != exr::meta::attribute::LevelMode::Singular {
+            return Err(bad(
+                "mip or rip levels (ashlar makes a texture's mips)".into()
+            ));
+        }
+    }
+    let (w, hgt) = (h.layer_size.width(), h.layer_size.height());
+    // Decoded as RGBA f32.
+    let bytes = (w as u64) * (hgt as u64) * 16;
+    if bytes > MAX_TEXTURE_DECODE_BYTES {
+        return Err(bad(format!("{w}x{hgt} decodes to {bytes} bytes")));
+    }
+    Ok(())
 }
 
 impl Texture {
@@ -211,5 +261,34 @@ impl Texture {
             Ok(())
         })?;
         Ok(Texture { image })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::decode;
+    use std::io::Cursor;
+
+    #[test]
+    fn exr_headers_are_checked_before_decoding() {
+        // A 2x2 EXR written by ashlar decodes.
+        let ok = include_bytes!("../../../fuzz/corpus/image/triangle-2x2.exr");
+        let img = decode(Cursor::new(&ok[..]), 4096).unwrap();
+        assert_eq!(img.dimensions(), (2, 2));
+        // The fuzzer's 828 bytes that made the decoder touch 1.9 GB: refused from the header.
+        let bad = include_bytes!(
+            "../../../fuzz/regressions/image/oom-a9ad691617d3fd2e7c79663e1e2bccc0fbad8355"
+        );
+        let e = decode(Cursor::new(&bad[..]), 4096).unwrap_err();
+        assert!(e.starts_with("not a texture EXR"), "{e}");
+        // A PNG is not looked at by the EXR check, and a too-large header is refused.
+        let png = include_bytes!("../../../fuzz/corpus/image/triangle-4x4.png");
+        assert_eq!(
+            decode(Cursor::new(&png[..]), 4096).unwrap().dimensions(),
+            (4, 4)
+        );
+        assert!(decode(Cursor::new(&png[..]), 3)
+            .unwrap_err()
+            .contains("larger than"));
     }
 }

@@ -162,10 +162,21 @@ pub fn compile_glsl(
 
 /// Shader sources must be ASCII: glslang embeds the source as debug info and may split a
 /// multi-byte character across two SPIR-V instructions, which the reflection parser rejects.
+/// Control characters other than tab, line breaks and form feed are refused too: a NUL cannot
+/// reach glslang through a C string (shaderc panicked on one in an included file; found by the
+/// fuzzer).
 fn ascii_only(source: &str, name: &str) -> Result<(), String> {
-    match source.lines().position(|l| !l.is_ascii()) {
-        Some(i) => Err(format!(
+    if let Some(i) = source.lines().position(|l| !l.is_ascii()) {
+        return Err(format!(
             "{name}:{}: error: non-ASCII character (shader sources must be ASCII: SPIR-V debug info would be unreadable)",
+            i + 1
+        ));
+    }
+    let control =
+        |c: char| c.is_ascii_control() && !matches!(c, '\t' | '\n' | '\r' | '\x0b' | '\x0c');
+    match source.split('\n').position(|l| l.contains(control)) {
+        Some(i) => Err(format!(
+            "{name}:{}: error: control character (a NUL or similar byte) in a shader source",
             i + 1
         )),
         None => Ok(()),
@@ -245,6 +256,26 @@ mod tests {
             e.contains("include cycle") && e.contains("sub/y.glsl") && !e.contains("cannot find"),
             "{e}"
         );
+        let _ = std::fs::remove_dir_all(dir);
+    }
+
+    #[test]
+    fn a_nul_byte_is_an_error_not_a_panic() {
+        let dir = root(
+            "nul",
+            &[
+                (
+                    "t.frag",
+                    &format!("{MAIN}#include \"n.glsl\"\nvoid main() {{}}\n"),
+                ),
+                ("common/n.glsl", "#define A 1.0\n\r\0\0\n"),
+                ("z.frag", "#version 450\nvoid main() {}\0\n"),
+            ],
+        );
+        let e = compile(&dir, "t.frag").unwrap_err();
+        assert!(e.contains("n.glsl:2: error: control character"), "{e}");
+        let e = compile(&dir, "z.frag").unwrap_err();
+        assert!(e.contains("z.frag:2: error: control character"), "{e}");
         let _ = std::fs::remove_dir_all(dir);
     }
 

@@ -23,6 +23,27 @@ pub struct Interface {
     pub push_constants: Option<vk::PushConstantRange>,
 }
 
+/// The module's framing: a five-word header with SPIR-V's magic number, then instructions whose
+/// word counts are at least one and end inside the module. rspirv's decoder indexes past the
+/// end of a module that breaks this (a panic, found by the fuzzer on a hostile `.spv`).
+pub fn check_structure(words: &[u32]) -> std::result::Result<(), String> {
+    if words.len() < 5 || words[0] != 0x0723_0203 {
+        return Err("not SPIR-V (bad magic number or header)".into());
+    }
+    let mut i = 5;
+    while i < words.len() {
+        let count = (words[i] >> 16) as usize;
+        if count == 0 || i + count > words.len() {
+            return Err(format!(
+                "instruction at word {i} claims {count} words; the module has {} left",
+                words.len() - i
+            ));
+        }
+        i += count;
+    }
+    Ok(())
+}
+
 /// Reflects and merges the stages.
 pub fn reflect(stages: &[Spirv]) -> Result<Interface> {
     let mut sets: BTreeMap<u32, BTreeMap<u32, BindingInfo>> = BTreeMap::new();
@@ -32,6 +53,7 @@ pub fn reflect(stages: &[Spirv]) -> Result<Interface> {
             shader: s.name.clone(),
             message,
         };
+        check_structure(&s.words).map_err(err)?;
         let bytes: Vec<u8> = s.words.iter().flat_map(|w| w.to_le_bytes()).collect();
         let r =
             rspirv_reflect::Reflection::new_from_spirv(&bytes).map_err(|e| err(e.to_string()))?;
