@@ -10,7 +10,7 @@ use renderer::frames::Readout;
 use renderer::technique::{parse_set, Params, TechniqueInfo};
 use renderer::vk::{vk, AllocatorKind, FileFormat};
 use renderer::Error;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 #[derive(Parser)]
 #[command(
@@ -57,41 +57,7 @@ pub enum Command {
         json: bool,
     },
     /// Render techniques headless to PNG/EXR.
-    Capture {
-        names: Vec<String>,
-        #[arg(long)]
-        all: bool,
-        /// WIDTHxHEIGHT
-        #[arg(long, default_value = "512x512")]
-        size: String,
-        /// Seconds; drives animation.
-        #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
-        time: f32,
-        /// Number of frames (a numbered sequence when > 1).
-        #[arg(long, default_value_t = 1, allow_negative_numbers = true)]
-        frames: u32,
-        #[arg(long, default_value_t = 60.0, allow_negative_numbers = true)]
-        fps: f32,
-        /// key=value technique parameter (repeatable).
-        #[arg(long = "set", value_name = "KEY=VALUE")]
-        sets: Vec<String>,
-        /// png (8-bit sRGB) or exr (linear float); default: what `-o`'s extension says, else png.
-        #[arg(long)]
-        format: Option<String>,
-        /// Output file (one technique).
-        #[arg(short = 'o', conflicts_with = "out")]
-        output: Option<PathBuf>,
-        /// Output directory.
-        #[arg(long)]
-        out: Option<PathBuf>,
-        /// How frames reach the host: in-place (the host reads linear output images where the
-        /// GPU wrote them; unified memory only), copy (a copy into a buffer), auto.
-        #[arg(long, default_value = "auto")]
-        readout: String,
-        /// Also write each frame's depth buffer (0..1, in R, G and B) as NAME-depth.exr.
-        #[arg(long)]
-        depth: bool,
-    },
+    Capture(CaptureArgs),
     /// The passes of a technique and the barriers the tracker derived at each seam (stages,
     /// access masks, layouts), for the first frame and the steady state after it.
     Explain {
@@ -108,35 +74,75 @@ pub enum Command {
         what: Shaders,
     },
     /// GPU benchmark: per-pass GPU time (median, p95), CPU recording time, frame time, frames/s.
-    Bench {
-        names: Vec<String>,
-        #[arg(long)]
-        all: bool,
-        #[arg(long, default_value = "1920x1080")]
-        size: String,
-        #[arg(long, default_value_t = 60, allow_negative_numbers = true)]
-        frames: u32,
-        #[arg(long, default_value_t = 5, allow_negative_numbers = true)]
-        warmup: u32,
-        #[arg(long = "set", value_name = "KEY=VALUE")]
-        sets: Vec<String>,
-        /// Also write the results as JSON to this file.
-        #[arg(long)]
-        json: Option<PathBuf>,
-        /// Soak: sample the resident set size through the timed frames (six times) and report
-        /// each technique's growth; fails if one grows more than --soak-limit.
-        #[arg(long)]
-        soak: bool,
-        /// Soak: the most a technique's resident set may grow, in percent of its size at frame 0
-        /// (after the warm-up).
-        #[arg(
-            long,
-            default_value_t = 1.0,
-            value_name = "PERCENT",
-            allow_negative_numbers = true
-        )]
-        soak_limit: f64,
-    },
+    Bench(BenchArgs),
+}
+
+#[derive(clap::Args)]
+pub struct CaptureArgs {
+    pub names: Vec<String>,
+    #[arg(long)]
+    pub all: bool,
+    /// WIDTHxHEIGHT
+    #[arg(long, default_value = "512x512")]
+    pub size: String,
+    /// Seconds; drives animation.
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    pub time: f32,
+    /// Number of frames (a numbered sequence when > 1).
+    #[arg(long, default_value_t = 1, allow_negative_numbers = true)]
+    pub frames: u32,
+    #[arg(long, default_value_t = 60.0, allow_negative_numbers = true)]
+    pub fps: f32,
+    /// key=value technique parameter (repeatable).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub sets: Vec<String>,
+    /// png (8-bit sRGB) or exr (linear float); default: what `-o`'s extension says, else png.
+    #[arg(long)]
+    pub format: Option<String>,
+    /// Output file (one technique).
+    #[arg(short = 'o', conflicts_with = "out")]
+    pub output: Option<PathBuf>,
+    /// Output directory.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// How frames reach the host: in-place (the host reads linear output images where the
+    /// GPU wrote them; unified memory only), copy (a copy into a buffer), auto.
+    #[arg(long, default_value = "auto")]
+    pub readout: String,
+    /// Also write each frame's depth buffer (0..1, in R, G and B) as NAME-depth.exr.
+    #[arg(long)]
+    pub depth: bool,
+}
+
+#[derive(clap::Args)]
+pub struct BenchArgs {
+    pub names: Vec<String>,
+    #[arg(long)]
+    pub all: bool,
+    #[arg(long, default_value = "1920x1080")]
+    pub size: String,
+    #[arg(long, default_value_t = 60, allow_negative_numbers = true)]
+    pub frames: u32,
+    #[arg(long, default_value_t = 5, allow_negative_numbers = true)]
+    pub warmup: u32,
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub sets: Vec<String>,
+    /// Also write the results as JSON to this file.
+    #[arg(long)]
+    pub json: Option<PathBuf>,
+    /// Soak: sample the resident set size through the timed frames (six times) and report
+    /// each technique's growth; fails if one grows more than --soak-limit.
+    #[arg(long)]
+    pub soak: bool,
+    /// Soak: the most a technique's resident set may grow, in percent of its size at frame 0
+    /// (after the warm-up).
+    #[arg(
+        long,
+        default_value_t = 1.0,
+        value_name = "PERCENT",
+        allow_negative_numbers = true
+    )]
+    pub soak_limit: f64,
 }
 
 #[derive(Subcommand)]
@@ -252,24 +258,27 @@ pub fn sets(raw: &[String]) -> Result<Vec<(String, String)>, Failure> {
 }
 
 /// `capture`'s arguments as the techniques and options it renders, every one checked.
-#[allow(clippy::too_many_arguments)]
 pub fn capture_plan(
-    names: &[String],
-    all: bool,
-    size: &str,
-    time: f32,
-    frames: u32,
-    fps: f32,
-    raw_sets: &[String],
-    format: &Option<String>,
-    output: &Option<PathBuf>,
-    out: &Option<PathBuf>,
-    readout: &str,
-    depth: bool,
+    a: &CaptureArgs,
     samples: u32,
 ) -> Result<(Vec<&'static TechniqueInfo>, CaptureOptions), Failure> {
+    let CaptureArgs {
+        names,
+        all,
+        size,
+        time,
+        frames,
+        fps,
+        sets: raw_sets,
+        format,
+        output,
+        out,
+        readout,
+        depth,
+    } = a;
+    let (all, time, frames, fps, depth) = (*all, *time, *frames, *fps, *depth);
     let techniques = capture::resolve(names, all)?;
-    let readout = match readout {
+    let readout = match readout.as_str() {
         "auto" => Readout::Auto,
         "copy" => Readout::Copy,
         "in-place" => Readout::InPlace,
@@ -304,19 +313,23 @@ pub fn capture_plan(
 
 /// `bench`'s arguments as the techniques, their parameters and the bench options, every one
 /// checked (`--json`'s directory too: before the bench runs, not after it).
-#[allow(clippy::too_many_arguments)]
 pub fn bench_plan(
-    names: &[String],
-    all: bool,
-    size: &str,
-    frames: u32,
-    warmup: u32,
-    raw_sets: &[String],
-    json: Option<&Path>,
-    soak: bool,
-    soak_limit: f64,
+    a: &BenchArgs,
     samples: u32,
 ) -> Result<(Vec<&'static TechniqueInfo>, Vec<Params>, BenchOptions), Failure> {
+    let BenchArgs {
+        names,
+        all,
+        size,
+        frames,
+        warmup,
+        sets: raw_sets,
+        json,
+        soak,
+        soak_limit,
+    } = a;
+    let (all, frames, warmup, soak, soak_limit) = (*all, *frames, *warmup, *soak, *soak_limit);
+    let json = json.as_deref();
     let techniques = capture::resolve(names, all)?;
     if !(soak_limit.is_finite() && soak_limit >= 0.0) {
         return Err(Failure::Usage(format!(
@@ -351,6 +364,18 @@ pub fn bench_plan(
     Ok((techniques, params, opts))
 }
 
+/// `explain`'s technique, size and parameters, checked.
+pub fn explain_plan(
+    name: &str,
+    size: &str,
+    raw_sets: &[String],
+) -> Result<(&'static TechniqueInfo, vk::Extent2D, Params), Failure> {
+    let info = renderer::techniques::find(name)?;
+    let extent = parse_size(size)?;
+    let params = Params::new(info, &sets(raw_sets)?)?;
+    Ok((info, extent, params))
+}
+
 /// Every check of the arguments that needs no device (what a run would refuse before it
 /// starts): the global options, then the command's own.
 pub fn check(cli: &Cli) -> Result<(), Failure> {
@@ -373,56 +398,8 @@ pub fn check(cli: &Cli) -> Result<(), Failure> {
                 .map_err(Failure::from),
             Shaders::List { .. } | Shaders::Reflect { .. } => Ok(()),
         },
-        Command::Capture {
-            names,
-            all,
-            size,
-            time,
-            frames,
-            fps,
-            sets,
-            format,
-            output,
-            out,
-            readout,
-            depth,
-        } => capture_plan(
-            names, *all, size, *time, *frames, *fps, sets, format, output, out, readout, *depth,
-            cli.msaa,
-        )
-        .map(drop),
-        Command::Explain {
-            name,
-            size,
-            sets: raw,
-        } => {
-            let info = renderer::techniques::find(name)?;
-            let _ = parse_size(size)?;
-            Params::new(info, &sets(raw)?)?;
-            Ok(())
-        }
-        Command::Bench {
-            names,
-            all,
-            size,
-            frames,
-            warmup,
-            sets,
-            json,
-            soak,
-            soak_limit,
-        } => bench_plan(
-            names,
-            *all,
-            size,
-            *frames,
-            *warmup,
-            sets,
-            json.as_deref(),
-            *soak,
-            *soak_limit,
-            cli.msaa,
-        )
-        .map(drop),
+        Command::Capture(args) => capture_plan(args, cli.msaa).map(drop),
+        Command::Explain { name, size, sets } => explain_plan(name, size, sets).map(drop),
+        Command::Bench(args) => bench_plan(args, cli.msaa).map(drop),
     }
 }

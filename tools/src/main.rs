@@ -11,7 +11,7 @@ use serde_json::json;
 use shaderc::ShaderKind as shaderc_kind;
 use std::io::{IsTerminal, Write};
 use std::process::ExitCode;
-use tools::{parse_size, sets, Cli, Command, Failure, Shaders};
+use tools::{Cli, Command, Failure, Shaders};
 
 fn stdout_error(e: std::io::Error) -> Failure {
     if e.kind() == std::io::ErrorKind::BrokenPipe {
@@ -185,24 +185,8 @@ fn run(cli: &Cli) -> Result<(), Failure> {
     match &cli.command {
         Command::List { json } => list(*json),
         Command::Info { json } => info(cli, *json),
-        Command::Capture {
-            names,
-            all,
-            size,
-            time,
-            frames,
-            fps,
-            sets: raw,
-            format,
-            output,
-            out,
-            readout,
-            depth,
-        } => {
-            let (techniques, opts) = tools::capture_plan(
-                names, *all, size, *time, *frames, *fps, raw, format, output, out, readout, *depth,
-                cli.msaa,
-            )?;
+        Command::Capture(args) => {
+            let (techniques, opts) = tools::capture_plan(args, cli.msaa)?;
             let ctx = context(cli)?;
             let progress = Progress {
                 on: std::io::stderr().is_terminal(),
@@ -246,14 +230,8 @@ fn run(cli: &Cli) -> Result<(), Failure> {
             Ok(())
         }
         Command::Shaders { what } => shaders(cli, what),
-        Command::Explain {
-            name,
-            size,
-            sets: raw,
-        } => {
-            let info = renderer::techniques::find(name)?;
-            let extent = parse_size(size)?;
-            let params = renderer::technique::Params::new(info, &sets(raw)?)?;
+        Command::Explain { name, size, sets } => {
+            let (info, extent, params) = tools::explain_plan(name, size, sets)?;
             let ctx = context(cli)?;
             let mut fl = renderer::frames::FrameLoop::new_msaa(
                 &ctx,
@@ -284,29 +262,10 @@ fn run(cli: &Cli) -> Result<(), Failure> {
             outp!("{}", renderer::vk::passes::explain(&seams));
             Ok(())
         }
-        Command::Bench {
-            names,
-            all,
-            size,
-            frames,
-            warmup,
-            sets: raw,
-            json,
-            soak,
-            soak_limit,
-        } => {
-            let (techniques, params, opts) = tools::bench_plan(
-                names,
-                *all,
-                size,
-                *frames,
-                *warmup,
-                raw,
-                json.as_deref(),
-                *soak,
-                *soak_limit,
-                cli.msaa,
-            )?;
+        Command::Bench(args) => {
+            let (techniques, params, opts) = tools::bench_plan(args, cli.msaa)?;
+            let (frames, json, soak, soak_limit) =
+                (&args.frames, &args.json, &args.soak, &args.soak_limit);
             let extent = opts.extent;
             let ctx = context(cli)?;
             out!(
