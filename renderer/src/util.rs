@@ -40,3 +40,44 @@ mod tests {
         assert!(super::rss_bytes().is_some_and(|b| b > 0));
     }
 }
+
+thread_local! {
+    static QUIET_PANICS: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+/// Runs `f`, turning a panic inside it into `Err(message)` without printing it: for
+/// third-party parsers that panic on hostile input (rspirv-reflect on malformed SPIR-V). The
+/// process's panic hook is wrapped once so that it stays silent only inside this call, on this
+/// thread; every other panic is reported as before.
+pub fn catch_quietly<T>(f: impl FnOnce() -> T) -> Result<T, String> {
+    static WRAP: std::sync::Once = std::sync::Once::new();
+    WRAP.call_once(|| {
+        let previous = std::panic::take_hook();
+        std::panic::set_hook(Box::new(move |info| {
+            if !QUIET_PANICS.with(|q| q.get()) {
+                previous(info);
+            }
+        }));
+    });
+    let was = QUIET_PANICS.with(|q| q.replace(true));
+    let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(f));
+    QUIET_PANICS.with(|q| q.set(was));
+    result.map_err(|p| {
+        p.downcast_ref::<&str>()
+            .map(|s| s.to_string())
+            .or_else(|| p.downcast_ref::<String>().cloned())
+            .unwrap_or_else(|| "panicked".into())
+    })
+}
+
+#[cfg(test)]
+mod quiet_tests {
+    #[test]
+    fn a_panic_becomes_an_error_and_values_pass_through() {
+        assert_eq!(super::catch_quietly(|| 7), Ok(7));
+        let e = super::catch_quietly(|| -> u32 { panic!("Struct requires Block") });
+        assert_eq!(e, Err("Struct requires Block".to_string()));
+        let e = super::catch_quietly(|| -> u32 { panic!("{} words", 3) });
+        assert_eq!(e, Err("3 words".to_string()));
+    }
+}

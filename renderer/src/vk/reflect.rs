@@ -55,9 +55,16 @@ pub fn reflect(stages: &[Spirv]) -> Result<Interface> {
         };
         check_structure(&s.words).map_err(err)?;
         let bytes: Vec<u8> = s.words.iter().flat_map(|w| w.to_le_bytes()).collect();
-        let r =
-            rspirv_reflect::Reflection::new_from_spirv(&bytes).map_err(|e| err(e.to_string()))?;
-        let ds = r.get_descriptor_sets().map_err(|e| err(e.to_string()))?;
+        // rspirv-reflect panics on some malformed modules (a struct without Block, found by the
+        // fuzzer on a hostile .spv): that is an error naming the shader, not a crash.
+        let read = crate::util::catch_quietly(|| {
+            let r = rspirv_reflect::Reflection::new_from_spirv(&bytes)?;
+            let ds = r.get_descriptor_sets()?;
+            let pc = r.get_push_constant_range()?;
+            Ok::<_, rspirv_reflect::ReflectError>((ds, pc))
+        })
+        .map_err(|p| err(format!("cannot reflect the module: {p}")))?;
+        let (ds, pc) = read.map_err(|e| err(e.to_string()))?;
         for (set, bindings) in ds {
             for (binding, info) in bindings {
                 let count = match info.binding_count {
@@ -90,10 +97,7 @@ pub fn reflect(stages: &[Spirv]) -> Result<Interface> {
                 entry.stages |= s.stage;
             }
         }
-        if let Some(pc) = r
-            .get_push_constant_range()
-            .map_err(|e| err(e.to_string()))?
-        {
+        if let Some(pc) = pc {
             push = Some(match push {
                 None => vk::PushConstantRange {
                     stage_flags: s.stage,

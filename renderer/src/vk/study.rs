@@ -360,8 +360,18 @@ pub fn describe(r: &Reflection) -> String {
     s
 }
 
-/// Translates one module with naga. Specialization constants take their defaults.
+/// Translates one module with naga. Specialization constants take their defaults. A panic in
+/// naga (on a hostile module) is an error too.
 pub fn translate(spv: &Spirv, to: Language) -> Result<String> {
+    crate::util::catch_quietly(|| translate_unguarded(spv, to)).unwrap_or_else(|p| {
+        Err(Error::Unsupported(format!(
+            "{}: naga failed on it: {p}",
+            spv.name
+        )))
+    })
+}
+
+fn translate_unguarded(spv: &Spirv, to: Language) -> Result<String> {
     let stage = naga_stage(spv)?;
     let (module, info) = parse(spv)?;
     let fail = |what: &str, e: &dyn std::fmt::Display| {
