@@ -138,6 +138,18 @@ pub fn bench(
     params: &Params,
     opts: &BenchOptions,
 ) -> Result<BenchReport> {
+    bench_with_progress(ctx, info, params, opts, &mut |_, _| {})
+}
+
+/// [`bench`], calling `progress(done, total)` after each warm-up and timed frame is submitted
+/// (a progress bar; it should be cheap, as it runs between timed frames).
+pub fn bench_with_progress(
+    ctx: &Context,
+    info: &TechniqueInfo,
+    params: &Params,
+    opts: &BenchOptions,
+    progress: &mut dyn FnMut(u64, u64),
+) -> Result<BenchReport> {
     check_options(opts)?;
     let mut fl = FrameLoop::new_msaa(
         ctx,
@@ -159,11 +171,13 @@ pub fn bench(
             message: format!("interrupted: bench of '{}' stopped", info.name),
         })
     };
-    for &t in &warmup {
+    let total = (warmup.len() + timed.len()) as u64;
+    for (done, &t) in (1u64..).zip(&warmup) {
         if let Some(e) = stopped() {
             return Err(e);
         }
         fl.submit(t)?;
+        progress(done, total);
     }
     fl.finish()?;
     // Per frame only the numbers the summaries need (8 bytes a pass): a soak of a million
@@ -187,6 +201,7 @@ pub fn bench(
         if let Some(r) = fl.submit(t)? {
             acc.add(r);
         }
+        progress(warmup.len() as u64 + u64::from(i), total);
         if opts.soak_every > 0 && (i % opts.soak_every == 0 || i == opts.frames) {
             sample(&mut rss, i);
         }

@@ -156,26 +156,48 @@ fn info(cli: &Cli, as_json: bool) -> Result<(), Failure> {
     Ok(())
 }
 
+/// A progress bar with ETA on stderr, only when it is a terminal (indicatif); one bar per
+/// technique for bench, one for the whole capture.
 struct Progress {
     on: bool,
+    bar: Option<indicatif::ProgressBar>,
+    label: String,
 }
 
 impl Progress {
-    fn show(&self, done: u64, total: u64, label: &str) {
+    fn new() -> Self {
+        Progress {
+            on: std::io::stderr().is_terminal(),
+            bar: None,
+            label: String::new(),
+        }
+    }
+
+    fn show(&mut self, done: u64, total: u64, label: &str) {
         if !self.on {
             return;
         }
-        let width = 30;
-        let filled = (done * width / total.max(1)) as usize;
-        eprint!(
-            "\r[{}{}] {done}/{total} {label:<20}",
-            "#".repeat(filled),
-            "-".repeat(width as usize - filled)
-        );
-        if done == total {
-            eprintln!();
+        let bar = self.bar.get_or_insert_with(|| {
+            let b = indicatif::ProgressBar::new(total);
+            if let Ok(style) = indicatif::ProgressStyle::with_template(
+                "[{bar:30}] {pos}/{len} {msg:<16} {per_sec} ETA {eta}",
+            ) {
+                b.set_style(style.progress_chars("#>-"));
+            }
+            b
+        });
+        bar.set_length(total);
+        // No allocation per frame: the label changes once per technique.
+        if self.label != label {
+            self.label = label.to_string();
+            bar.set_message(self.label.clone());
         }
-        let _ = std::io::stderr().flush();
+        bar.set_position(done);
+        if done >= total {
+            bar.finish_and_clear();
+            self.bar = None;
+            self.label.clear();
+        }
     }
 }
 
@@ -188,9 +210,7 @@ fn run(cli: &Cli) -> Result<(), Failure> {
         Command::Capture(args) => {
             let (techniques, opts) = tools::capture_plan(args, cli.msaa)?;
             let ctx = context(cli)?;
-            let progress = Progress {
-                on: std::io::stderr().is_terminal(),
-            };
+            let mut progress = Progress::new();
             let records = capture::capture(&ctx, &techniques, &opts, &mut |d, t, l| {
                 progress.show(d, t, l)
             })?;
@@ -290,7 +310,10 @@ fn run(cli: &Cli) -> Result<(), Failure> {
             let mut out = Vec::new();
             let mut soaked = Vec::new();
             for (t, p) in techniques.iter().zip(&params) {
-                let r = renderer::bench::bench(&ctx, t, p, &opts)?;
+                let mut progress = Progress::new();
+                let r = renderer::bench::bench_with_progress(&ctx, t, p, &opts, &mut |d, n| {
+                    progress.show(d, n, t.name)
+                })?;
                 for pass in &r.setup {
                     out!(
                         "{:<16} {:<12} {:>8.3}ms  (set-up, once)",

@@ -1405,3 +1405,44 @@ fn shaders_list_reflect_and_translate() {
         "no shader 'nope.frag'",
     );
 }
+
+/// On a terminal, bench and capture draw a progress bar with ETA on stderr; piped, nothing.
+#[test]
+fn progress_with_eta_only_on_a_terminal() {
+    let d = scratch("progress");
+    let out = d.join("seq");
+    let bin = env!("CARGO_BIN_EXE_ashlar");
+    let runs = [
+        format!("{bin} bench triangle --size 16x16 --frames 400 --warmup 0"),
+        format!(
+            "{bin} capture triangle --size 16x16 --frames 30 --out {}",
+            out.display()
+        ),
+    ];
+    for cmd in &runs {
+        // `script` runs the command under a pseudo-terminal (util-linux).
+        let Ok(o) = Command::new("script")
+            .args(["-qec", cmd, "/dev/null"])
+            .env("XDG_CACHE_HOME", scratch("cache"))
+            .output()
+        else {
+            eprintln!("skipped: no `script` here");
+            return;
+        };
+        assert!(
+            o.status.success(),
+            "{cmd}: {}",
+            String::from_utf8_lossy(&o.stdout)
+        );
+        let text = String::from_utf8_lossy(&o.stdout);
+        assert!(
+            text.contains("ETA") && text.contains("triangle"),
+            "{cmd}: {text}"
+        );
+        // Piped: no bar.
+        let args: Vec<&str> = cmd.split(' ').skip(1).collect();
+        let piped = ashlar(&args);
+        assert!(piped.status.success());
+        assert!(!stderr(&piped).contains("ETA"), "{cmd}: {}", stderr(&piped));
+    }
+}
