@@ -38,11 +38,12 @@ impl Default for BenchOptions {
     }
 }
 
-/// Median and 95th percentile.
+/// Median, 95th percentile and minimum.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Summary {
     pub median: f64,
     pub p95: f64,
+    pub min: f64,
 }
 
 impl Summary {
@@ -56,6 +57,7 @@ impl Summary {
         Summary {
             median: at(0.5),
             p95: at(0.95),
+            min: v[0],
         }
     }
 }

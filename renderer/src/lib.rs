@@ -11,6 +11,7 @@ pub mod animation;
 pub mod bench;
 pub mod capture;
 pub mod color;
+pub mod compare;
 pub mod curves;
 pub mod error;
 pub mod files;

@@ -20,6 +20,7 @@ pub const TARGETS: &[(&str, Harness)] = &[
     ("set", set),
     ("cli", cli),
     ("spirv", spirv),
+    ("bench_base", bench_base),
 ];
 
 /// The OBJ loader (`--set mesh=FILE`): parse, triangulate, validate, compute tangents.
@@ -122,6 +123,16 @@ pub fn spirv(data: &[u8]) {
             let _ = study::describe(&r);
         }
         let _ = study::translate(&spv, study::Language::Wgsl);
+    }
+}
+
+/// `bench --compare BASE.json`: the base file's schema and numbers.
+pub fn bench_base(data: &[u8]) {
+    if let Ok(entries) = renderer::compare::parse_base(&String::from_utf8_lossy(data)) {
+        for e in entries {
+            let v = renderer::compare::compare(&e.runs_gpu_ms, &e.runs_gpu_ms, 5.0);
+            assert!(e.runs_gpu_ms.len() < 3 || v.change == renderer::compare::Change::Unchanged);
+        }
     }
 }
 

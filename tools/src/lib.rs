@@ -143,6 +143,21 @@ pub struct BenchArgs {
         allow_negative_numbers = true
     )]
     pub soak_limit: f64,
+    /// Run the whole set this many times, alternating techniques (medians over runs; MAD as
+    /// the noise). `--compare` needs at least 3.
+    #[arg(long, default_value_t = 1, allow_negative_numbers = true)]
+    pub repeat: u32,
+    /// Also write the results as CSV to this file.
+    #[arg(long)]
+    pub csv: Option<PathBuf>,
+    /// Compare against an earlier `--json` file: runs its techniques and prints a
+    /// faster/slower/unchanged table; exits 1 if one is slower.
+    #[arg(long, value_name = "BASE.json")]
+    pub compare: Option<PathBuf>,
+    /// Smallest change that counts, in percent of the base's median ("5%" or "5"); it must
+    /// also exceed the runs' noise.
+    #[arg(long, default_value = "5%")]
+    pub threshold: String,
 }
 
 #[derive(Subcommand)]
@@ -313,10 +328,7 @@ pub fn capture_plan(
 
 /// `bench`'s arguments as the techniques, their parameters and the bench options, every one
 /// checked (`--json`'s directory too: before the bench runs, not after it).
-pub fn bench_plan(
-    a: &BenchArgs,
-    samples: u32,
-) -> Result<(Vec<&'static TechniqueInfo>, Vec<Params>, BenchOptions), Failure> {
+pub fn bench_plan(a: &BenchArgs, samples: u32) -> Result<BenchPlan, Failure> {
     let BenchArgs {
         names,
         all,
@@ -327,10 +339,39 @@ pub fn bench_plan(
         json,
         soak,
         soak_limit,
+        repeat,
+        csv,
+        compare,
+        threshold,
     } = a;
     let (all, frames, warmup, soak, soak_limit) = (*all, *frames, *warmup, *soak, *soak_limit);
-    let json = json.as_deref();
-    let techniques = capture::resolve(names, all)?;
+    if !(1..=MAX_REPEAT).contains(repeat) {
+        return Err(Failure::Usage(format!(
+            "--repeat {repeat}: expected 1 to {MAX_REPEAT}"
+        )));
+    }
+    let threshold_pct: f64 = threshold
+        .trim()
+        .trim_end_matches('%')
+        .trim()
+        .parse()
+        .ok()
+        .filter(|t: &f64| t.is_finite() && *t >= 0.0)
+        .ok_or_else(|| {
+            Failure::Usage(format!(
+                "--threshold {threshold}: expected a percentage >= 0, e.g. 5%"
+            ))
+        })?;
+    let base = match compare {
+        Some(path) => Some(renderer::compare::read_base(path)?),
+        None => None,
+    };
+    // With --compare and no names, the base's techniques.
+    let base_names: Vec<String> = match (&base, names.is_empty() && !all) {
+        (Some(b), true) => b.iter().map(|e| e.name.clone()).collect(),
+        _ => names.clone(),
+    };
+    let techniques = capture::resolve(&base_names, all)?;
     if !(soak_limit.is_finite() && soak_limit >= 0.0) {
         return Err(Failure::Usage(format!(
             "--soak-limit {soak_limit}: expected a percentage >= 0"
@@ -338,12 +379,14 @@ pub fn bench_plan(
     }
     let extent = parse_size(size)?;
     let sets = sets(raw_sets)?;
-    if let Some(path) = json {
-        if let Some(dir) = path.parent() {
+    for (flag, path) in [("--json", json), ("--csv", csv)] {
+        if let Some(dir) = path.as_deref().and_then(|p| p.parent()) {
             if !dir.as_os_str().is_empty() && !dir.is_dir() {
                 return Err(Failure::Usage(format!(
-                    "--json {}: {} is not a directory",
-                    path.display(),
+                    "{flag} {}: {} is not a directory",
+                    path.as_deref()
+                        .map(|p| p.display().to_string())
+                        .unwrap_or_default(),
                     dir.display()
                 )));
             }
@@ -361,7 +404,28 @@ pub fn bench_plan(
         soak_every: if soak { (frames / 6).max(1) } else { 0 },
     };
     renderer::bench::check_options(&opts)?;
-    Ok((techniques, params, opts))
+    Ok(BenchPlan {
+        techniques,
+        params,
+        opts,
+        repeat: *repeat,
+        base,
+        threshold_pct,
+    })
+}
+
+/// Most `--repeat`.
+pub const MAX_REPEAT: u32 = 100;
+
+/// What `bench` runs, checked.
+pub struct BenchPlan {
+    pub techniques: Vec<&'static TechniqueInfo>,
+    pub params: Vec<Params>,
+    pub opts: BenchOptions,
+    pub repeat: u32,
+    /// `--compare`'s base, read and checked.
+    pub base: Option<Vec<renderer::compare::BaseEntry>>,
+    pub threshold_pct: f64,
 }
 
 /// `explain`'s technique, size and parameters, checked.

@@ -283,97 +283,65 @@ fn run(cli: &Cli) -> Result<(), Failure> {
             Ok(())
         }
         Command::Bench(args) => {
-            let (techniques, params, opts) = tools::bench_plan(args, cli.msaa)?;
-            let (frames, json, soak, soak_limit) =
-                (&args.frames, &args.json, &args.soak, &args.soak_limit);
+            let plan = tools::bench_plan(args, cli.msaa)?;
+            let opts = &plan.opts;
             let extent = opts.extent;
             let ctx = context(cli)?;
             out!(
-                "device: {}  allocator: {:?}  size: {}x{}  frames: {}  msaa: {}",
+                "device: {}  allocator: {:?}  size: {}x{}  frames: {}  msaa: {}  runs: {}",
                 ctx.device_name(),
                 ctx.allocator_kind(),
                 extent.width,
                 extent.height,
-                frames,
-                cli.msaa
+                args.frames,
+                cli.msaa,
+                plan.repeat
             );
-            out!(
-                "{:<16} {:<12} {:>10} {:>10} {:>10} {:>10} {:>8}",
-                "technique",
-                "pass",
-                "gpu med",
-                "gpu p95",
-                "cpu rec",
-                "frame",
-                "fps"
-            );
-            let mut out = Vec::new();
-            let mut soaked = Vec::new();
-            for (t, p) in techniques.iter().zip(&params) {
-                let mut progress = Progress::new();
-                let r = renderer::bench::bench_with_progress(&ctx, t, p, &opts, &mut |d, n| {
-                    progress.show(d, n, t.name)
-                })?;
-                for pass in &r.setup {
-                    out!(
-                        "{:<16} {:<12} {:>8.3}ms  (set-up, once)",
-                        r.name,
-                        pass.name,
-                        pass.gpu_ns / 1e6
-                    );
-                }
-                for pass in &r.passes {
-                    out!(
-                        "{:<16} {:<12} {:>8.3}ms {:>8.3}ms",
-                        r.name,
-                        pass.name,
-                        pass.gpu_ms.median,
-                        pass.gpu_ms.p95
-                    );
+            // runs[i]: every run of technique i; the set alternates run by run.
+            let mut runs: Vec<Vec<renderer::bench::BenchReport>> =
+                vec![Vec::new(); plan.techniques.len()];
+            for run in 1..=plan.repeat {
+                if plan.repeat > 1 {
+                    out!("run {run} of {}", plan.repeat);
                 }
                 out!(
-                    "{:<16} {:<12} {:>8.3}ms {:>8.3}ms {:>8.3}ms {:>8.3}ms {:>8.1}",
-                    r.name,
-                    "(frame)",
-                    r.gpu_ms.median,
-                    r.gpu_ms.p95,
-                    r.cpu_record_ms.median,
-                    r.wall_ms_per_frame,
-                    r.fps
+                    "{:<16} {:<12} {:>10} {:>10} {:>10} {:>10} {:>8}",
+                    "technique",
+                    "pass",
+                    "gpu med",
+                    "gpu p95",
+                    "cpu rec",
+                    "frame",
+                    "fps"
                 );
-                out.push(json!({
-                    "name": r.name, "section": r.section, "width": r.extent.width, "height": r.extent.height, "frames": r.frames,
-                    "gpu_ms": {"median": r.gpu_ms.median, "p95": r.gpu_ms.p95},
-                    "cpu_record_ms": {"median": r.cpu_record_ms.median, "p95": r.cpu_record_ms.p95},
-                    "wall_ms_per_frame": r.wall_ms_per_frame, "fps": r.fps, "samples": r.samples,
-                    "setup": r.setup.iter().map(|p| json!({"name": p.name, "gpu_ms": p.gpu_ns / 1e6})).collect::<Vec<_>>(),
-                    "passes": r.passes.iter().map(|p| json!({
-                        "name": p.name, "gpu_ms": {"median": p.gpu_ms.median, "p95": p.gpu_ms.p95},
-                        "stats": p.stats.map(|s| json!({
-                            "input_assembly_vertices": s.input_assembly_vertices, "input_assembly_primitives": s.input_assembly_primitives,
-                            "vertex_shader_invocations": s.vertex_shader_invocations, "clipping_invocations": s.clipping_invocations,
-                            "clipping_primitives": s.clipping_primitives, "fragment_shader_invocations": s.fragment_shader_invocations,
-                            "compute_shader_invocations": s.compute_shader_invocations,
-                        })),
-                    })).collect::<Vec<_>>(),
-                    "rss": r.rss.iter().map(|&(frame, bytes)| json!({"frame": frame, "bytes": bytes})).collect::<Vec<_>>(),
-                }));
-                if *soak {
-                    soaked.push(r.clone());
+                for (i, (t, p)) in plan.techniques.iter().zip(&plan.params).enumerate() {
+                    let mut progress = Progress::new();
+                    let r = renderer::bench::bench_with_progress(&ctx, t, p, opts, &mut |d, n| {
+                        progress.show(d, n, t.name)
+                    })?;
+                    bench_rows(&r)?;
+                    runs[i].push(r);
                 }
             }
             ctx.check_validation_if_enabled()?;
-            if let Some(path) = json {
-                let v = json!({"device": ctx.device_name(), "allocator": format!("{:?}", ctx.allocator_kind()), "results": out});
+            if let Some(path) = &args.json {
+                let doc = bench_json(&ctx, args, cli.msaa, &runs);
                 renderer::files::write_bytes_atomic(
                     path,
-                    serde_json::to_string_pretty(&v)
+                    serde_json::to_string_pretty(&doc)
                         .unwrap_or_default()
                         .as_bytes(),
                 )?;
             }
-            if *soak {
-                return soak_report(&soaked, *frames, *soak_limit);
+            if let Some(path) = &args.csv {
+                renderer::files::write_bytes_atomic(path, bench_csv(&runs).as_bytes())?;
+            }
+            if args.soak {
+                let last: Vec<_> = runs.iter().filter_map(|r| r.last().cloned()).collect();
+                soak_report(&last, args.frames, args.soak_limit)?;
+            }
+            if let Some(base) = &plan.base {
+                return compare_report(base, &runs, plan.threshold_pct);
             }
             Ok(())
         }
@@ -461,6 +429,193 @@ fn shaders(cli: &Cli, what: &Shaders) -> Result<(), Failure> {
             }
             Ok(())
         }
+    }
+}
+
+/// One run's rows of the bench table.
+fn bench_rows(r: &renderer::bench::BenchReport) -> Result<(), Failure> {
+    for pass in &r.setup {
+        out!(
+            "{:<16} {:<12} {:>8.3}ms  (set-up, once)",
+            r.name,
+            pass.name,
+            pass.gpu_ns / 1e6
+        );
+    }
+    for pass in &r.passes {
+        out!(
+            "{:<16} {:<12} {:>8.3}ms {:>8.3}ms",
+            r.name,
+            pass.name,
+            pass.gpu_ms.median,
+            pass.gpu_ms.p95
+        );
+    }
+    out!(
+        "{:<16} {:<12} {:>8.3}ms {:>8.3}ms {:>8.3}ms {:>8.3}ms {:>8.1}",
+        r.name,
+        "(frame)",
+        r.gpu_ms.median,
+        r.gpu_ms.p95,
+        r.cpu_record_ms.median,
+        r.wall_ms_per_frame,
+        r.fps
+    );
+    Ok(())
+}
+
+fn median_of(v: impl Iterator<Item = f64>) -> f64 {
+    let mut v: Vec<f64> = v.collect();
+    v.sort_by(f64::total_cmp);
+    v.get(v.len() / 2).copied().unwrap_or(0.0)
+}
+
+/// A summary over runs: the median of their medians and p95s, the least minimum.
+fn over_runs(s: impl Iterator<Item = renderer::bench::Summary> + Clone) -> serde_json::Value {
+    json!({
+        "median": median_of(s.clone().map(|x| x.median)),
+        "p95": median_of(s.clone().map(|x| x.p95)),
+        "min": s.map(|x| x.min).fold(f64::INFINITY, f64::min),
+    })
+}
+
+/// The bench JSON, schema `ashlar-bench` version 1 (README, "Bench results").
+fn bench_json(
+    ctx: &Context,
+    args: &tools::BenchArgs,
+    msaa: u32,
+    runs: &[Vec<renderer::bench::BenchReport>],
+) -> serde_json::Value {
+    let (driver, driver_info) = ctx.driver();
+    let results: Vec<serde_json::Value> = runs
+        .iter()
+        .filter_map(|rs| {
+            let r = rs.last()?;
+            Some(json!({
+                "name": r.name, "section": r.section, "width": r.extent.width, "height": r.extent.height,
+                "frames": r.frames, "samples": r.samples,
+                "gpu_ms": over_runs(rs.iter().map(|x| x.gpu_ms)),
+                "cpu_record_ms": over_runs(rs.iter().map(|x| x.cpu_record_ms)),
+                "wall_ms_per_frame": median_of(rs.iter().map(|x| x.wall_ms_per_frame)),
+                "fps": median_of(rs.iter().map(|x| x.fps)),
+                "runs": rs.iter().map(|x| json!({
+                    "gpu_ms": x.gpu_ms.median, "cpu_record_ms": x.cpu_record_ms.median,
+                    "wall_ms_per_frame": x.wall_ms_per_frame,
+                })).collect::<Vec<_>>(),
+                "setup": r.setup.iter().map(|p| json!({"name": p.name, "gpu_ms": p.gpu_ns / 1e6})).collect::<Vec<_>>(),
+                "passes": r.passes.iter().enumerate().map(|(i, p)| json!({
+                    "name": p.name,
+                    "gpu_ms": over_runs(rs.iter().filter_map(|x| x.passes.get(i)).map(|q| q.gpu_ms)),
+                    "stats": p.stats.map(|s| json!({
+                        "input_assembly_vertices": s.input_assembly_vertices, "input_assembly_primitives": s.input_assembly_primitives,
+                        "vertex_shader_invocations": s.vertex_shader_invocations, "clipping_invocations": s.clipping_invocations,
+                        "clipping_primitives": s.clipping_primitives, "fragment_shader_invocations": s.fragment_shader_invocations,
+                        "compute_shader_invocations": s.compute_shader_invocations,
+                    })),
+                })).collect::<Vec<_>>(),
+                "rss": r.rss.iter().map(|&(frame, bytes)| json!({"frame": frame, "bytes": bytes})).collect::<Vec<_>>(),
+            }))
+        })
+        .collect();
+    json!({
+        "schema": renderer::compare::SCHEMA, "version": renderer::compare::SCHEMA_VERSION,
+        "ashlar": env!("CARGO_PKG_VERSION"), "git": env!("ASHLAR_GIT_DESCRIBE"),
+        "device": ctx.device_name(), "driver": driver, "driver_info": driver_info,
+        "allocator": format!("{:?}", ctx.allocator_kind()),
+        "width": runs.first().and_then(|r| r.last()).map(|r| r.extent.width),
+        "height": runs.first().and_then(|r| r.last()).map(|r| r.extent.height),
+        "frames": args.frames, "warmup": args.warmup, "repeat": args.repeat, "msaa": msaa,
+        "results": results,
+    })
+}
+
+/// One row a pass and a `(frame)` row a technique; times are medians over runs.
+fn bench_csv(runs: &[Vec<renderer::bench::BenchReport>]) -> String {
+    let mut s = String::from(
+        "technique,pass,gpu_median_ms,gpu_p95_ms,gpu_min_ms,cpu_record_median_ms,wall_ms_per_frame,fps,runs\n",
+    );
+    for rs in runs {
+        let Some(r) = rs.last() else { continue };
+        let row = |pass: &str, g: serde_json::Value, cpu: String, wall: String, fps: String| {
+            format!(
+                "{},{pass},{},{},{},{cpu},{wall},{fps},{}\n",
+                r.name,
+                g["median"],
+                g["p95"],
+                g["min"],
+                rs.len()
+            )
+        };
+        for (i, p) in r.passes.iter().enumerate() {
+            let g = over_runs(rs.iter().filter_map(|x| x.passes.get(i)).map(|q| q.gpu_ms));
+            s += &row(&p.name, g, String::new(), String::new(), String::new());
+        }
+        s += &row(
+            "(frame)",
+            over_runs(rs.iter().map(|x| x.gpu_ms)),
+            median_of(rs.iter().map(|x| x.cpu_record_ms.median)).to_string(),
+            median_of(rs.iter().map(|x| x.wall_ms_per_frame)).to_string(),
+            median_of(rs.iter().map(|x| x.fps)).to_string(),
+        );
+    }
+    s
+}
+
+/// The `--compare` table: each base technique's median GPU frame time then and now, the change
+/// and the noise; an error (exit 1) naming every technique that got slower.
+fn compare_report(
+    base: &[renderer::compare::BaseEntry],
+    runs: &[Vec<renderer::bench::BenchReport>],
+    threshold: f64,
+) -> Result<(), Failure> {
+    use renderer::compare::{compare, Change};
+    out!(
+        "compare (GPU frame time, median of runs; threshold {threshold}% and 3 scaled MADs of noise)"
+    );
+    out!(
+        "{:<16} {:>10} {:>10} {:>9} {:>9}  verdict",
+        "technique",
+        "base",
+        "now",
+        "change",
+        "noise"
+    );
+    let mut slower = Vec::new();
+    for rs in runs {
+        let Some(name) = rs.last().map(|r| r.name) else {
+            continue;
+        };
+        let now: Vec<f64> = rs.iter().map(|r| r.gpu_ms.median).collect();
+        let Some(b) = base.iter().find(|b| b.name == name) else {
+            out!("{name:<16} (not in the base)");
+            continue;
+        };
+        let v = compare(&b.runs_gpu_ms, &now, threshold);
+        let verdict = match v.change {
+            Change::Faster => "faster",
+            Change::Slower => "SLOWER",
+            Change::Unchanged => "unchanged",
+            Change::TooFewRuns => "no verdict (needs --repeat 3 on both sides)",
+        };
+        out!(
+            "{:<16} {:>8.3}ms {:>8.3}ms {:>+8.1}% {:>7.3}ms  {verdict}",
+            name,
+            v.base_ms,
+            v.current_ms,
+            v.delta_pct,
+            v.noise_ms
+        );
+        if v.change == Change::Slower {
+            slower.push(format!("{name} {:+.1}%", v.delta_pct));
+        }
+    }
+    if slower.is_empty() {
+        Ok(())
+    } else {
+        Err(Failure::Runtime(format!(
+            "slower than the base: {}",
+            slower.join(", ")
+        )))
     }
 }
 

@@ -1446,3 +1446,94 @@ fn progress_with_eta_only_on_a_terminal() {
         assert!(!stderr(&piped).contains("ETA"), "{cmd}: {}", stderr(&piped));
     }
 }
+
+/// `bench --repeat 3 --json` writes schema ashlar-bench v1 with every run; `--compare` against
+/// a synthetic base flags a 4x slower run (exit 1) and a 4x faster one as faster (exit 0),
+/// gives no verdict on single runs, and refuses a file that is not a bench result.
+#[test]
+fn bench_compare_flags_a_slower_run() {
+    let d = scratch("compare");
+    let j = d.join("base.json");
+    let csv = d.join("base.csv");
+    let common = ["--size", "16x16", "--frames", "20", "--warmup", "2"];
+    let mut args = vec![
+        "bench",
+        "triangle",
+        "--repeat",
+        "3",
+        "--json",
+        j.to_str().unwrap(),
+    ];
+    args.extend(common);
+    args.extend(["--csv", csv.to_str().unwrap()]);
+    let o = ashlar(&args);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&j).unwrap()).unwrap();
+    assert_eq!(v["schema"], "ashlar-bench");
+    assert_eq!(v["version"], 1);
+    for k in [
+        "device",
+        "driver",
+        "driver_info",
+        "allocator",
+        "git",
+        "width",
+        "frames",
+    ] {
+        assert!(!v[k].is_null(), "no {k}");
+    }
+    let r = &v["results"][0];
+    assert_eq!(r["runs"].as_array().unwrap().len(), 3);
+    assert!(r["gpu_ms"]["min"].as_f64().unwrap() <= r["gpu_ms"]["median"].as_f64().unwrap());
+    let text = std::fs::read_to_string(&csv).unwrap();
+    assert!(text.starts_with("technique,pass,gpu_median_ms"), "{text}");
+    assert!(
+        text.lines().any(|l| l.starts_with("triangle,(frame),")),
+        "{text}"
+    );
+
+    // A base whose runs took `k` times the measured GPU time.
+    let scaled = |k: f64, name: &str| {
+        let mut b = v.clone();
+        for run in b["results"][0]["runs"].as_array_mut().unwrap() {
+            let g = run["gpu_ms"].as_f64().unwrap();
+            run["gpu_ms"] = serde_json::json!(g * k);
+        }
+        let p = d.join(name);
+        std::fs::write(&p, serde_json::to_string(&b).unwrap()).unwrap();
+        p
+    };
+    let compare = |base: &Path, repeat: &str, threshold: &str| {
+        let mut a = vec![
+            "bench",
+            "--repeat",
+            repeat,
+            "--compare",
+            base.to_str().unwrap(),
+        ];
+        a.extend(common);
+        a.extend(["--threshold", threshold]);
+        ashlar(&a)
+    };
+    let o = compare(&scaled(0.25, "fast-base.json"), "3", "5%");
+    assert_error(&o, 1, "slower than the base: triangle");
+    assert!(String::from_utf8_lossy(&o.stdout).contains("SLOWER"));
+    let o = compare(&scaled(4.0, "slow-base.json"), "3", "5%");
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("faster"));
+    // The same workload again is not flagged (the unit tests check identical numbers).
+    let o = compare(&j, "3", "50%");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stdout));
+    let o = compare(&scaled(0.25, "fast-base.json"), "1", "5%");
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("no verdict"));
+
+    std::fs::write(d.join("junk.json"), "{\"results\": []}").unwrap();
+    assert_error(
+        &compare(&d.join("junk.json"), "3", "5%"),
+        2,
+        "not an ashlar bench file",
+    );
+    assert_error(&compare(&j, "3", "five"), 2, "--threshold five");
+    assert_error(&compare(&j, "0", "5%"), 2, "--repeat 0");
+}

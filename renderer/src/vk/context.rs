@@ -875,6 +875,10 @@ impl Context {
     pub fn device_name(&self) -> String {
         c_name(&self.shared.properties.device_name)
     }
+    /// The driver's name and version text (VkPhysicalDeviceDriverProperties).
+    pub fn driver(&self) -> (String, String) {
+        driver_strings(&self.shared.instance, self.physical_device())
+    }
     pub fn memory_properties(&self) -> &vk::PhysicalDeviceMemoryProperties {
         &self.shared.memory_properties
     }
