@@ -222,6 +222,17 @@ pub struct FrameLoop {
     setup_passes: Vec<PassTiming>,
 }
 
+/// `--msaa`'s value, before any device work: 1, 2, 4 or 8 samples per pixel.
+pub fn check_samples(samples: u32) -> Result<()> {
+    if [1, 2, 4, 8].contains(&samples) {
+        Ok(())
+    } else {
+        Err(Error::Parameter(format!(
+            "--msaa {samples}: expected 1, 2, 4 or 8"
+        )))
+    }
+}
+
 impl FrameLoop {
     /// Creates the technique and its slots. `depth`: also read back the depth buffer of
     /// techniques that have one (copied, whatever the readout; not with `Readout::Off`).
@@ -252,11 +263,7 @@ impl FrameLoop {
         samples: u32,
     ) -> Result<FrameLoop> {
         info.check_device(ctx)?;
-        if ![1, 2, 4, 8].contains(&samples) {
-            return Err(Error::Parameter(format!(
-                "--msaa {samples}: expected 1, 2, 4 or 8"
-            )));
-        }
+        check_samples(samples)?;
         let supported = ctx.framebuffer_sample_counts().as_raw();
         if supported & samples == 0 {
             return Err(Error::Unsupported(format!(

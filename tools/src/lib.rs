@@ -446,12 +446,7 @@ pub fn check(cli: &Cli) -> Result<(), Failure> {
     cli.allocator
         .parse::<AllocatorKind>()
         .map_err(|e: Error| Failure::Usage(e.to_string()))?;
-    if ![1, 2, 4, 8].contains(&cli.msaa) {
-        return Err(Failure::Usage(format!(
-            "--msaa {}: expected 1, 2, 4 or 8",
-            cli.msaa
-        )));
-    }
+    renderer::frames::check_samples(cli.msaa)?;
     // --shader-dir is checked by Context::new, first thing.
     match &cli.command {
         Command::List { .. } | Command::Info { .. } => Ok(()),

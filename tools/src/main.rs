@@ -8,7 +8,6 @@ use renderer::techniques::registry;
 use renderer::vk::{vk, AllocatorKind, Context, ContextOptions};
 use renderer::Error;
 use serde_json::json;
-use shaderc::ShaderKind as shaderc_kind;
 use std::io::{IsTerminal, Write};
 use std::process::ExitCode;
 use tools::{Cli, Command, Failure, Shaders};
@@ -388,15 +387,7 @@ fn shaders(cli: &Cli, what: &Shaders) -> Result<(), Failure> {
                     .into_iter()
                     .map(|f| {
                         let stage = renderer::vk::glsl::stage_of(std::path::Path::new(&f))
-                            .map(|k| match k {
-                                shaderc_kind::Vertex => "vertex",
-                                shaderc_kind::TessControl => "tessellation control",
-                                shaderc_kind::TessEvaluation => "tessellation evaluation",
-                                shaderc_kind::Geometry => "geometry",
-                                shaderc_kind::Fragment => "fragment",
-                                shaderc_kind::Compute => "compute",
-                                _ => "other",
-                            })
+                            .map(|k| study::stage_name(renderer::vk::shader::stage_flags(k)))
                             .unwrap_or("other");
                         (f, stage)
                     })

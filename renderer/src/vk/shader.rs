@@ -18,7 +18,8 @@ pub struct Spirv {
     pub words: Vec<u32>,
 }
 
-pub(crate) fn stage_flags(kind: shaderc::ShaderKind) -> vk::ShaderStageFlags {
+/// The Vulkan stage of a shaderc kind.
+pub fn stage_flags(kind: shaderc::ShaderKind) -> vk::ShaderStageFlags {
     match kind {
         shaderc::ShaderKind::Vertex => vk::ShaderStageFlags::VERTEX,
         shaderc::ShaderKind::TessControl => vk::ShaderStageFlags::TESSELLATION_CONTROL,
