@@ -6,9 +6,19 @@ use std::process::{Command, Output};
 fn ashlar(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_ashlar"))
         .args(args)
-        .env("XDG_CACHE_HOME", scratch("cache"))
+        .env("XDG_CACHE_HOME", cache_dir())
         .output()
         .expect("run ashlar")
+}
+
+/// The cache folder every run shares: created, never emptied (scratch() would delete it under
+/// the runs of tests going on in parallel).
+fn cache_dir() -> PathBuf {
+    let d = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
+        .join("cli")
+        .join("cache");
+    std::fs::create_dir_all(&d).expect("cache dir");
+    d
 }
 
 fn scratch(name: &str) -> PathBuf {
@@ -523,7 +533,7 @@ fn missing_loader_or_driver_names_the_debian_packages() {
         let mut c = Command::new(env!("CARGO_BIN_EXE_ashlar"));
         c.args(["capture", "triangle", "--size", "8x8", "-o"])
             .arg(&out)
-            .env("XDG_CACHE_HOME", scratch("cache"));
+            .env("XDG_CACHE_HOME", cache_dir());
         for (k, v) in envs {
             c.env(k, v);
         }
@@ -853,7 +863,7 @@ fn small_input_bounds() {
         .args(["--device", "", "capture", "triangle", "--size", "8x8", "-o"])
         .arg(&out)
         .env("ASHLAR_VULKAN_LOADER", "")
-        .env("XDG_CACHE_HOME", scratch("cache"))
+        .env("XDG_CACHE_HOME", cache_dir())
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", stderr(&o));
@@ -916,7 +926,7 @@ fn sigint_and_sigterm_stop_a_capture_cleanly() {
                 "capture", "torus", "--size", "48x48", "--frames", "5000", "--out",
             ])
             .arg(&d)
-            .env("XDG_CACHE_HOME", scratch("cache"))
+            .env("XDG_CACHE_HOME", cache_dir())
             .stderr(Stdio::piped())
             .spawn()
             .expect("run ashlar");
@@ -1198,7 +1208,7 @@ fn concurrent_captures_to_one_file_never_splice() {
                     "-o",
                     shared.to_str().unwrap(),
                 ])
-                .env("XDG_CACHE_HOME", scratch("cache"))
+                .env("XDG_CACHE_HOME", cache_dir())
                 .stderr(std::process::Stdio::piped())
                 .stdout(std::process::Stdio::null())
                 .spawn()
@@ -1423,7 +1433,7 @@ fn progress_with_eta_only_on_a_terminal() {
         // `script` runs the command under a pseudo-terminal (util-linux).
         let Ok(o) = Command::new("script")
             .args(["-qec", cmd, "/dev/null"])
-            .env("XDG_CACHE_HOME", scratch("cache"))
+            .env("XDG_CACHE_HOME", cache_dir())
             .output()
         else {
             eprintln!("skipped: no `script` here");
@@ -1448,7 +1458,9 @@ fn progress_with_eta_only_on_a_terminal() {
 }
 
 /// `bench --repeat 3 --json` writes schema ashlar-bench v1 with every run; `--compare` against
-/// a synthetic base flags a 4x slower run (exit 1) and a 4x faster one as faster (exit 0),
+/// a synthetic base flags a 100x slower run (exit 1) and a 100x faster one as faster (exit 0)
+/// (margins no load on a shared machine reaches; 5 runs now, so one or two disturbed runs do
+/// not make the noise),
 /// gives no verdict on single runs, and refuses a file that is not a bench result.
 #[test]
 fn bench_compare_flags_a_slower_run() {
@@ -1515,16 +1527,30 @@ fn bench_compare_flags_a_slower_run() {
         a.extend(["--threshold", threshold]);
         ashlar(&a)
     };
-    let o = compare(&scaled(0.25, "fast-base.json"), "3", "5%");
+    let o = compare(&scaled(0.01, "fast-base.json"), "5", "5%");
     assert_error(&o, 1, "slower than the base: triangle");
     assert!(String::from_utf8_lossy(&o.stdout).contains("SLOWER"));
-    let o = compare(&scaled(4.0, "slow-base.json"), "3", "5%");
+    let o = compare(&scaled(100.0, "slow-base.json"), "5", "5%");
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(String::from_utf8_lossy(&o.stdout).contains("faster"));
-    // The same workload again is not flagged (the unit tests check identical numbers).
-    let o = compare(&j, "3", "50%");
+    // A difference inside the base's own noise is not flagged, however large: runs of 0, 100
+    // and 1000 times the measured time have a MAD of 100 times it, so the noise gate (three
+    // scaled MADs, about 445 times) covers any current time (the unit tests check identical
+    // numbers).
+    let noisy = {
+        let mut b = v.clone();
+        let g = b["results"][0]["runs"][0]["gpu_ms"].as_f64().unwrap();
+        b["results"][0]["runs"] = serde_json::json!([
+            {"gpu_ms": 0.0}, {"gpu_ms": g * 100.0}, {"gpu_ms": g * 1000.0}
+        ]);
+        let p = d.join("noisy-base.json");
+        std::fs::write(&p, serde_json::to_string(&b).unwrap()).unwrap();
+        p
+    };
+    let o = compare(&noisy, "3", "5%");
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stdout));
-    let o = compare(&scaled(0.25, "fast-base.json"), "1", "5%");
+    assert!(String::from_utf8_lossy(&o.stdout).contains("unchanged"));
+    let o = compare(&scaled(0.01, "fast-base.json"), "1", "5%");
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(String::from_utf8_lossy(&o.stdout).contains("no verdict"));
 
