@@ -166,13 +166,8 @@ pub fn bench_with_progress(
     let samples = fl.samples();
     let setup = fl.setup_passes().to_vec();
     let (warmup, timed) = frame_times(opts);
-    let stopped = || {
-        let signal = crate::capture::STOP.load(std::sync::atomic::Ordering::SeqCst);
-        (signal != 0).then(|| Error::Interrupted {
-            signal,
-            message: format!("interrupted: bench of '{}' stopped", info.name),
-        })
-    };
+    let what = format!("bench of '{}'", info.name);
+    let stopped = || crate::capture::stop_error(&what);
     let total = (warmup.len() + timed.len()) as u64;
     for (done, &t) in (1u64..).zip(&warmup) {
         if let Some(e) = stopped() {
@@ -238,6 +233,63 @@ pub fn bench_with_progress(
         setup,
         samples,
         rss,
+    })
+}
+
+/// One cold or warm start: a new [`Context`] (instance, device, pipeline cache read), the
+/// technique's frame loop (its pipelines, resources and set-up passes) and its first frame
+/// submitted and waited for, each timed on the host.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct FirstFrame {
+    pub context_ms: f64,
+    pub build_ms: f64,
+    pub frame_ms: f64,
+}
+
+impl FirstFrame {
+    /// From creating the context to the first frame's pixels.
+    pub fn total_ms(&self) -> f64 {
+        self.context_ms + self.build_ms + self.frame_ms
+    }
+}
+
+/// Times one start of `info` in this process, from [`Context::new`] to its first frame (t = 0)
+/// complete. Which caches are warm is the caller's choice: `ashlar bench --cold` runs this in
+/// fresh processes, with the driver's disk cache off and no pipeline-cache file for a cold
+/// start, and both kept from an earlier run for a warm one.
+pub fn first_frame(
+    ctx_opts: &crate::vk::ContextOptions,
+    info: &TechniqueInfo,
+    params: &Params,
+    extent: vk::Extent2D,
+    samples: u32,
+) -> Result<FirstFrame> {
+    let t0 = Instant::now();
+    let ctx = Context::new(ctx_opts)?;
+    let t1 = Instant::now();
+    let mut fl = FrameLoop::new_msaa(
+        &ctx,
+        info,
+        params,
+        extent,
+        FileFormat::Png.color_format(),
+        Readout::Off,
+        false,
+        samples,
+    )?;
+    let t2 = Instant::now();
+    fl.submit(0.0)?;
+    fl.finish()?;
+    let t3 = Instant::now();
+    drop(fl);
+    ctx.check_validation_if_enabled()?;
+    // What a warm start reads next time (a no-op where the options keep it in memory).
+    ctx.save_pipeline_cache();
+    let ms = |a: Instant, b: Instant| (b - a).as_secs_f64() * 1e3;
+    Ok(FirstFrame {
+        context_ms: ms(t0, t1),
+        build_ms: ms(t1, t2),
+        frame_ms: ms(t2, t3),
     })
 }
 

@@ -183,6 +183,15 @@ fn encoder_threads() -> usize {
 /// finishes and writes the frames in flight, and returns `Error::Interrupted`.
 pub static STOP: std::sync::atomic::AtomicI32 = std::sync::atomic::AtomicI32::new(0);
 
+/// `Error::Interrupted` ("interrupted: WHAT stopped") once [`STOP`] is set, else nothing.
+pub fn stop_error(what: &str) -> Option<Error> {
+    let signal = STOP.load(Ordering::SeqCst);
+    (signal != 0).then(|| Error::Interrupted {
+        signal,
+        message: format!("interrupted: {what} stopped"),
+    })
+}
+
 /// A frame to write: its pixels, its file, its frame number (1-based), its technique.
 type Job = (FrameImage, PathBuf, u32, &'static str);
 

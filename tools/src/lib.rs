@@ -1,6 +1,7 @@
 //! The `ashlar` command line as a library: its arguments (clap), the checks every argument
 //! gets before any device work, and the fuzz harnesses (`fuzz/` drives them with libFuzzer;
 //! `tests/fuzz_corpora.rs` replays their corpora on stable Rust).
+pub mod cold;
 pub mod fuzz;
 
 use clap::{Parser, Subcommand};
@@ -75,6 +76,9 @@ pub enum Command {
     },
     /// GPU benchmark: per-pass GPU time (median, p95), CPU recording time, frame time, frames/s.
     Bench(BenchArgs),
+    /// One start timed, printed as a JSON line (what `bench --cold` runs).
+    #[command(hide = true)]
+    FirstFrame(FirstFrameArgs),
 }
 
 #[derive(clap::Args)]
@@ -144,9 +148,9 @@ pub struct BenchArgs {
     )]
     pub soak_limit: f64,
     /// Run the whole set this many times, alternating techniques (medians over runs; MAD as
-    /// the noise). `--compare` needs at least 3.
-    #[arg(long, default_value_t = 1, allow_negative_numbers = true)]
-    pub repeat: u32,
+    /// the noise). `--compare` needs at least 3. Default 1; with `--cold`, 3 pairs of starts.
+    #[arg(long, allow_negative_numbers = true)]
+    pub repeat: Option<u32>,
     /// Also write the results as CSV to this file.
     #[arg(long)]
     pub csv: Option<PathBuf>,
@@ -158,6 +162,23 @@ pub struct BenchArgs {
     /// also exceed the runs' noise.
     #[arg(long, default_value = "5%")]
     pub threshold: String,
+    /// First-frame time (device, pipelines and set-up, first frame) of a cold start, every
+    /// cache empty, against a warm one, each start a fresh process; prints the warm/cold ratio.
+    #[arg(long, conflicts_with_all = ["soak", "compare", "csv"])]
+    pub cold: bool,
+}
+
+/// `first-frame`, which `bench --cold` runs in a fresh process for every start.
+#[derive(clap::Args)]
+pub struct FirstFrameArgs {
+    pub name: String,
+    #[arg(long, default_value = "1920x1080")]
+    pub size: String,
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub sets: Vec<String>,
+    /// Read and write no pipeline-cache file (a cold start).
+    #[arg(long)]
+    pub no_cache_file: bool,
 }
 
 #[derive(Subcommand)]
@@ -343,8 +364,10 @@ pub fn bench_plan(a: &BenchArgs, samples: u32) -> Result<BenchPlan, Failure> {
         csv,
         compare,
         threshold,
+        cold,
     } = a;
     let (all, frames, warmup, soak, soak_limit) = (*all, *frames, *warmup, *soak, *soak_limit);
+    let repeat = &repeat.unwrap_or(if *cold { 3 } else { 1 });
     if !(1..=MAX_REPEAT).contains(repeat) {
         return Err(Failure::Usage(format!(
             "--repeat {repeat}: expected 1 to {MAX_REPEAT}"
@@ -460,5 +483,6 @@ pub fn check(cli: &Cli) -> Result<(), Failure> {
         Command::Capture(args) => capture_plan(args, cli.msaa).map(drop),
         Command::Explain { name, size, sets } => explain_plan(name, size, sets).map(drop),
         Command::Bench(args) => bench_plan(args, cli.msaa).map(drop),
+        Command::FirstFrame(a) => explain_plan(&a.name, &a.size, &a.sets).map(drop),
     }
 }

@@ -33,18 +33,22 @@ macro_rules! outp {
     };
 }
 
-fn context(cli: &Cli) -> Result<Context, Failure> {
+fn context_options(cli: &Cli) -> Result<ContextOptions, Failure> {
     let allocator: AllocatorKind = cli
         .allocator
         .parse()
         .map_err(|e: Error| Failure::Usage(e.to_string()))?;
-    Ok(Context::new(&ContextOptions {
+    Ok(ContextOptions {
         validation: cli.validation,
         device: cli.device.clone(),
         allocator,
         shader_dir: cli.shader_dir.clone(),
         no_pipeline_cache_file: false,
-    })?)
+    })
+}
+
+fn context(cli: &Cli) -> Result<Context, Failure> {
+    Ok(Context::new(&context_options(cli)?)?)
 }
 
 fn kind_json(k: ParamKind) -> serde_json::Value {
@@ -281,6 +285,18 @@ fn run(cli: &Cli) -> Result<(), Failure> {
             outp!("{}", renderer::vk::passes::explain(&seams));
             Ok(())
         }
+        Command::FirstFrame(a) => {
+            let (info, extent, params) = tools::explain_plan(&a.name, &a.size, &a.sets)?;
+            let mut opts = context_options(cli)?;
+            opts.no_pipeline_cache_file = a.no_cache_file;
+            let f = renderer::bench::first_frame(&opts, info, &params, extent, cli.msaa)?;
+            out!("{}", tools::cold::first_frame_line(&f));
+            Ok(())
+        }
+        Command::Bench(args) if args.cold => {
+            let plan = tools::bench_plan(args, cli.msaa)?;
+            bench_cold(cli, args, &plan)
+        }
         Command::Bench(args) => {
             let plan = tools::bench_plan(args, cli.msaa)?;
             let opts = &plan.opts;
@@ -423,6 +439,115 @@ fn shaders(cli: &Cli, what: &Shaders) -> Result<(), Failure> {
     }
 }
 
+/// `bench --cold`: per technique, a priming start and `plan.repeat` cold/warm pairs of
+/// `first-frame` processes (tools::cold), their medians and the warm/cold ratio.
+fn bench_cold(cli: &Cli, args: &tools::BenchArgs, plan: &tools::BenchPlan) -> Result<(), Failure> {
+    use tools::cold::{measure, Start, CACHES_NOTE};
+    let exe = std::env::current_exe()
+        .map_err(|e| Failure::Runtime(format!("cannot find the ashlar executable: {e}")))?;
+    let (_, devices) = renderer::vk::enumerate_devices(cli.device.as_deref())?;
+    let dev = devices.iter().find(|d| d.selected);
+    let extent = plan.opts.extent;
+    let size = format!("{}x{}", extent.width, extent.height);
+    out!(
+        "device: {}  driver: {}  size: {size}  msaa: {}  starts: 1 priming + {} cold/warm pairs",
+        dev.map_or("?", |d| d.name.as_str()),
+        dev.map_or("?", |d| d.driver_name.as_str()),
+        cli.msaa,
+        plan.repeat
+    );
+    out!("caches: {CACHES_NOTE}");
+    out!(
+        "{:<16} {:<5} {:>10} {:>10} {:>10} {:>10} {:>10} {:>12}",
+        "technique",
+        "start",
+        "device",
+        "build",
+        "frame",
+        "total",
+        "warm/cold",
+        "w/c no dev"
+    );
+    let mut global: Vec<std::ffi::OsString> =
+        vec!["--allocator".into(), cli.allocator.clone().into()];
+    global.extend(["--msaa".into(), cli.msaa.to_string().into()]);
+    if let Some(d) = &cli.device {
+        global.extend(["--device".into(), d.into()]);
+    }
+    if let Some(d) = &cli.shader_dir {
+        global.extend(["--shader-dir".into(), d.clone().into_os_string()]);
+    }
+    if cli.validation {
+        global.push("--validation".into());
+    }
+    let sets = tools::sets(&args.sets)?;
+    let mut results = Vec::new();
+    for t in &plan.techniques {
+        let mut a = global.clone();
+        a.extend([t.name.into(), "--size".into(), size.clone().into()]);
+        for (k, v) in &sets {
+            if plan.techniques.len() == 1 || t.params.iter().any(|p| p.name == k) {
+                a.extend(["--set".into(), format!("{k}={v}").into()]);
+            }
+        }
+        let mut progress = Progress::new();
+        let r = measure(&exe, t.name, &a, plan.repeat, &mut |d, n| {
+            progress.show(d, n, t.name)
+        })?;
+        for kind in [Start::Cold, Start::Warm] {
+            let m = r.median(kind);
+            let ratio = match kind {
+                Start::Warm => format!("{:>9.2}x {:>11.2}x", r.ratio(), r.ratio_after_device()),
+                Start::Cold => String::new(),
+            };
+            out!(
+                "{:<16} {:<5} {:>8.1}ms {:>8.1}ms {:>8.1}ms {:>8.1}ms {ratio}",
+                t.name,
+                if kind == Start::Cold { "cold" } else { "warm" },
+                m.context_ms,
+                m.build_ms,
+                m.frame_ms,
+                m.total_ms()
+            );
+        }
+        results.push(r);
+    }
+    if results.len() > 1 {
+        out!(
+            "median over {} techniques: warm/cold {:.2}x, without the device's creation {:.2}x",
+            results.len(),
+            median_of(results.iter().map(|r| r.ratio())),
+            median_of(results.iter().map(|r| r.ratio_after_device()))
+        );
+    }
+    out!("device: instance and device creation (the loader and driver libraries; no cache applies); build: pipelines, resources and set-up passes; frame: the first frame, where lavapipe compiles its shaders' machine code");
+    if let Some(path) = &args.json {
+        let part = |f: renderer::bench::FirstFrame| json!({"context_ms": f.context_ms, "build_ms": f.build_ms, "frame_ms": f.frame_ms, "total_ms": f.total_ms()});
+        let doc = json!({
+            "schema": "ashlar-first-frame", "version": 1,
+            "ashlar": env!("CARGO_PKG_VERSION"), "git": env!("ASHLAR_GIT_DESCRIBE"),
+            "device": dev.map(|d| d.name.clone()), "driver": dev.map(|d| d.driver_name.clone()),
+            "driver_info": dev.map(|d| d.driver_info.clone()),
+            "width": extent.width, "height": extent.height, "msaa": cli.msaa, "pairs": plan.repeat,
+            "caches": CACHES_NOTE,
+            "results": results.iter().map(|r| json!({
+                "name": r.name,
+                "cold": part(r.median(Start::Cold)), "warm": part(r.median(Start::Warm)),
+                "ratio": r.ratio(), "ratio_after_device": r.ratio_after_device(),
+                "cold_runs": r.cold.iter().map(|f| f.total_ms()).collect::<Vec<_>>(),
+                "warm_runs": r.warm.iter().map(|f| f.total_ms()).collect::<Vec<_>>(),
+            })).collect::<Vec<_>>(),
+        });
+        renderer::files::write_bytes_atomic(
+            path,
+            serde_json::to_string_pretty(&doc)
+                .unwrap_or_default()
+                .as_bytes(),
+        )?;
+    }
+    Ok(())
+}
+
 /// One run's rows of the bench table.
 fn bench_rows(r: &renderer::bench::BenchReport) -> Result<(), Failure> {
     for pass in &r.setup {
@@ -515,7 +640,7 @@ fn bench_json(
         "allocator": format!("{:?}", ctx.allocator_kind()),
         "width": runs.first().and_then(|r| r.last()).map(|r| r.extent.width),
         "height": runs.first().and_then(|r| r.last()).map(|r| r.extent.height),
-        "frames": args.frames, "warmup": args.warmup, "repeat": args.repeat, "msaa": msaa,
+        "frames": args.frames, "warmup": args.warmup, "repeat": runs.first().map_or(0, Vec::len), "msaa": msaa,
         "results": results,
     })
 }

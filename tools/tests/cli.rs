@@ -1563,3 +1563,79 @@ fn bench_compare_flags_a_slower_run() {
     assert_error(&compare(&j, "3", "five"), 2, "--threshold five");
     assert_error(&compare(&j, "0", "5%"), 2, "--repeat 0");
 }
+
+/// `bench --cold`: cold and warm starts in fresh processes, their parts and the ratio; the JSON;
+/// the caches it fills live in a private folder that is removed, so the user's cache folder is
+/// neither read nor written.
+#[test]
+fn bench_cold_times_cold_and_warm_starts_in_private_caches() {
+    let dir = scratch("bench-cold");
+    let user_cache = dir.join("user-cache");
+    std::fs::create_dir_all(&user_cache).expect("user cache");
+    let json = dir.join("cold.json");
+    let child = Command::new(env!("CARGO_BIN_EXE_ashlar"))
+        .args(["bench", "--cold", "triangle", "curves", "--size", "32x32"])
+        .args(["--repeat", "1", "--json"])
+        .arg(&json)
+        .env("XDG_CACHE_HOME", &user_cache)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("run ashlar");
+    let private = format!("ashlar-cold-{}-", child.id());
+    let o = child.wait_with_output().expect("wait");
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{}\n{out}", stderr(&o));
+    for name in ["triangle", "curves"] {
+        for start in ["cold", "warm"] {
+            assert!(
+                out.lines()
+                    .any(|l| l.starts_with(name) && l.contains(start)),
+                "{name} {start}: {out}"
+            );
+        }
+    }
+    assert!(out.contains("MESA_SHADER_CACHE_DISABLE=true"), "{out}");
+    assert!(out.contains("median over 2 techniques"), "{out}");
+    let doc: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(&json).expect("json")).expect("valid json");
+    assert_eq!(doc["schema"], "ashlar-first-frame");
+    assert_eq!(doc["version"], 1);
+    let results = doc["results"].as_array().expect("results");
+    assert_eq!(results.len(), 2);
+    for r in results {
+        for part in ["cold", "warm"] {
+            let p = &r[part];
+            let sum = ["context_ms", "build_ms", "frame_ms"]
+                .iter()
+                .map(|k| p[k].as_f64().expect("part"))
+                .sum::<f64>();
+            let total = p["total_ms"].as_f64().expect("total");
+            assert!(total > 0.0 && (sum - total).abs() < 1e-6 * total, "{r}");
+        }
+        let ratio = r["ratio"].as_f64().expect("ratio");
+        let (c, w) = (
+            r["cold"]["total_ms"].as_f64().unwrap_or(0.0),
+            r["warm"]["total_ms"].as_f64().unwrap_or(0.0),
+        );
+        // One pair: the ratio is of the two starts.
+        assert!((ratio - w / c).abs() < 1e-9, "{r}");
+    }
+    assert!(
+        no_files_left(&user_cache).is_empty(),
+        "the user's cache was written: {:?}",
+        no_files_left(&user_cache)
+    );
+    let leftover: Vec<_> = no_files_left(&std::env::temp_dir())
+        .into_iter()
+        .filter(|p| {
+            p.file_name()
+                .and_then(|n| n.to_str())
+                .is_some_and(|n| n.starts_with(&private))
+        })
+        .collect();
+    assert!(leftover.is_empty(), "{leftover:?}");
+    // --cold with --compare, --soak or --csv is a usage error.
+    let o = ashlar(&["bench", "--cold", "triangle", "--soak"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+}
