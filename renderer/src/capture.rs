@@ -33,6 +33,8 @@ pub struct CaptureOptions {
     pub output: Output,
     /// Write `index.html` (a contact sheet) into the output directory.
     pub contact_sheet: bool,
+    /// Bench figures the contact sheet shows beside each technique (`capture --bench FILE`).
+    pub bench: Vec<crate::compare::BaseEntry>,
     /// How frames reach the host (`Auto`: in place on unified memory, else a copy).
     pub readout: Readout,
     /// Also write each frame's depth buffer (0..1, replicated into RGB) as `*-depth.exr`.
@@ -55,6 +57,7 @@ impl Default for CaptureOptions {
             format: FileFormat::Png,
             output: Output::Dir(PathBuf::from("captures")),
             contact_sheet: false,
+            bench: Vec::new(),
             readout: Readout::Auto,
             depth: false,
             samples: 1,
@@ -600,10 +603,33 @@ pub fn capture(
     }
     result?;
     if opts.contact_sheet {
-        write_contact_sheet(&dir, &records, ctx)?;
+        write_contact_sheet(&dir, &records, ctx, &opts.bench)?;
     }
     ctx.save_pipeline_cache();
     Ok(records)
+}
+
+/// One technique's bench figures for the contact sheet.
+fn bench_figures(b: &crate::compare::BaseEntry) -> String {
+    let ms = |v: Option<f64>| v.map_or("?".to_string(), |v| format!("{v:.3} ms"));
+    let mut s = format!(
+        "<span class=\"b\"><br>bench {}×{}: GPU {} (p95 {}) · CPU record {} · {} frames/s",
+        b.width,
+        b.height,
+        ms(b.gpu_median_ms),
+        ms(b.gpu_p95_ms),
+        ms(b.cpu_record_ms),
+        b.fps.map_or("?".to_string(), |f| format!("{f:.1}"))
+    );
+    if !b.passes.is_empty() {
+        let passes: Vec<String> = b
+            .passes
+            .iter()
+            .map(|(n, v)| format!("{} {v:.3} ms", html_escape(n)))
+            .collect();
+        s += &format!("<br>passes: {}", passes.join(", "));
+    }
+    s + "</span>"
 }
 
 fn html_escape(s: &str) -> String {
@@ -614,11 +640,17 @@ fn html_escape(s: &str) -> String {
 }
 
 /// `index.html`: every capture with its name, book section, size and render time.
-pub fn write_contact_sheet(dir: &Path, records: &[CaptureRecord], ctx: &Context) -> Result<()> {
+/// With `bench` (a bench JSON's entries), each technique's figures from it too.
+pub fn write_contact_sheet(
+    dir: &Path,
+    records: &[CaptureRecord],
+    ctx: &Context,
+    bench: &[crate::compare::BaseEntry],
+) -> Result<()> {
     let mut html = String::from(
         "<!doctype html>\n<html><head><meta charset=\"utf-8\"><title>ashlar gallery</title>\n<style>\
 body{font-family:sans-serif;background:#222;color:#eee}figure{display:inline-block;margin:8px;vertical-align:top;width:272px}\
-img{width:256px;height:auto;border:1px solid #555;background:#000}figcaption{font-size:13px}.s{color:#9cf}.d{color:#aaa}\
+img{width:256px;height:auto;border:1px solid #555;background:#000}figcaption{font-size:13px}.s{color:#9cf}.d{color:#aaa}.b{font-size:12px;color:#fc9}\
 </style></head><body>\n",
     );
     html.push_str(&format!(
@@ -647,7 +679,7 @@ img{width:256px;height:auto;border:1px solid #555;background:#000}figcaption{fon
             )
         };
         html.push_str(&format!(
-            "<figure>{img}<figcaption><b>{}</b> <span class=\"s\">§{}</span><br>{}×{} · GPU {:.2} ms/frame · {} frame(s) in {:.0} ms<br><span class=\"d\">{}</span></figcaption></figure>\n",
+            "<figure>{img}<figcaption><b>{}</b> <span class=\"s\">§{}</span><br>{}×{} · GPU {:.2} ms/frame · {} frame(s) in {:.0} ms<br><span class=\"d\">{}</span>{}</figcaption></figure>\n",
             html_escape(r.name),
             html_escape(r.section),
             r.extent.width,
@@ -655,7 +687,12 @@ img{width:256px;height:auto;border:1px solid #555;background:#000}figcaption{fon
             r.gpu_ms,
             r.frames,
             r.wall_ms,
-            html_escape(r.description)
+            html_escape(r.description),
+            bench
+                .iter()
+                .find(|b| b.name == r.name)
+                .map(bench_figures)
+                .unwrap_or_default()
         ));
         if let Some(text) = &r.report {
             html.push_str(&format!("<pre>{}</pre>\n", html_escape(text)));

@@ -82,13 +82,25 @@ pub struct BaseEntry {
     pub runs_gpu_ms: Vec<f64>,
     pub width: u64,
     pub height: u64,
+    /// The summaries the file gives (the contact sheet shows them); absent ones are `None`.
+    pub gpu_median_ms: Option<f64>,
+    pub gpu_p95_ms: Option<f64>,
+    pub cpu_record_ms: Option<f64>,
+    pub fps: Option<f64>,
+    /// Each pass's median GPU time, ms.
+    pub passes: Vec<(String, f64)>,
 }
 
 /// Reads a bench JSON written by `ashlar bench --json` (schema [`SCHEMA`] version
 /// [`SCHEMA_VERSION`], at most [`MAX_BASE_BYTES`]).
 pub fn read_base(path: &Path) -> Result<Vec<BaseEntry>> {
+    read_bench_file(path, "--compare")
+}
+
+/// [`read_base`], naming `flag` in its errors.
+pub fn read_bench_file(path: &Path, flag: &str) -> Result<Vec<BaseEntry>> {
     use std::io::Read;
-    let bad = |m: String| Error::Parameter(format!("--compare {}: {m}", path.display()));
+    let bad = |m: String| Error::Parameter(format!("{flag} {}: {m}", path.display()));
     let mut text = String::new();
     std::fs::File::open(path)
         .and_then(|f| f.take(MAX_BASE_BYTES + 1).read_to_string(&mut text))
@@ -134,11 +146,30 @@ pub fn parse_base(text: &str) -> std::result::Result<Vec<BaseEntry>, String> {
                         .ok_or_else(|| format!("{name}: a run without a gpu_ms number"))
                 })
                 .collect::<std::result::Result<Vec<f64>, String>>()?;
+            let num = |v: &serde_json::Value| v.as_f64().filter(|x| x.is_finite() && *x >= 0.0);
+            let passes = r["passes"]
+                .as_array()
+                .map(|ps| {
+                    ps.iter()
+                        .filter_map(|p| {
+                            Some((
+                                p["name"].as_str()?.to_string(),
+                                num(&p["gpu_ms"]["median"])?,
+                            ))
+                        })
+                        .collect()
+                })
+                .unwrap_or_default();
             Ok(BaseEntry {
                 name,
                 runs_gpu_ms,
                 width: r["width"].as_u64().unwrap_or(0),
                 height: r["height"].as_u64().unwrap_or(0),
+                gpu_median_ms: num(&r["gpu_ms"]["median"]),
+                gpu_p95_ms: num(&r["gpu_ms"]["p95"]),
+                cpu_record_ms: num(&r["cpu_record_ms"]["median"]),
+                fps: num(&r["fps"]),
+                passes,
             })
         })
         .collect()
@@ -178,6 +209,17 @@ mod tests {
         let b = parse_base(ok).unwrap();
         assert_eq!(b[0].name, "torus");
         assert_eq!(b[0].runs_gpu_ms, [1.5, 1.6]);
+        assert_eq!((b[0].gpu_median_ms, b[0].fps), (None, None));
+        let full = ok.replace(
+            r#""runs":"#,
+            r#""gpu_ms":{"median":1.55,"p95":1.7},"cpu_record_ms":{"median":0.02},"fps":600.5,"passes":[{"name":"shade","gpu_ms":{"median":1.5}}],"runs":"#,
+        );
+        let f = &parse_base(&full).unwrap()[0];
+        assert_eq!(
+            (f.gpu_median_ms, f.gpu_p95_ms, f.cpu_record_ms, f.fps),
+            (Some(1.55), Some(1.7), Some(0.02), Some(600.5))
+        );
+        assert_eq!(f.passes, [("shade".to_string(), 1.5)]);
         assert!(parse_base("[]").unwrap_err().contains("schema"));
         assert!(parse_base(&ok.replace("\"version\":1", "\"version\":2"))
             .unwrap_err()

@@ -3,6 +3,7 @@
 //! `tests/fuzz_corpora.rs` replays their corpora on stable Rust).
 pub mod cold;
 pub mod fuzz;
+pub mod plot;
 
 use clap::{Parser, Subcommand};
 use renderer::bench::BenchOptions;
@@ -116,6 +117,9 @@ pub struct CaptureArgs {
     /// Also write each frame's depth buffer (0..1, in R, G and B) as NAME-depth.exr.
     #[arg(long)]
     pub depth: bool,
+    /// A `bench --json` file: the contact sheet (`--all`) shows each technique's figures from it.
+    #[arg(long, value_name = "BENCH.json")]
+    pub bench: Option<PathBuf>,
 }
 
 #[derive(clap::Args)]
@@ -164,8 +168,12 @@ pub struct BenchArgs {
     pub threshold: String,
     /// First-frame time (device, pipelines and set-up, first frame) of a cold start, every
     /// cache empty, against a warm one, each start a fresh process; prints the warm/cold ratio.
-    #[arg(long, conflicts_with_all = ["soak", "compare", "csv"])]
+    #[arg(long, conflicts_with_all = ["soak", "compare", "csv", "plot"])]
     pub cold: bool,
+    /// Also draw the results as an SVG bar chart: per technique its GPU frame time stacked
+    /// from its passes, with a whisker to the p95 (medians over runs).
+    #[arg(long, value_name = "OUT.svg")]
+    pub plot: Option<PathBuf>,
 }
 
 /// `first-frame`, which `bench --cold` runs in a fresh process for every start.
@@ -311,6 +319,7 @@ pub fn capture_plan(
         out,
         readout,
         depth,
+        bench,
     } = a;
     let (all, time, frames, fps, depth) = (*all, *time, *frames, *fps, *depth);
     let techniques = capture::resolve(names, all)?;
@@ -324,6 +333,11 @@ pub fn capture_plan(
             )))
         }
     };
+    if bench.is_some() && !all {
+        return Err(Failure::Usage(
+            "--bench shows bench figures on the contact sheet, which only --all writes".into(),
+        ));
+    }
     let format = file_format(format.as_deref(), output.as_deref())?;
     let output = match (output, out) {
         (Some(o), _) => Output::File(o.clone()),
@@ -339,6 +353,10 @@ pub fn capture_plan(
         format,
         output,
         contact_sheet: all,
+        bench: match bench {
+            Some(p) => renderer::compare::read_bench_file(p, "--bench")?,
+            None => Vec::new(),
+        },
         readout,
         depth,
         samples,
@@ -365,6 +383,7 @@ pub fn bench_plan(a: &BenchArgs, samples: u32) -> Result<BenchPlan, Failure> {
         compare,
         threshold,
         cold,
+        plot,
     } = a;
     let (all, frames, warmup, soak, soak_limit) = (*all, *frames, *warmup, *soak, *soak_limit);
     let repeat = &repeat.unwrap_or(if *cold { 3 } else { 1 });
@@ -402,7 +421,7 @@ pub fn bench_plan(a: &BenchArgs, samples: u32) -> Result<BenchPlan, Failure> {
     }
     let extent = parse_size(size)?;
     let sets = sets(raw_sets)?;
-    for (flag, path) in [("--json", json), ("--csv", csv)] {
+    for (flag, path) in [("--json", json), ("--csv", csv), ("--plot", plot)] {
         if let Some(dir) = path.as_deref().and_then(|p| p.parent()) {
             if !dir.as_os_str().is_empty() && !dir.is_dir() {
                 return Err(Failure::Usage(format!(

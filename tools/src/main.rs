@@ -351,6 +351,18 @@ fn run(cli: &Cli) -> Result<(), Failure> {
             if let Some(path) = &args.csv {
                 renderer::files::write_bytes_atomic(path, bench_csv(&runs).as_bytes())?;
             }
+            if let Some(path) = &args.plot {
+                let title = format!(
+                    "ashlar bench: {}, {}x{}, {} run(s)",
+                    ctx.device_name(),
+                    extent.width,
+                    extent.height,
+                    plan.repeat
+                );
+                let svg = tools::plot::bench_svg(&plot_rows(&runs), &title)
+                    .map_err(|e| Failure::Runtime(format!("--plot: {e}")))?;
+                renderer::files::write_bytes_atomic(path, svg.as_bytes())?;
+            }
             if args.soak {
                 let last: Vec<_> = runs.iter().filter_map(|r| r.last().cloned()).collect();
                 soak_report(&last, args.frames, args.soak_limit)?;
@@ -643,6 +655,32 @@ fn bench_json(
         "frames": args.frames, "warmup": args.warmup, "repeat": runs.first().map_or(0, Vec::len), "msaa": msaa,
         "results": results,
     })
+}
+
+/// `--plot`'s bars: medians over runs of each technique's frame, p95 and passes.
+fn plot_rows(runs: &[Vec<renderer::bench::BenchReport>]) -> Vec<tools::plot::PlotRow> {
+    runs.iter()
+        .filter_map(|rs| {
+            let r = rs.last()?;
+            Some(tools::plot::PlotRow {
+                name: r.name.to_string(),
+                median: median_of(rs.iter().map(|x| x.gpu_ms.median)),
+                p95: median_of(rs.iter().map(|x| x.gpu_ms.p95)),
+                passes: r
+                    .passes
+                    .iter()
+                    .enumerate()
+                    .map(|(i, p)| {
+                        let ms = rs
+                            .iter()
+                            .filter_map(|x| x.passes.get(i))
+                            .map(|q| q.gpu_ms.median);
+                        (p.name.clone(), median_of(ms))
+                    })
+                    .collect(),
+            })
+        })
+        .collect()
 }
 
 /// One row a pass and a `(frame)` row a technique; times are medians over runs.

@@ -207,6 +207,15 @@ fn capture_writes_png_exr_and_sequences_deterministically() {
 #[test]
 fn capture_all_writes_the_contact_sheet() {
     let d = scratch("all");
+    // Bench figures to show (a bench JSON as `bench --json` writes it, numbers made up).
+    let bench = d.join("bench.json");
+    std::fs::write(
+        &bench,
+        r#"{"schema":"ashlar-bench","version":1,"results":[{"name":"triangle","width":640,"height":480,
+        "gpu_ms":{"median":1.234,"p95":2.5,"min":1.0},"cpu_record_ms":{"median":0.0625},"fps":321.5,
+        "passes":[{"name":"draw","gpu_ms":{"median":1.125}}],"runs":[{"gpu_ms":1.234}]}]}"#,
+    )
+    .unwrap();
     let o = ashlar(&[
         "capture",
         "--all",
@@ -214,9 +223,30 @@ fn capture_all_writes_the_contact_sheet() {
         "32x32",
         "--out",
         d.to_str().unwrap(),
+        "--bench",
+        bench.to_str().unwrap(),
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let html = std::fs::read_to_string(d.join("index.html")).unwrap();
+    assert!(
+        html.contains(
+            "bench 640×480: GPU 1.234 ms (p95 2.500 ms) · CPU record 0.062 ms · 321.5 frames/s"
+        ) && html.contains("passes: draw 1.125 ms"),
+        "{html}"
+    );
+    assert_eq!(html.matches("bench 640×480").count(), 1, "{html}");
+    // --bench needs the contact sheet, and a bad file is a usage error naming it.
+    assert_error(
+        &ashlar(&["capture", "triangle", "--bench", bench.to_str().unwrap()]),
+        2,
+        "--bench",
+    );
+    let not_bench = d.join("triangle.png");
+    assert_error(
+        &ashlar(&["capture", "--all", "--bench", not_bench.to_str().unwrap()]),
+        2,
+        "--bench",
+    );
     for t in [
         "triangle",
         "interpolation",
@@ -1638,4 +1668,52 @@ fn bench_cold_times_cold_and_warm_starts_in_private_caches() {
     // --cold with --compare, --soak or --csv is a usage error.
     let o = ashlar(&["bench", "--cold", "triangle", "--soak"]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+}
+
+/// `bench --plot`: a well-formed SVG with a bar (and a label) per technique and a rectangle a
+/// pass in the pass's legend colour.
+#[test]
+fn bench_plot_writes_a_valid_svg() {
+    let d = scratch("bench-plot");
+    let svg_path = d.join("bench.svg");
+    let o = ashlar(&[
+        "bench",
+        "triangle",
+        "deferred",
+        "--size",
+        "32x32",
+        "--frames",
+        "3",
+        "--warmup",
+        "0",
+        "--plot",
+        svg_path.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(&svg_path).expect("svg written");
+    let doc = roxmltree::Document::parse(&text).expect("well-formed XML");
+    let root = doc.root_element();
+    assert_eq!(root.tag_name().name(), "svg");
+    let texts: Vec<String> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("text"))
+        .filter_map(|n| n.text().map(str::to_string))
+        .collect();
+    // Names, passes (deferred's gbuffer and lighting), the axis.
+    for want in ["triangle", "deferred", "gbuffer", "lighting"] {
+        assert!(
+            texts.iter().any(|t| t.trim() == want),
+            "{want} not in {texts:?}"
+        );
+    }
+    assert!(
+        texts.iter().any(|t| t.contains("GPU frame time")),
+        "{texts:?}"
+    );
+    let rects = doc.descendants().filter(|n| n.has_tag_name("rect")).count();
+    // Background, plot area, 3 pass segments, 3 legend swatches, the legend box at least.
+    assert!(rects >= 7, "{rects} rects");
+    // A --plot path in a missing folder is refused before the bench runs.
+    let o = ashlar(&["bench", "triangle", "--plot", "/nonexistent-dir/x.svg"]);
+    assert_error(&o, 2, "--plot");
 }
