@@ -88,6 +88,17 @@ pub struct BenchReport {
     /// Soak only: (timed frames completed, resident set size in bytes), from frame 0 (after
     /// the warm-up) to the last frame.
     pub rss: Vec<(u32, u64)>,
+    /// The objects a frame draws, for a technique that measures draw calls
+    /// ([`crate::technique::Technique::draws_per_frame`]).
+    pub draws: Option<u64>,
+}
+
+impl BenchReport {
+    /// Median CPU recording time per draw, µs, where the technique counts its draws.
+    pub fn record_us_per_draw(&self) -> Option<f64> {
+        let n = self.draws.filter(|&n| n > 0)?;
+        Some(self.cpu_record_ms.median * 1e3 / n as f64)
+    }
 }
 
 impl BenchReport {
@@ -164,6 +175,7 @@ pub fn bench_with_progress(
         opts.samples,
     )?;
     let samples = fl.samples();
+    let draws = fl.draws_per_frame();
     let setup = fl.setup_passes().to_vec();
     let (warmup, timed) = frame_times(opts);
     let what = format!("bench of '{}'", info.name);
@@ -233,6 +245,7 @@ pub fn bench_with_progress(
         setup,
         samples,
         rss,
+        draws,
     })
 }
 

@@ -465,6 +465,11 @@ impl FrameLoop {
         self.technique.results()
     }
 
+    /// [`Technique::draws_per_frame`].
+    pub fn draws_per_frame(&self) -> Option<u64> {
+        self.technique.draws_per_frame()
+    }
+
     /// Samples per pixel the technique's output pass uses (1 where `--msaa` does not apply).
     pub fn samples(&self) -> u32 {
         self.samples

@@ -304,6 +304,12 @@ pub trait Technique {
     fn results(&self) -> Option<serde_json::Value> {
         None
     }
+
+    /// The objects a frame draws, where the technique measures draw-call cost: the bench then
+    /// reports the CPU recording time per draw.
+    fn draws_per_frame(&self) -> Option<u64> {
+        None
+    }
 }
 
 /// Whether a technique's output pass can be multisampled (`--msaa 2|4|8`).

@@ -589,6 +589,14 @@ fn bench_rows(r: &renderer::bench::BenchReport) -> Result<(), Failure> {
         r.wall_ms_per_frame,
         r.fps
     );
+    if let (Some(us), Some(n)) = (r.record_us_per_draw(), r.draws) {
+        out!(
+            "{:<16} {:<12} {:>8.3}µs CPU record per draw ({n} draws a frame)",
+            r.name,
+            "(per draw)",
+            us
+        );
+    }
     Ok(())
 }
 
@@ -626,6 +634,8 @@ fn bench_json(
                 "cpu_record_ms": over_runs(rs.iter().map(|x| x.cpu_record_ms)),
                 "wall_ms_per_frame": median_of(rs.iter().map(|x| x.wall_ms_per_frame)),
                 "fps": median_of(rs.iter().map(|x| x.fps)),
+                "draws": r.draws,
+                "cpu_record_us_per_draw": r.draws.map(|_| median_of(rs.iter().filter_map(|x| x.record_us_per_draw()))),
                 "runs": rs.iter().map(|x| json!({
                     "gpu_ms": x.gpu_ms.median, "cpu_record_ms": x.cpu_record_ms.median,
                     "wall_ms_per_frame": x.wall_ms_per_frame,

@@ -48,6 +48,9 @@ pub struct Features {
     /// Geometry shaders may emit to more than one vertex stream for transform feedback
     /// (VkPhysicalDeviceTransformFeedbackFeaturesEXT::geometryStreams).
     pub geometry_streams: bool,
+    /// Indirect draws may start at an instance other than 0 (drawIndirectFirstInstance): the
+    /// draw-call technique's indirect mode selects each object's data by its instance index.
+    pub draw_indirect_first_instance: bool,
 }
 
 /// One optional device feature, as a technique declares it needs it.
@@ -64,6 +67,7 @@ pub enum Feature {
     VertexPipelineStores,
     FragmentStores,
     GeometryStreams,
+    DrawIndirectFirstInstance,
 }
 
 impl Feature {
@@ -81,6 +85,7 @@ impl Feature {
             Feature::VertexPipelineStores => "vertexPipelineStoresAndAtomics",
             Feature::FragmentStores => "fragmentStoresAndAtomics",
             Feature::GeometryStreams => "geometryStreams",
+            Feature::DrawIndirectFirstInstance => "drawIndirectFirstInstance",
         }
     }
 }
@@ -100,6 +105,7 @@ impl Features {
             Feature::VertexPipelineStores => self.vertex_pipeline_stores,
             Feature::FragmentStores => self.fragment_stores,
             Feature::GeometryStreams => self.geometry_streams,
+            Feature::DrawIndirectFirstInstance => self.draw_indirect_first_instance,
         }
     }
 
@@ -126,6 +132,10 @@ impl Features {
         let mut all = self.list().to_vec();
         all.push(("fragmentStoresAndAtomics", self.fragment_stores));
         all.push(("geometryStreams", self.geometry_streams));
+        all.push((
+            "drawIndirectFirstInstance",
+            self.draw_indirect_first_instance,
+        ));
         all
     }
 }
@@ -402,6 +412,7 @@ fn query_features(instance: &ash::Instance, physical: vk::PhysicalDevice) -> (Fe
                 && xfb.transform_feedback == vk::TRUE
                 && xfb.geometry_streams == vk::TRUE
                 && base.geometry_shader == vk::TRUE,
+            draw_indirect_first_instance: base.draw_indirect_first_instance == vk::TRUE,
         },
         v12.timeline_semaphore == vk::TRUE,
     )
@@ -718,6 +729,7 @@ impl Context {
             .sampler_anisotropy(features.sampler_anisotropy)
             .pipeline_statistics_query(features.pipeline_statistics_query)
             .multi_draw_indirect(features.multi_draw_indirect)
+            .draw_indirect_first_instance(features.draw_indirect_first_instance)
             .wide_lines(features.wide_lines)
             .vertex_pipeline_stores_and_atomics(features.vertex_pipeline_stores)
             .fragment_stores_and_atomics(features.fragment_stores);
@@ -1232,15 +1244,22 @@ mod tests {
         let f = Features {
             fragment_stores: true,
             geometry_streams: true,
+            draw_indirect_first_instance: true,
             ..Features::default()
         };
+        assert!(f.has(Feature::DrawIndirectFirstInstance));
+        assert_eq!(
+            Feature::DrawIndirectFirstInstance.name(),
+            "drawIndirectFirstInstance"
+        );
         assert!(f.has(Feature::FragmentStores));
         assert!(f.has(Feature::GeometryStreams));
         assert!(!f.has(Feature::TransformFeedback));
         assert_eq!(Feature::FragmentStores.name(), "fragmentStoresAndAtomics");
         assert_eq!(Feature::GeometryStreams.name(), "geometryStreams");
         let all = f.list_all();
-        assert_eq!(all.len(), f.list().len() + 2);
+        assert_eq!(all.len(), f.list().len() + 3);
+        assert!(all.contains(&("drawIndirectFirstInstance", true)));
         assert!(all.contains(&("fragmentStoresAndAtomics", true)));
         assert!(all.contains(&("geometryStreams", true)));
     }

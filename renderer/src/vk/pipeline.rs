@@ -138,6 +138,33 @@ impl PipelineLayout {
         Ok(())
     }
 
+    /// Writes `range` bytes of `buffer` from `offset` (a dynamic uniform buffer's window).
+    pub fn write_buffer_range(
+        &self,
+        ds: vk::DescriptorSet,
+        set: u32,
+        binding: u32,
+        buffer: &super::buffer::Buffer,
+        offset: u64,
+        range: u64,
+    ) -> Result<()> {
+        let b = self
+            .binding(set, binding)
+            .ok_or_else(|| Error::Pipeline(format!("no binding {binding} in set {set}")))?;
+        let info = [vk::DescriptorBufferInfo::default()
+            .buffer(buffer.raw())
+            .offset(offset)
+            .range(range)];
+        let write = [vk::WriteDescriptorSet::default()
+            .dst_set(ds)
+            .dst_binding(binding)
+            .descriptor_type(b.ty)
+            .buffer_info(&info)];
+        // SAFETY: set and buffer are alive.
+        unsafe { self.ctx.device().update_descriptor_sets(&write, &[]) };
+        Ok(())
+    }
+
     /// Writes a sampled image (combined with `sampler`) or input attachment.
     pub fn write_image(
         &self,
@@ -272,6 +299,9 @@ pub struct GraphicsPipelineDesc {
     /// Specialization constants `(constant_id, value)`, given to every stage (an id a stage
     /// does not declare has no effect there).
     pub specialization: Vec<(u32, u32)>,
+    /// `(set, binding)` of uniform buffers the layout declares DYNAMIC: SPIR-V cannot say
+    /// so, the offset is given when the set is bound.
+    pub dynamic_uniforms: Vec<(u32, u32)>,
 }
 
 impl GraphicsPipelineDesc {
@@ -297,7 +327,15 @@ impl GraphicsPipelineDesc {
             samples: vk::SampleCountFlags::TYPE_1,
             alpha_to_coverage: false,
             specialization: Vec::new(),
+            dynamic_uniforms: Vec::new(),
         }
+    }
+    /// Declares the uniform buffer at `set`/`binding` UNIFORM_BUFFER_DYNAMIC: one descriptor,
+    /// a window of [`PipelineLayout::write_buffer_range`]'s size, moved by the dynamic offset
+    /// given to `vkCmdBindDescriptorSets`.
+    pub fn dynamic_uniform(mut self, set: u32, binding: u32) -> Self {
+        self.dynamic_uniforms.push((set, binding));
+        self
     }
     /// Sets specialization constant `constant_id` (`layout(constant_id = N) const int/uint/bool`)
     /// to `value`. A choice fixed for the pipeline's life belongs here, not in a uniform: the
@@ -530,7 +568,22 @@ impl Pipeline {
                 desc.name
             )));
         }
-        let layout = PipelineLayout::from_interface(ctx, reflect::reflect(&spirv)?, &desc.name)?;
+        let mut interface = reflect::reflect(&spirv)?;
+        for &(set, binding) in &desc.dynamic_uniforms {
+            let b = interface
+                .sets
+                .get_mut(&set)
+                .and_then(|bs| bs.iter_mut().find(|b| b.binding == binding))
+                .filter(|b| b.ty == vk::DescriptorType::UNIFORM_BUFFER)
+                .ok_or_else(|| {
+                    Error::Pipeline(format!(
+                        "{}: no uniform buffer at set {set} binding {binding} to make dynamic",
+                        desc.name
+                    ))
+                })?;
+            b.ty = vk::DescriptorType::UNIFORM_BUFFER_DYNAMIC;
+        }
+        let layout = PipelineLayout::from_interface(ctx, interface, &desc.name)?;
         let modules: Vec<Module> = spirv
             .iter()
             .map(|s| Module::new(ctx, s))
