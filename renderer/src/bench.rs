@@ -11,6 +11,8 @@ use std::time::Instant;
 
 /// Most frames (timed or warm-up) one bench renders.
 pub const MAX_FRAMES: u32 = 1_000_000;
+/// Longest `--duration` of one bench, seconds.
+pub const MAX_DURATION_S: f64 = 3600.0;
 
 #[derive(Clone, Debug)]
 pub struct BenchOptions {
@@ -21,6 +23,9 @@ pub struct BenchOptions {
     pub samples: u32,
     /// Soak: sample the process's resident set size every this many timed frames (0: off).
     pub soak_every: u32,
+    /// Run timed frames until this many seconds have passed (at least one frame, at most
+    /// [`MAX_FRAMES`]) instead of `frames` of them, as vkmark runs each scene for 10 s.
+    pub duration: Option<f64>,
 }
 
 impl Default for BenchOptions {
@@ -34,6 +39,7 @@ impl Default for BenchOptions {
             warmup: 5,
             samples: 1,
             soak_every: 0,
+            duration: None,
         }
     }
 }
@@ -142,6 +148,13 @@ pub fn check_options(opts: &BenchOptions) -> Result<()> {
             "--frames and --warmup must be at most {MAX_FRAMES}"
         )));
     }
+    if let Some(d) = opts.duration {
+        if !(d.is_finite() && d > 0.0 && d <= MAX_DURATION_S) {
+            return Err(Error::Parameter(format!(
+                "--duration {d}: expected seconds, more than 0 and at most {MAX_DURATION_S}"
+            )));
+        }
+    }
     Ok(())
 }
 
@@ -202,7 +215,21 @@ pub fn bench_with_progress(
         sample(&mut rss, 0);
     }
     let start = Instant::now();
-    for (i, &t) in (1u32..).zip(&timed) {
+    let mut frames = 0u32;
+    for i in 1u32.. {
+        let t = match opts.duration {
+            // Timed by the clock: frames go on at t = i/60 until the time is up.
+            Some(d) => {
+                if i > MAX_FRAMES || (i > 1 && start.elapsed().as_secs_f64() >= d) {
+                    break;
+                }
+                (i - 1) as f32 / 60.0
+            }
+            None => match timed.get(i as usize - 1) {
+                Some(&t) => t,
+                None => break,
+            },
+        };
         if let Some(e) = stopped() {
             fl.finish()?;
             return Err(e);
@@ -210,7 +237,14 @@ pub fn bench_with_progress(
         if let Some(r) = fl.submit(t)? {
             acc.add(r);
         }
-        progress(warmup.len() as u64 + u64::from(i), total);
+        frames = i;
+        match opts.duration {
+            Some(d) => {
+                let done = (start.elapsed().as_secs_f64() / d * 1000.0).min(1000.0) as u64;
+                progress(done, 1000);
+            }
+            None => progress(warmup.len() as u64 + u64::from(i), total),
+        }
         if opts.soak_every > 0 && (i % opts.soak_every == 0 || i == opts.frames) {
             sample(&mut rss, i);
         }
@@ -236,12 +270,12 @@ pub fn bench_with_progress(
         name: info.name,
         section: info.section,
         extent: opts.extent,
-        frames: opts.frames,
+        frames,
         passes,
         gpu_ms: Summary::of(&acc.frame_ms),
         cpu_record_ms: Summary::of(&acc.record_ms),
-        wall_ms_per_frame: wall * 1e3 / opts.frames as f64,
-        fps: opts.frames as f64 / wall,
+        wall_ms_per_frame: wall * 1e3 / f64::from(frames.max(1)),
+        fps: f64::from(frames) / wall,
         setup,
         samples,
         rss,

@@ -317,7 +317,10 @@ impl FrameLoop {
                 extent.width,
                 extent.height,
                 color_format,
-                vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC,
+                // TRANSFER_DST: a technique may clear its output with vkCmdClearColorImage.
+                vk::ImageUsageFlags::COLOR_ATTACHMENT
+                    | vk::ImageUsageFlags::TRANSFER_SRC
+                    | vk::ImageUsageFlags::TRANSFER_DST,
             );
             if readout == Readout::InPlace {
                 desc = desc.host_readable();

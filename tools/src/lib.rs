@@ -127,8 +127,9 @@ pub struct BenchArgs {
     pub names: Vec<String>,
     #[arg(long)]
     pub all: bool,
-    #[arg(long, default_value = "1920x1080")]
-    pub size: String,
+    /// WIDTHxHEIGHT (default 1920x1080; 800x600 with --suite vkmark, as vkmark).
+    #[arg(long)]
+    pub size: Option<String>,
     #[arg(long, default_value_t = 60, allow_negative_numbers = true)]
     pub frames: u32,
     #[arg(long, default_value_t = 5, allow_negative_numbers = true)]
@@ -174,6 +175,17 @@ pub struct BenchArgs {
     /// from its passes, with a whisker to the p95 (medians over runs).
     #[arg(long, value_name = "OUT.svg")]
     pub plot: Option<PathBuf>,
+    /// Run a peer's benchmark list instead of techniques: `vkmark` (vkmark's default scenes,
+    /// each for --duration seconds, default 10 as vkmark; per-scene FPS and vkmark's score).
+    #[arg(long, value_name = "NAME", conflicts_with_all = ["names", "all", "cold", "soak"])]
+    pub suite: Option<String>,
+    /// Run each technique's timed frames for this many seconds instead of --frames.
+    #[arg(long, value_name = "SECONDS", allow_negative_numbers = true)]
+    pub duration: Option<f64>,
+    /// --suite: leave out the entries whose label contains this text (repeatable), e.g.
+    /// "anisotropy=16", which lavapipe renders at well under one frame a second.
+    #[arg(long, value_name = "TEXT", requires = "suite")]
+    pub skip: Vec<String>,
 }
 
 /// `first-frame`, which `bench --cold` runs in a fresh process for every start.
@@ -384,6 +396,9 @@ pub fn bench_plan(a: &BenchArgs, samples: u32) -> Result<BenchPlan, Failure> {
         threshold,
         cold,
         plot,
+        suite,
+        duration,
+        skip,
     } = a;
     let (all, frames, warmup, soak, soak_limit) = (*all, *frames, *warmup, *soak, *soak_limit);
     let repeat = &repeat.unwrap_or(if *cold { 3 } else { 1 });
@@ -409,17 +424,47 @@ pub fn bench_plan(a: &BenchArgs, samples: u32) -> Result<BenchPlan, Failure> {
         None => None,
     };
     // With --compare and no names, the base's techniques.
-    let base_names: Vec<String> = match (&base, names.is_empty() && !all) {
-        (Some(b), true) => b.iter().map(|e| e.name.clone()).collect(),
+    let kept: Vec<renderer::techniques::vkmark::SuiteEntry>;
+    let entries = match suite {
+        Some(name) => {
+            kept = renderer::techniques::vkmark::suite(name)?
+                .iter()
+                .filter(|e| !skip.iter().any(|s| e.label.contains(s.as_str())))
+                .copied()
+                .collect();
+            if kept.is_empty() {
+                return Err(Failure::Usage(format!(
+                    "--skip left nothing of suite '{name}' to run"
+                )));
+            }
+            Some(&kept[..])
+        }
+        None => None,
+    };
+    let base_names: Vec<String> = match (&base, names.is_empty() && !all, entries) {
+        (_, _, Some(es)) => es.iter().map(|e| e.technique.to_string()).collect(),
+        (Some(b), true, None) => b.iter().map(|e| e.name.clone()).collect(),
         _ => names.clone(),
     };
-    let techniques = capture::resolve(&base_names, all)?;
+    let techniques = match entries {
+        // A suite runs a technique once an entry (vkmark's vertex scene twice).
+        Some(es) => es
+            .iter()
+            .map(|e| renderer::techniques::find(e.technique))
+            .collect::<Result<Vec<_>, Error>>()?,
+        None => capture::resolve(&base_names, all)?,
+    };
     if !(soak_limit.is_finite() && soak_limit >= 0.0) {
         return Err(Failure::Usage(format!(
             "--soak-limit {soak_limit}: expected a percentage >= 0"
         )));
     }
-    let extent = parse_size(size)?;
+    let default_size = if entries.is_some() {
+        "800x600"
+    } else {
+        "1920x1080"
+    };
+    let extent = parse_size(size.as_deref().unwrap_or(default_size))?;
     let sets = sets(raw_sets)?;
     for (flag, path) in [("--json", json), ("--csv", csv), ("--plot", plot)] {
         if let Some(dir) = path.as_deref().and_then(|p| p.parent()) {
@@ -434,16 +479,37 @@ pub fn bench_plan(a: &BenchArgs, samples: u32) -> Result<BenchPlan, Failure> {
             }
         }
     }
-    let params = techniques
-        .iter()
-        .map(|t| capture::params_for(t, &sets, &techniques))
-        .collect::<Result<Vec<_>, Error>>()?;
+    let params = match entries {
+        // The entry's options, then the user's --set where the scene has that parameter.
+        Some(es) => es
+            .iter()
+            .zip(&techniques)
+            .map(|(e, t)| {
+                let mut all: Vec<(String, String)> = e
+                    .sets
+                    .iter()
+                    .map(|(k, v)| (k.to_string(), v.to_string()))
+                    .collect();
+                all.extend(
+                    sets.iter()
+                        .filter(|(k, _)| t.params.iter().any(|p| p.name == k))
+                        .cloned(),
+                );
+                Params::new(t, &all)
+            })
+            .collect::<Result<Vec<_>, Error>>()?,
+        None => techniques
+            .iter()
+            .map(|t| capture::params_for(t, &sets, &techniques))
+            .collect::<Result<Vec<_>, Error>>()?,
+    };
     let opts = BenchOptions {
         extent,
         frames,
         warmup,
         samples,
         soak_every: if soak { (frames / 6).max(1) } else { 0 },
+        duration: duration.or(entries.map(|_| 10.0)),
     };
     renderer::bench::check_options(&opts)?;
     Ok(BenchPlan {
@@ -453,6 +519,9 @@ pub fn bench_plan(a: &BenchArgs, samples: u32) -> Result<BenchPlan, Failure> {
         repeat: *repeat,
         base,
         threshold_pct,
+        labels: entries
+            .map(|es| es.iter().map(|e| e.label).collect())
+            .unwrap_or_default(),
     })
 }
 
@@ -468,6 +537,8 @@ pub struct BenchPlan {
     /// `--compare`'s base, read and checked.
     pub base: Option<Vec<renderer::compare::BaseEntry>>,
     pub threshold_pct: f64,
+    /// `--suite`: each entry's label as the peer prints it (the results are named by it).
+    pub labels: Vec<&'static str>,
 }
 
 /// `explain`'s technique, size and parameters, checked.

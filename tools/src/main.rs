@@ -302,16 +302,43 @@ fn run(cli: &Cli) -> Result<(), Failure> {
             let opts = &plan.opts;
             let extent = opts.extent;
             let ctx = context(cli)?;
-            out!(
-                "device: {}  allocator: {:?}  size: {}x{}  frames: {}  msaa: {}  runs: {}",
-                ctx.device_name(),
-                ctx.allocator_kind(),
-                extent.width,
-                extent.height,
-                args.frames,
-                cli.msaa,
-                plan.repeat
-            );
+            let suite = !plan.labels.is_empty();
+            let rule = "=======================================================";
+            if suite {
+                out!(
+                    "{rule}\n    ashlar {} --suite {}",
+                    env!("CARGO_PKG_VERSION"),
+                    args.suite.as_deref().unwrap_or("")
+                );
+                out!(
+                    "{rule}\n    Device Name:    {}\n    Driver:         {}",
+                    ctx.device_name(),
+                    ctx.driver().1
+                );
+                out!(
+                    "    Size:           {}x{}, {} s a scene, {} run(s)",
+                    extent.width,
+                    extent.height,
+                    opts.duration.unwrap_or(0.0),
+                    plan.repeat
+                );
+                out!(
+                    "    Offscreen: ashlar renders to images and does not present; vkmark presents"
+                );
+                out!("    every frame to a swapchain. FPS = frames / seconds, truncated as vkmark's.\n{rule}");
+            } else {
+                out!(
+                    "device: {}  allocator: {:?}  size: {}x{}  frames: {}  msaa: {}  runs: {}",
+                    ctx.device_name(),
+                    ctx.allocator_kind(),
+                    extent.width,
+                    extent.height,
+                    opts.duration
+                        .map_or(args.frames.to_string(), |d| format!("{d} s")),
+                    cli.msaa,
+                    plan.repeat
+                );
+            }
             // runs[i]: every run of technique i; the set alternates run by run.
             let mut runs: Vec<Vec<renderer::bench::BenchReport>> =
                 vec![Vec::new(); plan.techniques.len()];
@@ -319,26 +346,65 @@ fn run(cli: &Cli) -> Result<(), Failure> {
                 if plan.repeat > 1 {
                     out!("run {run} of {}", plan.repeat);
                 }
-                out!(
-                    "{:<16} {:<12} {:>10} {:>10} {:>10} {:>10} {:>8}",
-                    "technique",
-                    "pass",
-                    "gpu med",
-                    "gpu p95",
-                    "cpu rec",
-                    "frame",
-                    "fps"
-                );
+                if !suite {
+                    out!(
+                        "{:<16} {:<12} {:>10} {:>10} {:>10} {:>10} {:>8}",
+                        "technique",
+                        "pass",
+                        "gpu med",
+                        "gpu p95",
+                        "cpu rec",
+                        "frame",
+                        "fps"
+                    );
+                }
                 for (i, (t, p)) in plan.techniques.iter().zip(&plan.params).enumerate() {
                     let mut progress = Progress::new();
-                    let r = renderer::bench::bench_with_progress(&ctx, t, p, opts, &mut |d, n| {
-                        progress.show(d, n, t.name)
-                    })?;
-                    bench_rows(&r)?;
+                    let label = plan.labels.get(i).copied();
+                    let mut r =
+                        renderer::bench::bench_with_progress(&ctx, t, p, opts, &mut |d, n| {
+                            progress.show(d, n, label.unwrap_or(t.name))
+                        })?;
+                    match label {
+                        Some(label) => {
+                            // Named by the peer's label, so --json and --compare tell the
+                            // entries of one scene apart.
+                            r.name = label;
+                            let fps = r.fps.max(0.0) as u64;
+                            let ms = if fps == 0 {
+                                f64::INFINITY
+                            } else {
+                                1000.0 / fps as f64
+                            };
+                            out!("{label}: FPS: {fps} FrameTime: {ms:.3} ms");
+                        }
+                        None => bench_rows(&r)?,
+                    }
                     runs[i].push(r);
                 }
             }
             ctx.check_validation_if_enabled()?;
+            if suite {
+                let fps: Vec<f64> = runs
+                    .iter()
+                    .map(|rs| median_of(rs.iter().map(|r| r.fps)))
+                    .collect();
+                let score = renderer::techniques::vkmark::score(&fps);
+                if plan.repeat > 1 {
+                    out!("{rule}\nmedians of {} runs:", plan.repeat);
+                    for (rs, f) in runs.iter().zip(&fps) {
+                        if let Some(r) = rs.last() {
+                            out!("{}: FPS: {}", r.name, *f as u64);
+                        }
+                    }
+                }
+                out!("{rule}\n                                   ashlar vkmark Score: {score}\n{rule}");
+                // glmark2 prints its score the same way: the mean of the scenes' FPS.
+                out!(
+                    "glmark2-style score: {score} (mean FPS of {} scenes)",
+                    fps.len()
+                );
+            }
             if let Some(path) = &args.json {
                 let doc = bench_json(&ctx, args, cli.msaa, &runs);
                 renderer::files::write_bytes_atomic(

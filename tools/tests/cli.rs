@@ -1717,3 +1717,123 @@ fn bench_plot_writes_a_valid_svg() {
     let o = ashlar(&["bench", "triangle", "--plot", "/nonexistent-dir/x.svg"]);
     assert_error(&o, 2, "--plot");
 }
+
+/// `bench --suite vkmark`: vkmark's 13 entries by vkmark's labels, each one's FPS and
+/// FrameTime, vkmark's score (the integer mean of the integer FPS) and a glmark2-style line;
+/// `--skip` leaves entries out; `--json` names the results by label, and `--compare` reads it.
+#[test]
+fn bench_suite_vkmark_prints_fps_and_the_score() {
+    let d = scratch("suite");
+    let json = d.join("suite.json");
+    let o = ashlar(&[
+        "bench",
+        "--suite",
+        "vkmark",
+        "--size",
+        "64x48",
+        "--duration",
+        "0.05",
+        "--warmup",
+        "0",
+        "--skip",
+        "anisotropy=16",
+        "--json",
+        json.to_str().unwrap(),
+    ]);
+    let out = String::from_utf8_lossy(&o.stdout).into_owned();
+    assert!(o.status.success(), "{}\n{out}", stderr(&o));
+    let mut fps = Vec::new();
+    for label in [
+        "[vertex] device-local=true",
+        "[vertex] device-local=false",
+        "[texture] anisotropy=0",
+        "[shading] shading=gouraud",
+        "[shading] shading=blinn-phong-inf",
+        "[shading] shading=phong",
+        "[shading] shading=cel",
+        "[effect2d] kernel=edge",
+        "[effect2d] kernel=blur",
+        "[desktop] <default>",
+        "[cube] <default>",
+        "[clear] <default>",
+    ] {
+        let line = out
+            .lines()
+            .find(|l| l.starts_with(&format!("{label}: FPS: ")))
+            .unwrap_or_else(|| panic!("{label} missing: {out}"));
+        let n: u64 = line
+            .split("FPS: ")
+            .nth(1)
+            .and_then(|r| r.split_whitespace().next())
+            .and_then(|n| n.parse().ok())
+            .unwrap_or_else(|| panic!("{line}"));
+        assert!(line.contains("FrameTime: "), "{line}");
+        fps.push(n);
+    }
+    assert!(!out.contains("anisotropy=16"), "{out}");
+    assert!(out.contains("does not present"), "{out}");
+    // vkmark's score from the printed FPS.
+    let score = fps.iter().sum::<u64>() / fps.len() as u64;
+    assert!(
+        out.contains(&format!("ashlar vkmark Score: {score}\n")),
+        "score {score}: {out}"
+    );
+    assert!(
+        out.contains(&format!("glmark2-style score: {score} ")),
+        "{out}"
+    );
+    let doc: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(&json).expect("json")).expect("valid json");
+    let names: Vec<&str> = doc["results"]
+        .as_array()
+        .expect("results")
+        .iter()
+        .filter_map(|r| r["name"].as_str())
+        .collect();
+    assert_eq!(names.len(), 12, "{names:?}");
+    assert!(names.contains(&"[vertex] device-local=false"), "{names:?}");
+    assert_eq!(doc["width"], 64);
+    // --compare against it: one run a side is no verdict, but every entry is found.
+    let o = ashlar(&[
+        "bench",
+        "--suite",
+        "vkmark",
+        "--size",
+        "64x48",
+        "--duration",
+        "0.05",
+        "--warmup",
+        "0",
+        "--skip",
+        "anisotropy",
+        "--skip",
+        "effect2d",
+        "--compare",
+        json.to_str().unwrap(),
+    ]);
+    let out = String::from_utf8_lossy(&o.stdout).into_owned();
+    assert!(o.status.success(), "{}\n{out}", stderr(&o));
+    assert!(
+        out.contains("[cube] <default>") && out.contains("no verdict"),
+        "{out}"
+    );
+    assert!(!out.contains("not in the base"), "{out}");
+    // Bad suites, names with a suite, a skip of everything: usage errors.
+    assert_error(
+        &ashlar(&["bench", "--suite", "glmark2"]),
+        2,
+        "unknown suite",
+    );
+    let o = ashlar(&["bench", "--suite", "vkmark", "torus"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert_error(
+        &ashlar(&["bench", "--suite", "vkmark", "--skip", "["]),
+        2,
+        "--skip left nothing",
+    );
+    assert_error(
+        &ashlar(&["bench", "torus", "--duration", "0"]),
+        2,
+        "--duration",
+    );
+}

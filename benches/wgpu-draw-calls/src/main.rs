@@ -120,7 +120,9 @@ fn parse_args(argv: &[String]) -> Result<Args, String> {
         let int = |lo: u32, hi: u32| -> Result<u32, String> {
             match value.parse::<u32>() {
                 Ok(n) if (lo..=hi).contains(&n) => Ok(n),
-                _ => Err(format!("{key}: '{value}' is not a whole number in {lo}..={hi}")),
+                _ => Err(format!(
+                    "{key}: '{value}' is not a whole number in {lo}..={hi}"
+                )),
             }
         };
         match key {
@@ -452,6 +454,7 @@ fn shared(gpu: &Gpu, width: u32, height: u32) -> Shared {
         format: COLOR_FORMAT,
         usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
         view_formats: &[],
+        texture_binding_view_dimension: None,
     });
     let depth = d.create_texture(&wgpu::TextureDescriptor {
         label: Some("draw-calls.depth"),
@@ -462,6 +465,7 @@ fn shared(gpu: &Gpu, width: u32, height: u32) -> Shared {
         format: DEPTH_FORMAT,
         usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
         view_formats: &[],
+        texture_binding_view_dimension: None,
     });
     Shared {
         module,
@@ -701,7 +705,10 @@ fn wait(gpu: &Gpu) -> Result<(), String> {
 /// Copies the colour target to the host and writes it as an 8-bit sRGB PNG.
 fn write_png(gpu: &Gpu, s: &Scene, width: u32, height: u32, path: &str) -> Result<(), String> {
     let row = width * 4;
-    let padded = align_up(u64::from(row), u64::from(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT)) as u32;
+    let padded = align_up(
+        u64::from(row),
+        u64::from(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT),
+    ) as u32;
     let buffer = gpu.device.create_buffer(&wgpu::BufferDescriptor {
         label: Some("draw-calls.readback"),
         size: u64::from(padded) * u64::from(height),
@@ -754,8 +761,14 @@ fn write_png(gpu: &Gpu, s: &Scene, width: u32, height: u32, path: &str) -> Resul
         }
     }
     buffer.unmap();
-    image::save_buffer(path, &pixels, width, height, image::ExtendedColorType::Rgba8)
-        .map_err(|e| format!("{path}: {e}"))
+    image::save_buffer(
+        path,
+        &pixels,
+        width,
+        height,
+        image::ExtendedColorType::Rgba8,
+    )
+    .map_err(|e| format!("{path}: {e}"))
 }
 
 /// `path` for a single mode; `stem-MODE.ext` for each mode of `--mode all`.
@@ -902,13 +915,26 @@ mod tests {
     #[test]
     fn args() {
         let s = |v: &[&str]| v.iter().map(|s| s.to_string()).collect::<Vec<_>>();
-        let a = parse_args(&s(&["--draws", "100", "--mode=indirect", "--size", "64x32"])).unwrap();
-        assert_eq!((a.draws, a.modes.clone(), a.width, a.height), (100, vec![Mode::Indirect], 64, 32));
+        let a = parse_args(&s(&[
+            "--draws",
+            "100",
+            "--mode=indirect",
+            "--size",
+            "64x32",
+        ]))
+        .unwrap();
+        assert_eq!(
+            (a.draws, a.modes.clone(), a.width, a.height),
+            (100, vec![Mode::Indirect], 64, 32)
+        );
         assert!(parse_args(&s(&["--draws", "0"])).is_err());
         assert!(parse_args(&s(&["--mode", "immediate"])).is_err());
         assert!(parse_args(&s(&["--size", "64"])).is_err());
         assert!(parse_args(&s(&["--frames"])).is_err());
         assert!(parse_args(&s(&["--bogus"])).is_err());
-        assert_eq!(png_path("/tmp/a.png", Mode::Instanced, true), "/tmp/a-instanced.png");
+        assert_eq!(
+            png_path("/tmp/a.png", Mode::Instanced, true),
+            "/tmp/a-instanced.png"
+        );
     }
 }

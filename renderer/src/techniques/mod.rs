@@ -12,6 +12,7 @@ pub mod ch12;
 pub mod ch13;
 pub mod ch16;
 pub mod kit;
+pub mod vkmark;
 
 pub use kit::model_at;
 
@@ -28,6 +29,8 @@ const CHAPTERS: &[&[TechniqueInfo]] = &[
     ch12::TECHNIQUES,
     ch13::TECHNIQUES,
     ch16::TECHNIQUES,
+    // vkmark's scenes (`bench --suite vkmark`), after the book's.
+    vkmark::TECHNIQUES,
 ];
 
 static ALL: LazyLock<Vec<TechniqueInfo>> =

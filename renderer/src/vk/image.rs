@@ -566,6 +566,10 @@ pub struct SamplerDesc {
     pub address: vk::SamplerAddressMode,
     /// 0 or 1 turns anisotropic filtering off.
     pub max_anisotropy: u32,
+    /// Largest level of detail sampled, in hundredths of a level (None: every mip level; an
+    /// integer so the description stays hashable). vkmark's samplers clamp to 0.25, which with
+    /// NEAREST mip selection reads level 0 only.
+    pub max_lod_hundredths: Option<u32>,
 }
 
 impl Default for SamplerDesc {
@@ -575,6 +579,7 @@ impl Default for SamplerDesc {
             mipmap: vk::SamplerMipmapMode::LINEAR,
             address: vk::SamplerAddressMode::REPEAT,
             max_anisotropy: 1,
+            max_lod_hundredths: None,
         }
     }
 }
@@ -594,6 +599,10 @@ impl SamplerDesc {
     }
     pub fn anisotropy(mut self, n: u32) -> Self {
         self.max_anisotropy = n;
+        self
+    }
+    pub fn max_lod(mut self, lod: f32) -> Self {
+        self.max_lod_hundredths = Some((lod.max(0.0) * 100.0).round() as u32);
         self
     }
 }
@@ -617,7 +626,10 @@ impl Sampler {
             .anisotropy_enable(aniso)
             .max_anisotropy((desc.max_anisotropy as f32).min(ctx.limits().max_sampler_anisotropy))
             .min_lod(0.0)
-            .max_lod(vk::LOD_CLAMP_NONE);
+            .max_lod(
+                desc.max_lod_hundredths
+                    .map_or(vk::LOD_CLAMP_NONE, |h| h as f32 / 100.0),
+            );
         // SAFETY: valid create info.
         let raw = unsafe { ctx.device().create_sampler(&info, None) }.call("vkCreateSampler")?;
         ctx.set_name(raw, name);

@@ -302,6 +302,9 @@ pub struct GraphicsPipelineDesc {
     /// `(set, binding)` of uniform buffers the layout declares DYNAMIC: SPIR-V cannot say
     /// so, the offset is given when the set is bound.
     pub dynamic_uniforms: Vec<(u32, u32)>,
+    /// Non-interleaved vertices: each attribute of `vertex` in its own binding (its index in
+    /// `vertex.attributes`), tightly packed (stride = the attribute's size, offset 0).
+    pub planar: bool,
 }
 
 impl GraphicsPipelineDesc {
@@ -328,7 +331,14 @@ impl GraphicsPipelineDesc {
             alpha_to_coverage: false,
             specialization: Vec::new(),
             dynamic_uniforms: Vec::new(),
+            planar: false,
         }
+    }
+    /// Non-interleaved vertex data: attribute i of the layout comes from binding i, one
+    /// tightly packed array an attribute (bind one buffer offset per attribute).
+    pub fn planar(mut self) -> Self {
+        self.planar = true;
+        self
     }
     /// Declares the uniform buffer at `set`/`binding` UNIFORM_BUFFER_DYNAMIC: one descriptor,
     /// a window of [`PipelineLayout::write_buffer_range`]'s size, moved by the dynamic offset
@@ -431,6 +441,33 @@ pub fn vertex_input(
 )> {
     let mut bindings = Vec::new();
     let mut attrs: Vec<vk::VertexInputAttributeDescription> = Vec::new();
+    if desc.planar {
+        if desc.instance.is_some() {
+            return Err(Error::Pipeline(format!(
+                "{}: planar vertices with per-instance attributes are not supported",
+                desc.name
+            )));
+        }
+        for (binding, &(location, format, _)) in (0u32..).zip(&desc.vertex.attributes) {
+            let stride = format_bytes(format).ok_or_else(|| {
+                Error::Pipeline(format!("{}: planar attribute format {format:?}", desc.name))
+            })?;
+            bindings.push(vk::VertexInputBindingDescription {
+                binding,
+                stride,
+                input_rate: vk::VertexInputRate::VERTEX,
+            });
+            if consumed.contains(&location) {
+                attrs.push(vk::VertexInputAttributeDescription {
+                    location,
+                    binding,
+                    format,
+                    offset: 0,
+                });
+            }
+        }
+        return Ok((bindings, attrs));
+    }
     let layouts = [
         (0, vk::VertexInputRate::VERTEX, Some(&desc.vertex)),
         (1, vk::VertexInputRate::INSTANCE, desc.instance.as_ref()),
@@ -463,6 +500,17 @@ pub fn vertex_input(
         }
     }
     Ok((bindings, attrs))
+}
+
+/// Bytes of one vertex attribute of `format` (the 32-bit float formats vertices use).
+fn format_bytes(format: vk::Format) -> Option<u32> {
+    Some(match format {
+        vk::Format::R32_SFLOAT => 4,
+        vk::Format::R32G32_SFLOAT => 8,
+        vk::Format::R32G32B32_SFLOAT => 12,
+        vk::Format::R32G32B32A32_SFLOAT => 16,
+        _ => return None,
+    })
 }
 
 /// A pipeline with the layout reflected from its shaders.
