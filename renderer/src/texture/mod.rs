@@ -101,6 +101,11 @@ impl Texture {
     /// Loads an image file as a texture; its size is checked against the device before it is
     /// decoded.
     pub fn load(ctx: &Context, path: &Path, srgb: bool) -> Result<Texture> {
+        Self::load_levels(ctx, path, srgb, true)
+    }
+
+    /// [`Texture::load`], with or without the mip chain ([`Texture::from_rgba8_levels`]).
+    pub fn load_levels(ctx: &Context, path: &Path, srgb: bool, mipmaps: bool) -> Result<Texture> {
         if !path.is_file() {
             return Err(Error::Image {
                 path: path.to_path_buf(),
@@ -121,7 +126,7 @@ impl Texture {
             .file_name()
             .map(|n| n.to_string_lossy().into_owned())
             .unwrap_or_default();
-        Self::from_rgba8(ctx, &img, srgb, &name)
+        Self::from_rgba8_levels(ctx, &img, srgb, mipmaps, &name)
     }
 
     /// Uploads RGBA8 pixels and generates the mip chain on the GPU.
@@ -129,6 +134,19 @@ impl Texture {
         ctx: &Context,
         img: &image::RgbaImage,
         srgb: bool,
+        name: &str,
+    ) -> Result<Texture> {
+        Self::from_rgba8_levels(ctx, img, srgb, true, name)
+    }
+
+    /// [`Texture::from_rgba8`], with the whole mip chain or (`mipmaps` false) level 0 only: a
+    /// sampler of a one-level view needs no level of detail, which a software rasterizer
+    /// (llvmpipe) then skips computing.
+    pub fn from_rgba8_levels(
+        ctx: &Context,
+        img: &image::RgbaImage,
+        srgb: bool,
+        mipmaps: bool,
         name: &str,
     ) -> Result<Texture> {
         let (w, h) = img.dimensions();
@@ -144,8 +162,8 @@ impl Texture {
             vk::ImageUsageFlags::SAMPLED
                 | vk::ImageUsageFlags::TRANSFER_DST
                 | vk::ImageUsageFlags::TRANSFER_SRC,
-        )
-        .full_mip_chain();
+        );
+        let desc = if mipmaps { desc.full_mip_chain() } else { desc };
         let image = Image::new(ctx, desc, name)?;
         // Optimal-tiling images are always filled from a buffer; on unified memory this is the
         // only copy made.

@@ -235,7 +235,7 @@ pub fn kmscube() -> Vec<f32> {
     out
 }
 
-/// The image `param` names, or the built-in stand-in.
+/// The image `param` names, or the built-in stand-in; one mip level, as vkmark's textures.
 pub fn texture_or(
     setup: &Setup,
     param: &str,
@@ -243,8 +243,8 @@ pub fn texture_or(
     name: &str,
 ) -> Result<Texture> {
     match setup.params.text(param) {
-        "" => Texture::from_rgba8(setup.ctx, &builtin(), true, name),
-        path => Texture::load(setup.ctx, std::path::Path::new(path), true),
+        "" => Texture::from_rgba8_levels(setup.ctx, &builtin(), true, false, name),
+        path => Texture::load_levels(setup.ctx, std::path::Path::new(path), true, false),
     }
 }
 
