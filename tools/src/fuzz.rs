@@ -123,6 +123,11 @@ pub fn spirv(data: &[u8]) {
             let _ = study::describe(&r);
         }
         let _ = study::translate(&spv, study::Language::Wgsl);
+        for set in 0..2 {
+            for binding in 0..4 {
+                let _ = renderer::vk::block_layout::block_layout(&spv, set, binding);
+            }
+        }
     }
 }
 

@@ -10,6 +10,7 @@ pub mod ch09;
 pub mod ch11;
 pub mod ch12;
 pub mod ch13;
+pub mod ch14;
 pub mod ch16;
 pub mod kit;
 pub mod vkmark;
@@ -28,6 +29,7 @@ const CHAPTERS: &[&[TechniqueInfo]] = &[
     ch11::TECHNIQUES,
     ch12::TECHNIQUES,
     ch13::TECHNIQUES,
+    ch14::TECHNIQUES,
     ch16::TECHNIQUES,
     // vkmark's scenes (`bench --suite vkmark`), after the book's.
     vkmark::TECHNIQUES,

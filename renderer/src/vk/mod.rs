@@ -1,4 +1,5 @@
 //! The explicit Vulkan layer: one module per Vulkan concept. It knows nothing of techniques.
+pub mod block_layout;
 pub mod buffer;
 pub mod context;
 pub mod glsl;

@@ -15,28 +15,85 @@ use ash::vk;
 /// Most passes one frame may time.
 pub const MAX_PASSES: u32 = 16;
 
-/// Pipeline statistics of one pass.
+/// Pipeline statistics of one pass. The geometry and tessellation counters exist only on a
+/// device with those stages (`None` elsewhere: Vulkan forbids asking for them there).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct PipelineStats {
     pub input_assembly_vertices: u64,
     pub input_assembly_primitives: u64,
     pub vertex_shader_invocations: u64,
+    pub geometry_shader_invocations: Option<u64>,
+    pub geometry_shader_primitives: Option<u64>,
     pub clipping_invocations: u64,
     pub clipping_primitives: u64,
     pub fragment_shader_invocations: u64,
+    pub tessellation_control_patches: Option<u64>,
+    pub tessellation_evaluation_invocations: Option<u64>,
     pub compute_shader_invocations: u64,
 }
 
-const STAT_FLAGS: vk::QueryPipelineStatisticFlags = vk::QueryPipelineStatisticFlags::from_raw(
-    vk::QueryPipelineStatisticFlags::INPUT_ASSEMBLY_VERTICES.as_raw()
-        | vk::QueryPipelineStatisticFlags::INPUT_ASSEMBLY_PRIMITIVES.as_raw()
-        | vk::QueryPipelineStatisticFlags::VERTEX_SHADER_INVOCATIONS.as_raw()
-        | vk::QueryPipelineStatisticFlags::CLIPPING_INVOCATIONS.as_raw()
-        | vk::QueryPipelineStatisticFlags::CLIPPING_PRIMITIVES.as_raw()
-        | vk::QueryPipelineStatisticFlags::FRAGMENT_SHADER_INVOCATIONS.as_raw()
-        | vk::QueryPipelineStatisticFlags::COMPUTE_SHADER_INVOCATIONS.as_raw(),
-);
-const STAT_COUNT: usize = 7;
+type Stat = vk::QueryPipelineStatisticFlags;
+
+/// Every counter, in the order of their bits (the order a query writes its enabled ones in).
+const STATS_IN_ORDER: [Stat; 11] = [
+    Stat::INPUT_ASSEMBLY_VERTICES,
+    Stat::INPUT_ASSEMBLY_PRIMITIVES,
+    Stat::VERTEX_SHADER_INVOCATIONS,
+    Stat::GEOMETRY_SHADER_INVOCATIONS,
+    Stat::GEOMETRY_SHADER_PRIMITIVES,
+    Stat::CLIPPING_INVOCATIONS,
+    Stat::CLIPPING_PRIMITIVES,
+    Stat::FRAGMENT_SHADER_INVOCATIONS,
+    Stat::TESSELLATION_CONTROL_SHADER_PATCHES,
+    Stat::TESSELLATION_EVALUATION_SHADER_INVOCATIONS,
+    Stat::COMPUTE_SHADER_INVOCATIONS,
+];
+/// Most counters one pass writes.
+const STAT_COUNT: usize = STATS_IN_ORDER.len();
+
+/// The counters this device may be asked for.
+fn stat_flags(f: &super::context::Features) -> Stat {
+    let mut flags = Stat::empty();
+    for s in STATS_IN_ORDER {
+        let geometry =
+            s == Stat::GEOMETRY_SHADER_INVOCATIONS || s == Stat::GEOMETRY_SHADER_PRIMITIVES;
+        let tess = s == Stat::TESSELLATION_CONTROL_SHADER_PATCHES
+            || s == Stat::TESSELLATION_EVALUATION_SHADER_INVOCATIONS;
+        if (!geometry || f.geometry_shader) && (!tess || f.tessellation_shader) {
+            flags |= s;
+        }
+    }
+    flags
+}
+
+/// Decodes one pass's words (the enabled counters, in bit order).
+fn decode_stats(flags: Stat, words: &[u64]) -> PipelineStats {
+    let mut next = words.iter().copied();
+    let mut get = |s: Stat| {
+        if flags.contains(s) {
+            Some(next.next().unwrap_or(0))
+        } else {
+            None
+        }
+    };
+    let mut v = [None; STAT_COUNT];
+    for (slot, s) in v.iter_mut().zip(STATS_IN_ORDER) {
+        *slot = get(s);
+    }
+    PipelineStats {
+        input_assembly_vertices: v[0].unwrap_or(0),
+        input_assembly_primitives: v[1].unwrap_or(0),
+        vertex_shader_invocations: v[2].unwrap_or(0),
+        geometry_shader_invocations: v[3],
+        geometry_shader_primitives: v[4],
+        clipping_invocations: v[5].unwrap_or(0),
+        clipping_primitives: v[6].unwrap_or(0),
+        fragment_shader_invocations: v[7].unwrap_or(0),
+        tessellation_control_patches: v[8],
+        tessellation_evaluation_invocations: v[9],
+        compute_shader_invocations: v[10].unwrap_or(0),
+    }
+}
 
 /// Timing of one pass of one frame.
 #[derive(Clone, Debug, PartialEq)]
@@ -51,6 +108,9 @@ pub struct GpuTimer {
     ctx: Context,
     timestamps: vk::QueryPool,
     stats: Option<vk::QueryPool>,
+    /// The counters `stats` counts, and how many.
+    stat_flags: vk::QueryPipelineStatisticFlags,
+    stat_count: usize,
     /// Host-visible copy of the results: 2 timestamps per pass, then 7 statistics per pass.
     results: Buffer,
     names: Vec<String>,
@@ -108,6 +168,8 @@ impl GpuTimer {
             ctx: ctx.clone(),
             timestamps,
             stats: None,
+            stat_flags: stat_flags(&ctx.features()),
+            stat_count: 0,
             results,
             markers,
             stamp: 0,
@@ -121,11 +183,12 @@ impl GpuTimer {
         if ctx.features().pipeline_statistics_query {
             let info = vk::QueryPoolCreateInfo::default()
                 .query_type(vk::QueryType::PIPELINE_STATISTICS)
-                .pipeline_statistics(STAT_FLAGS)
+                .pipeline_statistics(timer.stat_flags)
                 .query_count(MAX_PASSES);
             let pool = unsafe { d.create_query_pool(&info, None) }.call("vkCreateQueryPool")?;
             ctx.set_name(pool, &format!("{name}.statistics"));
             timer.stats = Some(pool);
+            timer.stat_count = timer.stat_flags.as_raw().count_ones() as usize;
         }
         Ok(timer)
     }
@@ -231,7 +294,7 @@ impl GpuTimer {
                     n,
                     self.results.raw(),
                     STATS_OFFSET,
-                    STAT_COUNT as u64 * 8,
+                    self.stat_count as u64 * 8,
                     flags,
                 );
             }
@@ -372,9 +435,13 @@ impl GpuTimer {
             u64::from_le_bytes(b)
         };
         let ts: Vec<u64> = (0..2 * n).map(|i| word(i * 8)).collect();
-        let stats: Vec<[u64; STAT_COUNT]> = (0..n)
+        let per = self.stat_count;
+        let stats: Vec<PipelineStats> = (0..n)
             .map(|i| {
-                std::array::from_fn(|k| word(STATS_OFFSET as usize + (i * STAT_COUNT + k) * 8))
+                let words: Vec<u64> = (0..per)
+                    .map(|k| word(STATS_OFFSET as usize + (i * per + k) * 8))
+                    .collect();
+                decode_stats(self.stat_flags, &words)
             })
             .collect();
         Ok((0..n)
@@ -386,18 +453,7 @@ impl GpuTimer {
                 stats: self
                     .stats
                     .filter(|_| self.groups.get(i).map_or(true, |g| *g == i as u32))
-                    .map(|_| {
-                        let s = stats[i];
-                        PipelineStats {
-                            input_assembly_vertices: s[0],
-                            input_assembly_primitives: s[1],
-                            vertex_shader_invocations: s[2],
-                            clipping_invocations: s[3],
-                            clipping_primitives: s[4],
-                            fragment_shader_invocations: s[5],
-                            compute_shader_invocations: s[6],
-                        }
-                    }),
+                    .map(|_| stats[i]),
             })
             .collect())
     }
@@ -409,5 +465,34 @@ impl Drop for GpuTimer {
         if let Some(s) = self.stats {
             self.ctx.defer(Deferred::QueryPool(s));
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn counters_decode_in_bit_order_and_absent_stages_are_none() {
+        let all = STATS_IN_ORDER.iter().fold(Stat::empty(), |a, &s| a | s);
+        let words: Vec<u64> = (1..=11).collect();
+        let s = decode_stats(all, &words);
+        assert_eq!(s.input_assembly_vertices, 1);
+        assert_eq!(s.geometry_shader_invocations, Some(4));
+        assert_eq!(s.geometry_shader_primitives, Some(5));
+        assert_eq!(s.clipping_invocations, 6);
+        assert_eq!(s.fragment_shader_invocations, 8);
+        assert_eq!(s.tessellation_control_patches, Some(9));
+        assert_eq!(s.tessellation_evaluation_invocations, Some(10));
+        assert_eq!(s.compute_shader_invocations, 11);
+        // Without geometry and tessellation the remaining counters close up.
+        let f = crate::vk::Features::default();
+        let flags = stat_flags(&f);
+        assert_eq!(flags.as_raw().count_ones(), 7);
+        let s = decode_stats(flags, &[1, 2, 3, 6, 7, 8, 11]);
+        assert_eq!(s.geometry_shader_invocations, None);
+        assert_eq!(s.tessellation_evaluation_invocations, None);
+        assert_eq!(s.clipping_invocations, 6);
+        assert_eq!(s.compute_shader_invocations, 11);
     }
 }

@@ -86,6 +86,9 @@ pub struct SceneOptions {
     pub depth_bias: Option<(f32, f32)>,
     /// Specialization constants `(constant_id, value)` of the surface pipeline.
     pub specialization: Vec<(u32, u32)>,
+    /// A geometry shader between the vertex and fragment stages of the surface pipeline
+    /// (it forwards the vertex shader's outputs at their locations).
+    pub geometry: Option<&'static str>,
 }
 
 impl Default for SceneOptions {
@@ -97,6 +100,7 @@ impl Default for SceneOptions {
             slot_uniform: 0,
             depth_bias: None,
             specialization: Vec::new(),
+            geometry: None,
         }
     }
 }
@@ -176,7 +180,11 @@ impl MeshScene {
         )?;
         let depth = depth_image(setup, name)?;
         let framebuffers = color.framebuffers(setup, &render_pass, Some(&depth), name)?;
-        let mut desc = GraphicsPipelineDesc::new(name, &[geometry.vert, frag])
+        let stages: Vec<&str> = std::iter::once(geometry.vert)
+            .chain(opts.geometry)
+            .chain(std::iter::once(frag))
+            .collect();
+        let mut desc = GraphicsPipelineDesc::new(name, &stages)
             .samples(setup.samples)
             .vertex(geometry.layout)
             .cull(opts.cull)

@@ -1,0 +1,222 @@
+//! `billboards` and `sun-quads` (14.2): quads grown from points by a geometry shader. One
+//! vertex buffer of the book's three points (xyz, size in w), `POINT_LIST` topology, a
+//! geometry shader taking `points` and emitting two triangles (6 vertices) each, push
+//! constants shared by the vertex and geometry stages (one range, both stage bits).
+//!
+//! `billboards` spans each quad by the up and right vectors as the book sets them, up =
+//! (1, 0, 0) and right = (0, 1, 0), added to the clip-space position with w kept (so the quad
+//! is `size / w` in normalized device coordinates, whatever the view); `sun-quads` spans it by
+//! f = normalize(v + sun), the bisector of the direction to the camera and the sun, and
+//! g = normalize(f × sun). [`billboard_quads`] and [`sun_quads`] are the same equations on
+//! the CPU, against which a test checks the pixels each sprite covers.
+use super::DepthPass;
+use crate::error::Result;
+use crate::technique::{Frame, Msaa, ParamKind, ParamSpec, Setup, Technique, TechniqueInfo};
+use crate::techniques::kit::{knot_camera, model_at};
+use crate::vk::{Buffer, Feature, GraphicsPipelineDesc, Image, Pipeline, VertexLayout};
+use ash::vk;
+use glam::{Mat4, Vec3, Vec4};
+
+/// The book's billboards: position xyz and size w.
+pub const BILLBOARDS: [[f32; 4]; 3] = [
+    [0.0, -1.0, 0.0, 1.0],
+    [1.0, 0.0, 0.0, 2.0],
+    [0.0, 1.0, 1.0, 3.0],
+];
+
+/// The book's eye for the billboards, (5, 5, 5) (the camera of 9.9).
+pub const BILLBOARD_EYE: Vec3 = Vec3::new(5.0, 5.0, 5.0);
+
+/// The book's up and right uniforms (its `upDir`, `sideDir`).
+const UP: Vec3 = Vec3::new(1.0, 0.0, 0.0);
+const RIGHT: Vec3 = Vec3::new(0.0, 1.0, 0.0);
+
+/// Push constants of ch14/sprites.glsl.
+#[repr(C)]
+#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+struct Sprites {
+    mvp: Mat4,
+    a: Vec4,
+    b: Vec4,
+}
+
+/// The clip-space corners of each billboard, in the geometry shader's emission order
+/// (triangle 1: p−u−r, p−u+r, p+u+r; triangle 2: p+u+r, p+u−r, p−u−r).
+pub fn billboard_quads(mvp: Mat4) -> Vec<[Vec4; 6]> {
+    BILLBOARDS
+        .iter()
+        .map(|b| {
+            let c = mvp * Vec4::new(b[0], b[1], b[2], 1.0);
+            let size = 0.5 * b[3];
+            quad(c, UP * size, RIGHT * size)
+        })
+        .collect()
+}
+
+/// The clip-space corners of each sun-bisector quad (f along the first axis, g the second).
+pub fn sun_quads(mvp: Mat4, sun: Vec3) -> Vec<[Vec4; 6]> {
+    BILLBOARDS
+        .iter()
+        .map(|b| {
+            let c = mvp * Vec4::new(b[0], b[1], b[2], 1.0);
+            let size = 0.5 * b[3];
+            let v = -c.truncate().normalize();
+            let f = (v + sun).normalize() * size;
+            let g = f.cross(sun).normalize() * size;
+            quad(c, g, f)
+        })
+        .collect()
+}
+
+/// Corners p + x·second + y·first for (x, y) in the shaders' order.
+fn quad(c: Vec4, first: Vec3, second: Vec3) -> [Vec4; 6] {
+    let p = c.truncate();
+    let at = |x: f32, y: f32| (p + x * second + y * first).extend(c.w);
+    [
+        at(-1.0, -1.0),
+        at(1.0, -1.0),
+        at(1.0, 1.0),
+        at(1.0, 1.0),
+        at(-1.0, 1.0),
+        at(-1.0, -1.0),
+    ]
+}
+
+/// The mvp of both techniques at `time`: the knot's camera (eye (5,5,5), 60°), the object
+/// turning as every mesh technique's.
+pub fn sprite_mvp(aspect: f32, time: f32) -> Mat4 {
+    let camera = knot_camera();
+    camera.projection_vulkan(aspect) * camera.view() * model_at(time)
+}
+
+struct Sprite {
+    pass: DepthPass,
+    pipeline: Pipeline,
+    points: Buffer,
+    aspect: f32,
+    /// (a, b) of the push constants.
+    vectors: (Vec4, Vec4),
+}
+
+fn create(setup: &Setup, name: &'static str, geom: &str, vectors: (Vec4, Vec4)) -> Result<Sprite> {
+    let pass = DepthPass::new(setup, name, [0.1, 0.1, 0.12, 1.0])?;
+    let layout = VertexLayout {
+        stride: 16,
+        attributes: vec![(0, vk::Format::R32G32B32A32_SFLOAT, 0)],
+    };
+    let pipeline = Pipeline::graphics(
+        setup.ctx,
+        &GraphicsPipelineDesc::new(name, &["ch14/sprite.vert", geom, "ch14/sprite.frag"])
+            .vertex(layout)
+            .topology(vk::PrimitiveTopology::POINT_LIST)
+            .samples(setup.samples)
+            .depth(),
+        pass.render_pass.raw,
+        0,
+    )?;
+    let points = Buffer::with_data(
+        setup.ctx,
+        bytemuck::cast_slice(&BILLBOARDS),
+        vk::BufferUsageFlags::VERTEX_BUFFER,
+        &format!("{name}.points"),
+    )?;
+    Ok(Sprite {
+        pass,
+        pipeline,
+        points,
+        aspect: setup.aspect(),
+        vectors,
+    })
+}
+
+impl Technique for Sprite {
+    fn record(&mut self, frame: &mut Frame) -> Result<()> {
+        self.pass.begin(frame, "sprites")?;
+        self.pipeline.bind(frame.cmd, &[]);
+        let push = Sprites {
+            mvp: sprite_mvp(self.aspect, frame.time),
+            a: self.vectors.0,
+            b: self.vectors.1,
+        };
+        self.pipeline.push(frame.cmd, &push)?;
+        // SAFETY: inside the render pass; the buffer lives as long as self.
+        unsafe {
+            let d = frame.ctx.device();
+            d.cmd_bind_vertex_buffers(frame.cmd, 0, &[self.points.raw()], &[0]);
+            d.cmd_draw(frame.cmd, BILLBOARDS.len() as u32, 1, 0, 0);
+        }
+        self.pass.end(frame);
+        Ok(())
+    }
+
+    fn depth(&self) -> Option<&Image> {
+        self.pass.depth()
+    }
+}
+
+fn create_billboards(setup: &Setup) -> Result<Box<dyn Technique>> {
+    Ok(Box::new(create(
+        setup,
+        "billboards",
+        "ch14/billboards.geom",
+        (UP.extend(0.0), RIGHT.extend(0.0)),
+    )?))
+}
+
+/// The `sun` parameters as a unit vector (clip space, as the book's shader takes it).
+pub fn sun_direction(x: f32, y: f32, z: f32) -> Result<Vec3> {
+    let v = Vec3::new(x, y, z);
+    if v.length() < 1e-6 {
+        return Err(crate::error::Error::Parameter(
+            "sun-quads: the sun direction (sun-x, sun-y, sun-z) must not be zero".into(),
+        ));
+    }
+    Ok(v.normalize())
+}
+
+fn create_sun_quads(setup: &Setup) -> Result<Box<dyn Technique>> {
+    let p = setup.params;
+    let sun = sun_direction(p.f32("sun-x"), p.f32("sun-y"), p.f32("sun-z"))?;
+    Ok(Box::new(create(
+        setup,
+        "sun-quads",
+        "ch14/sun-quads.geom",
+        (sun.extend(0.0), Vec4::ZERO),
+    )?))
+}
+
+const fn sun_param(name: &'static str, default: &'static str) -> ParamSpec {
+    ParamSpec {
+        name,
+        kind: ParamKind::Float {
+            min: -1.0,
+            max: 1.0,
+        },
+        default,
+        help: "component of the sun direction (clip space; normalized)",
+    }
+}
+
+pub(crate) const BILLBOARDS_INFO: TechniqueInfo = TechniqueInfo {
+    name: "billboards",
+    section: "14.2",
+    description: "the book's 3 billboards (sizes 1, 2, 3) grown from points by a geometry shader with its up/right vectors; eye (5,5,5)",
+    params: &[],
+    msaa: Msaa::Yes,
+    features: &[Feature::GeometryShader],
+    create: create_billboards,
+};
+
+pub(crate) const SUN_QUADS_INFO: TechniqueInfo = TechniqueInfo {
+    name: "sun-quads",
+    section: "14.2",
+    description: "the billboards' points grown into quads bisecting the view and sun directions by a geometry shader",
+    params: &[
+        sun_param("sun-x", "0.3"),
+        sun_param("sun-y", "0.8"),
+        sun_param("sun-z", "0.5"),
+    ],
+    msaa: Msaa::Yes,
+    features: &[Feature::GeometryShader],
+    create: create_sun_quads,
+};

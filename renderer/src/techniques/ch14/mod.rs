@@ -1,0 +1,92 @@
+//! Chapter 14, "Advanced OpenGL", the programmable stages past vertex and fragment shaders, as
+//! Vulkan: geometry shaders (14.2), multiple render targets (14.4) and uniform blocks (14.5). Each technique is a worked example of one stage, with a
+//! numerical check of what the stage computed against a CPU evaluation of the same equations.
+mod billboards;
+mod contour_fins;
+mod gs_passthrough;
+mod mrt;
+mod uniform_blocks;
+
+pub use billboards::{
+    billboard_quads, sprite_mvp, sun_direction, sun_quads, BILLBOARDS, BILLBOARD_EYE,
+};
+pub use contour_fins::{
+    capture_fins, contour_points, contour_points_of, fins_mv, FinRecord, FIN_EPS,
+};
+pub use mrt::{mrt_light, MRT_BASE, MRT_KA_KD};
+pub use uniform_blocks::{UNIFORM_BLOCK_PROGRAMS, UNIFORM_BLOCK_READERS};
+
+use crate::error::{Error, Result};
+use crate::technique::{Frame, Setup, TechniqueInfo};
+use crate::techniques::kit::{depth_attachment, depth_image, ColorTarget};
+use crate::vk::{Framebuffer, Image, Pass, RenderPass, RenderPassDesc};
+
+/// The techniques of chapter 14, in book order.
+pub(crate) const TECHNIQUES: &[TechniqueInfo] = &[
+    gs_passthrough::INFO,
+    billboards::BILLBOARDS_INFO,
+    billboards::SUN_QUADS_INFO,
+    contour_fins::INFO,
+    mrt::INFO,
+    uniform_blocks::INFO,
+];
+
+/// One render pass writing the output and a depth buffer (cleared each frame), with a
+/// framebuffer per output slot: the frame every chapter-14 technique draws into.
+pub(super) struct DepthPass {
+    name: &'static str,
+    pub render_pass: RenderPass,
+    framebuffers: Vec<Framebuffer>,
+    color: ColorTarget,
+    depth: Image,
+    depth_output: bool,
+}
+
+impl DepthPass {
+    pub(super) fn new(setup: &Setup, name: &'static str, clear: [f32; 4]) -> Result<DepthPass> {
+        let color = ColorTarget::new(setup, name)?;
+        let render_pass = RenderPass::new(
+            setup.ctx,
+            RenderPassDesc::single(
+                name,
+                color.attachments(setup, clear, Some(depth_attachment(setup))),
+            ),
+        )?;
+        let depth = depth_image(setup, name)?;
+        let framebuffers = color.framebuffers(setup, &render_pass, Some(&depth), name)?;
+        Ok(DepthPass {
+            name,
+            render_pass,
+            framebuffers,
+            color,
+            depth,
+            depth_output: setup.depth_output,
+        })
+    }
+
+    /// Opens the timed pass `pass` (its barriers derived from the attachments) and begins the
+    /// render pass on this slot's framebuffer.
+    pub(super) fn begin(&self, frame: &mut Frame, pass: &str) -> Result<()> {
+        let fb = self.framebuffers.get(frame.slot).ok_or_else(|| {
+            Error::Parameter(format!(
+                "{}: no framebuffer for slot {}",
+                self.name, frame.slot
+            ))
+        })?;
+        let output = frame.output;
+        let images = self.color.images(output, Some(&self.depth));
+        frame.begin(Pass::new(pass).render_pass(&self.render_pass, &images))?;
+        self.render_pass.begin(frame.cmd, fb);
+        Ok(())
+    }
+
+    pub(super) fn end(&self, frame: &mut Frame) {
+        self.render_pass.end(frame.cmd);
+        frame.end_pass();
+    }
+
+    /// The depth buffer, when the frame loop reads it back.
+    pub(super) fn depth(&self) -> Option<&Image> {
+        self.depth_output.then_some(&self.depth)
+    }
+}

@@ -1,0 +1,369 @@
+//! Chapter 14's programmable stages, each checked against a CPU evaluation of the same
+//! equations: the pass-through geometry shader changes no pixel and counts one invocation and
+//! one primitive a triangle; billboards and sun quads cover exactly the pixels their CPU-built
+//! quads cover; the contour-fin rule finds the same points on every triangle as the CPU.
+use glam::{Mat4, Vec4};
+use renderer::bench::{bench, BenchOptions};
+use renderer::technique::Params;
+use renderer::techniques::ch14::{
+    billboard_quads, capture_fins, contour_points_of, fins_mv, mrt_light, sprite_mvp,
+    sun_direction, sun_quads, FIN_EPS, MRT_BASE, MRT_KA_KD,
+};
+use renderer::techniques::find;
+use renderer::techniques::kit::book_torus;
+use renderer::vk::{vk, AllocatorKind, Context, FileFormat, PipelineStats};
+use tests::{assert_clean, context, render, rgba32f, rgba8};
+
+fn has_geometry(ctx: &Context) -> bool {
+    if !ctx.features().geometry_shader {
+        eprintln!("skipped: no geometry shaders on this device");
+        return false;
+    }
+    true
+}
+
+/// The statistics of the one pass of one frame at t = 0.
+fn stats(ctx: &Context, name: &str, sets: &[(&str, &str)]) -> Option<PipelineStats> {
+    if !ctx.features().pipeline_statistics_query {
+        eprintln!("skipped: no pipeline statistics on this device");
+        return None;
+    }
+    let info = find(name).unwrap();
+    let sets: Vec<(String, String)> = sets
+        .iter()
+        .map(|(k, v)| (k.to_string(), v.to_string()))
+        .collect();
+    let params = Params::new(info, &sets).unwrap();
+    let opts = BenchOptions {
+        extent: vk::Extent2D {
+            width: 64,
+            height: 64,
+        },
+        frames: 1,
+        warmup: 0,
+        ..BenchOptions::default()
+    };
+    let r = bench(ctx, info, &params, &opts).unwrap();
+    assert_clean(ctx);
+    assert_eq!(r.passes.len(), 1, "{name}: one pass");
+    r.passes[0].stats
+}
+
+#[test]
+fn the_pass_through_geometry_shader_changes_no_pixel() {
+    let ctx = context(AllocatorKind::Gpu);
+    if !has_geometry(&ctx) {
+        return;
+    }
+    for t in [0.0, 0.8] {
+        let with = rgba8(render(&ctx, "gs-passthrough", &[], 96, FileFormat::Png, t));
+        let without = rgba8(render(
+            &ctx,
+            "gs-passthrough",
+            &[("geometry", "false")],
+            96,
+            FileFormat::Png,
+            t,
+        ));
+        assert!(with.as_raw() == without.as_raw(), "t {t}: images differ");
+        assert!(with.pixels().any(|p| p.0[2] > 100), "t {t}: nothing drawn");
+    }
+}
+
+#[test]
+fn geometry_statistics_count_primitives_in_and_out() {
+    let ctx = context(AllocatorKind::Gpu);
+    if !has_geometry(&ctx) {
+        return;
+    }
+    let triangles = (book_torus().indices.len() / 3) as u64;
+    let Some(s) = stats(&ctx, "gs-passthrough", &[]) else {
+        return;
+    };
+    assert_eq!(s.input_assembly_primitives, triangles);
+    assert_eq!(s.geometry_shader_invocations, Some(triangles));
+    assert_eq!(s.geometry_shader_primitives, Some(triangles));
+    let s = stats(&ctx, "gs-passthrough", &[("geometry", "false")]).unwrap();
+    assert_eq!(s.geometry_shader_invocations, Some(0));
+    // Points in, two triangles out each.
+    for name in ["billboards", "sun-quads"] {
+        let s = stats(&ctx, name, &[]).unwrap();
+        assert_eq!(s.input_assembly_primitives, 3, "{name}");
+        assert_eq!(s.geometry_shader_invocations, Some(3), "{name}");
+        assert_eq!(s.geometry_shader_primitives, Some(6), "{name}");
+    }
+    // Every triangle once, plus two for each triangle the CPU rule finds a fin on (at t = 0);
+    // triangles whose f lies within rounding of ±EPS may go either way.
+    let mesh = book_torus();
+    let cpu = contour_points_of(&mesh, fins_mv(0.0), 0.25);
+    let fins = cpu.iter().filter(|(r, _)| r.count >= 2).count() as u64;
+    let unsure = cpu.iter().filter(|(_, f)| near_threshold(f)).count() as u64;
+    let s = stats(&ctx, "contour-fins", &[]).unwrap();
+    assert_eq!(s.geometry_shader_invocations, Some(triangles));
+    let out = s.geometry_shader_primitives.unwrap();
+    assert!(fins > 20, "only {fins} fins");
+    assert!(
+        out.abs_diff(triangles + 2 * fins) <= 2 * unsure,
+        "{out} primitives out, the CPU rule gives {} (±{})",
+        triangles + 2 * fins,
+        2 * unsure
+    );
+}
+
+fn near_threshold(f: &[f32; 3]) -> bool {
+    f.iter()
+        .any(|&x| (x.abs() - FIN_EPS).abs() < 2e-5 || x.abs() < 2e-5)
+}
+
+/// Which sprite covers each pixel centre (the nearest, by z/w), from clip-space triangles.
+fn cpu_ids(quads: &[[Vec4; 6]], size: u32) -> Vec<i32> {
+    let mut ids = vec![-1; (size * size) as usize];
+    let mut depth = vec![f32::INFINITY; ids.len()];
+    let to_screen = |c: Vec4| {
+        let n = c / c.w;
+        (
+            (n.x + 1.0) * 0.5 * size as f32,
+            (n.y + 1.0) * 0.5 * size as f32,
+            n.z,
+        )
+    };
+    for (id, q) in quads.iter().enumerate() {
+        for tri in [[q[0], q[1], q[2]], [q[3], q[4], q[5]]] {
+            let [a, b, c] = tri.map(to_screen);
+            let area = (b.0 - a.0) * (c.1 - a.1) - (b.1 - a.1) * (c.0 - a.0);
+            for y in 0..size {
+                for x in 0..size {
+                    let (px, py) = (x as f32 + 0.5, y as f32 + 0.5);
+                    let e = |p: (f32, f32, f32), q: (f32, f32, f32)| {
+                        ((q.0 - p.0) * (py - p.1) - (q.1 - p.1) * (px - p.0)) / area
+                    };
+                    let (w0, w1, w2) = (e(b, c), e(c, a), e(a, b));
+                    if w0 >= 0.0 && w1 >= 0.0 && w2 >= 0.0 {
+                        // NDC depth is affine in screen space; outside 0..1 the quad is
+                        // clipped by the near or far plane (a sun quad tilts in depth).
+                        let z = w0 * a.2 + w1 * b.2 + w2 * c.2;
+                        let i = (y * size + x) as usize;
+                        if (0.0..=1.0).contains(&z) && z < depth[i] {
+                            depth[i] = z;
+                            ids[i] = id as i32;
+                        }
+                    }
+                }
+            }
+        }
+    }
+    ids
+}
+
+/// The sprite a pixel shows: its dominant primary (sprite.frag: red, green, blue by id), or
+/// none (the grey background).
+fn gpu_id(p: &image::Rgba<u8>) -> i32 {
+    let c = p.0;
+    let (mut best, mut second) = (0usize, 1usize);
+    if c[1] > c[0] {
+        (best, second) = (1, 0);
+    }
+    if c[2] > c[best] {
+        second = best;
+        best = 2;
+    } else if c[2] > c[second] {
+        second = 2;
+    }
+    if i32::from(c[best]) - i32::from(c[second]) > 40 {
+        best as i32
+    } else {
+        -1
+    }
+}
+
+fn check_coverage(ctx: &Context, name: &str, quads: impl Fn(Mat4) -> Vec<[Vec4; 6]>) {
+    let size = 128u32;
+    for t in [0.0f32, 0.6, 2.1] {
+        let img = rgba8(render(ctx, name, &[], size, FileFormat::Png, t));
+        let cpu = cpu_ids(&quads(sprite_mvp(1.0, t)), size);
+        let at = |x: i64, y: i64| {
+            if x < 0 || y < 0 || x >= size as i64 || y >= size as i64 {
+                None
+            } else {
+                Some(cpu[(y as u32 * size + x as u32) as usize])
+            }
+        };
+        let mut covered = [0u32; 3];
+        let mut wrong = Vec::new();
+        for y in 0..size as i64 {
+            for x in 0..size as i64 {
+                let want = at(x, y).unwrap();
+                if want >= 0 {
+                    covered[want as usize] += 1;
+                }
+                // Pixels next to a CPU edge may go either way (rounding of the edge function).
+                let edge = (-1..=1).any(|dy| (-1..=1).any(|dx| at(x + dx, y + dy) != Some(want)));
+                let got = gpu_id(img.get_pixel(x as u32, y as u32));
+                if !edge && got != want {
+                    wrong.push((x, y, want, got));
+                }
+            }
+        }
+        // One sprite may hide behind another at some times; two always show.
+        assert!(
+            covered.iter().filter(|&&c| c > 20).count() >= 2,
+            "{name} t {t}: sprites cover {covered:?} pixels"
+        );
+        assert!(
+            wrong.is_empty(),
+            "{name} t {t}: {} pixels differ from the CPU quads, e.g. {:?}",
+            wrong.len(),
+            &wrong[..wrong.len().min(5)]
+        );
+    }
+}
+
+#[test]
+fn billboards_cover_the_pixels_of_the_cpu_quads() {
+    let ctx = context(AllocatorKind::Gpu);
+    if !has_geometry(&ctx) {
+        return;
+    }
+    check_coverage(&ctx, "billboards", billboard_quads);
+    let sun = sun_direction(0.3, 0.8, 0.5).unwrap();
+    check_coverage(&ctx, "sun-quads", |mvp| sun_quads(mvp, sun));
+}
+
+#[test]
+fn contour_points_match_the_cpu_rule_on_every_triangle() {
+    let ctx = context(AllocatorKind::Gpu);
+    if !has_geometry(&ctx) || !ctx.features().vertex_pipeline_stores {
+        eprintln!("skipped: needs geometry shaders and vertexPipelineStoresAndAtomics");
+        return;
+    }
+    let mesh = book_torus();
+    for (t, fin_size) in [(0.0f32, 0.25f32), (1.3, 0.6)] {
+        let (gpu, cpu) = capture_fins(&ctx, &mesh, fins_mv(t), fin_size).unwrap();
+        assert_clean(&ctx);
+        assert_eq!(gpu.len(), cpu.len());
+        let (mut fins, mut unsure, mut worst) = (0, 0, 0.0f32);
+        for (i, (g, (c, f))) in gpu.iter().zip(&cpu).enumerate() {
+            if near_threshold(f) {
+                unsure += 1;
+                continue;
+            }
+            assert_eq!(g.count, c.count, "t {t}: triangle {i} (f {f:?})");
+            if c.count >= 2 {
+                fins += 1;
+                for k in 0..2 {
+                    worst = worst
+                        .max(g.points[k].distance(c.points[k]))
+                        .max(g.fins[k].distance(c.fins[k]));
+                }
+            }
+        }
+        assert!(fins > 20, "t {t}: only {fins} triangles hold a contour");
+        assert!(
+            unsure * 100 < gpu.len(),
+            "t {t}: {unsure} undecidable triangles"
+        );
+        assert!(worst <= 1e-4, "t {t}: worst difference {worst}");
+        eprintln!("t {t}: {fins} fins, {unsure} near the tolerance, worst difference {worst:e}");
+    }
+}
+
+#[test]
+fn both_render_targets_hold_what_one_fragment_wrote() {
+    let ctx = context(AllocatorKind::Gpu);
+    let size = 128u32;
+    let half = size / 2;
+    let img = rgba32f(render(&ctx, "mrt", &[], size, FileFormat::Exr, 0.7));
+    let light = mrt_light();
+    let (mut covered, mut worst) = (0u32, 0.0f32);
+    for y in 0..size {
+        for x in 0..half {
+            let c = img.get_pixel(x, y).0;
+            let e = img.get_pixel(x + half, y).0;
+            // The normal target is cleared to 0, which decodes to no unit vector.
+            let n = Vec4::new(2.0 * e[0] - 1.0, 2.0 * e[1] - 1.0, 2.0 * e[2] - 1.0, 0.0);
+            if e[3] == 0.0 {
+                let bg = [0.05, 0.05, 0.07];
+                for k in 0..3 {
+                    assert!(
+                        (c[k] - bg[k]).abs() < 2.0 / 255.0,
+                        "({x}, {y}): colour {c:?} on no normal"
+                    );
+                }
+                continue;
+            }
+            covered += 1;
+            assert!(
+                (n.length() - 1.0).abs() < 2e-3,
+                "({x}, {y}): |n| = {}",
+                n.length()
+            );
+            let d = n.truncate().dot(light).max(0.0);
+            for k in 0..3 {
+                let want = MRT_BASE[k] * (MRT_KA_KD[0] + MRT_KA_KD[1] * d);
+                worst = worst.max((c[k] - want).abs());
+            }
+        }
+    }
+    assert!(
+        covered > (half * size) / 16,
+        "only {covered} pixels covered"
+    );
+    // RGBA8 colour: within a step of 1/255 plus the normal's half-float rounding.
+    assert!(worst < 2.5 / 255.0, "colour and normal disagree by {worst}");
+}
+
+#[test]
+fn the_lighting_block_follows_std140_in_both_programs() {
+    use renderer::techniques::ch14::UNIFORM_BLOCK_READERS;
+    use renderer::vk::block_layout::{block_layout, std140_offsets};
+    for f in UNIFORM_BLOCK_READERS {
+        let spv = renderer::vk::shader::embedded(f).unwrap();
+        let b = block_layout(&spv, 0, 0).unwrap();
+        assert_eq!(b.name, "Lighting", "{f}");
+        let names: Vec<&str> = b.members.iter().map(|m| m.name.as_str()).collect();
+        assert_eq!(names, ["diffColor", "specColor", "specPower"], "{f}");
+        let types: Vec<_> = b.members.iter().map(|m| m.ty.clone()).collect();
+        let offsets: Vec<u32> = b.members.iter().map(|m| m.offset).collect();
+        assert_eq!(offsets, std140_offsets(&types), "{f}");
+        assert_eq!(offsets, [0, 16, 32], "{f}");
+    }
+}
+
+#[test]
+fn one_buffer_colours_both_programs() {
+    let ctx = context(AllocatorKind::Gpu);
+    let size = 128u32;
+    for (sets, dominant) in [
+        (vec![("r", "0.9"), ("g", "0.15"), ("b", "0.1")], 0usize),
+        (vec![("r", "0.1"), ("g", "0.2"), ("b", "0.9")], 2usize),
+    ] {
+        let img = rgba8(render(
+            &ctx,
+            "uniform-blocks",
+            &sets,
+            size,
+            FileFormat::Png,
+            0.4,
+        ));
+        for half in 0..2 {
+            let (mut lit, mut right) = (0u32, 0u32);
+            for y in 0..size {
+                for x in half * size / 2..(half + 1) * size / 2 {
+                    let c = img.get_pixel(x, y).0;
+                    let grey = c[0].abs_diff(c[1]) < 8 && c[1].abs_diff(c[2]) < 8;
+                    if grey {
+                        continue; // background, or a white highlight
+                    }
+                    lit += 1;
+                    let max = (0..3).max_by_key(|&k| c[k]).unwrap();
+                    right += u32::from(max == dominant);
+                }
+            }
+            assert!(lit > 200, "half {half}: only {lit} lit pixels");
+            assert!(
+                right * 100 >= lit * 95,
+                "half {half}: {right} of {lit} pixels in diffColor's hue"
+            );
+        }
+    }
+}
