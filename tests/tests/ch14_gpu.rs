@@ -2,7 +2,7 @@
 //! equations: the pass-through geometry shader changes no pixel and counts one invocation and
 //! one primitive a triangle; billboards and sun quads cover exactly the pixels their CPU-built
 //! quads cover; the contour-fin rule finds the same points on every triangle as the CPU.
-use glam::{Mat4, Vec4};
+use glam::{Mat4, Vec3, Vec4};
 use renderer::bench::{bench, BenchOptions};
 use renderer::technique::Params;
 use renderer::techniques::ch14::{
@@ -364,6 +364,237 @@ fn one_buffer_colours_both_programs() {
                 right * 100 >= lit * 95,
                 "half {half}: {right} of {lit} pixels in diffColor's hue"
             );
+        }
+    }
+}
+
+fn has_tessellation(ctx: &Context) -> bool {
+    if !ctx.features().tessellation_shader || !ctx.features().fill_mode_non_solid {
+        eprintln!("skipped: no tessellation shaders or fillModeNonSolid on this device");
+        return false;
+    }
+    true
+}
+
+#[test]
+fn the_tessellator_generates_what_the_rules_count() {
+    use renderer::raster::tessellator::{quads, triangles, Spacing};
+    let ctx = context(AllocatorKind::Gpu);
+    if !has_tessellation(&ctx) || !ctx.features().pipeline_statistics_query {
+        return;
+    }
+    let max = ctx.limits().max_tessellation_generation_level;
+    let table: [(f32, [f32; 3]); 9] = [
+        (1.0, [1.0, 1.0, 1.0]),
+        (1.0, [2.0, 1.0, 1.0]),
+        (2.0, [2.0, 2.0, 2.0]),
+        (3.0, [3.0, 3.0, 3.0]),
+        (5.0, [4.0, 6.0, 8.0]),
+        (2.5, [3.2, 1.7, 6.1]),
+        (7.3, [7.3, 7.3, 7.3]),
+        (16.0, [16.0, 9.0, 2.0]),
+        (4.0, [0.0, 4.0, 4.0]),
+    ];
+    for (spacing, name) in Spacing::ALL.iter().zip(Spacing::NAMES) {
+        for (inner, outer) in table {
+            let (i, o0, o1, o2) = (
+                inner.to_string(),
+                outer[0].to_string(),
+                outer[1].to_string(),
+                outer[2].to_string(),
+            );
+            let s = stats(
+                &ctx,
+                "tess-triangle",
+                &[
+                    ("spacing", name),
+                    ("inner", &i),
+                    ("outer0", &o0),
+                    ("outer1", &o1),
+                    ("outer2", &o2),
+                ],
+            )
+            .unwrap();
+            let want = triangles(outer, inner, *spacing, max);
+            let what = format!("{name} inner {inner} outer {outer:?}");
+            assert_eq!(s.tessellation_control_patches, Some(1), "{what}");
+            assert_eq!(
+                s.tessellation_evaluation_invocations,
+                Some(want.vertices),
+                "{what}: TES invocations"
+            );
+            assert_eq!(s.clipping_invocations, want.triangles, "{what}: triangles");
+        }
+    }
+    for (inner, outer) in [
+        (1.0f32, 1.0f32),
+        (2.0, 2.0),
+        (3.0, 5.0),
+        (8.0, 8.0),
+        (1.0, 6.0),
+    ] {
+        let (i, o) = (inner.to_string(), outer.to_string());
+        let s = stats(&ctx, "bezier-patch", &[("inner", &i), ("outer", &o)]).unwrap();
+        let want = quads([outer; 4], [inner; 2], Spacing::Equal, max);
+        assert_eq!(
+            s.tessellation_evaluation_invocations,
+            Some(want.vertices),
+            "bezier inner {inner} outer {outer}"
+        );
+        assert_eq!(
+            s.clipping_invocations, want.triangles,
+            "bezier inner {inner} outer {outer}"
+        );
+    }
+}
+
+#[test]
+fn tessellated_points_lie_on_the_cpu_bezier_patch() {
+    use renderer::curves::surface::{BezierPatch, Surface};
+    use renderer::raster::tessellator::{quads, Spacing};
+    use renderer::techniques::ch14::{capture_bezier, BEZIER_CONTROL};
+    let ctx = context(AllocatorKind::Gpu);
+    if !has_tessellation(&ctx) || !ctx.features().vertex_pipeline_stores {
+        return;
+    }
+    let grid: [[glam::DVec3; 4]; 4] = std::array::from_fn(|i| {
+        std::array::from_fn(|j| {
+            let p = BEZIER_CONTROL[i + 4 * j];
+            glam::DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64)
+        })
+    });
+    let patch = BezierPatch::bicubic(grid).unwrap();
+    let max = ctx.limits().max_tessellation_generation_level;
+    for (outer, inner) in [
+        ([8.0f32; 4], [8.0f32; 2]),
+        ([3.0, 5.0, 2.0, 7.0], [4.0, 6.0]),
+    ] {
+        let (count, points) = capture_bezier(&ctx, outer, inner).unwrap();
+        assert_clean(&ctx);
+        let want = quads(outer, inner, Spacing::Equal, max);
+        assert_eq!(
+            u64::from(count),
+            want.vertices,
+            "{outer:?} {inner:?}: invocations"
+        );
+        let mut uvs: Vec<(u32, u32)> = points
+            .iter()
+            .map(|p| (p.uv[0].to_bits(), p.uv[1].to_bits()))
+            .collect();
+        uvs.sort_unstable();
+        uvs.dedup();
+        assert_eq!(uvs.len(), points.len(), "every point once");
+        let mut worst = 0.0f64;
+        for p in &points {
+            let cpu = patch.position(p.uv[0] as f64, p.uv[1] as f64);
+            worst = worst.max((cpu - p.position.as_dvec3()).length());
+        }
+        assert!(worst <= 1e-4, "{outer:?} {inner:?}: worst {worst}");
+        eprintln!(
+            "{outer:?} {inner:?}: {} points, worst {worst:e}",
+            points.len()
+        );
+    }
+}
+
+#[test]
+fn gpu_and_cpu_tessellated_teapots_match() {
+    let ctx = context(AllocatorKind::Gpu);
+    if !has_tessellation(&ctx) {
+        return;
+    }
+    for (level, t) in [("6", 0.0f32), ("12", 1.7)] {
+        let cpu = rgba8(render(
+            &ctx,
+            "teapot",
+            &[("level", level)],
+            128,
+            FileFormat::Png,
+            t,
+        ));
+        let gpu = rgba8(render(
+            &ctx,
+            "teapot-gpu",
+            &[("level", level)],
+            128,
+            FileFormat::Png,
+            t,
+        ));
+        let (mut outliers, mut worst) = (0usize, 0u8);
+        for (a, b) in cpu.pixels().zip(gpu.pixels()) {
+            let d = (0..3).map(|c| a[c].abs_diff(b[c])).max().unwrap_or(0);
+            worst = worst.max(d);
+            outliers += usize::from(d > tests::GOLDEN_CHANNEL_TOLERANCE);
+        }
+        let fraction = outliers as f64 / (128.0 * 128.0);
+        assert!(
+            fraction <= tests::GOLDEN_OUTLIER_FRACTION,
+            "level {level}: {outliers} pixels differ (worst {worst})"
+        );
+        assert!(
+            gpu.pixels().any(|p| p[0] > 120),
+            "level {level}: nothing drawn"
+        );
+        eprintln!("level {level}: {outliers} pixels beyond the golden tolerance, worst {worst}");
+    }
+}
+
+#[test]
+fn curved_triangles_lie_on_the_cpu_pn_and_phong_patches() {
+    use glam::DVec3;
+    use renderer::curves::pn::{phong, phong_normal, PnTriangle};
+    use renderer::raster::tessellator::{triangles, Spacing};
+    use renderer::techniques::ch14::{capture_curved, curved_mesh, Curved, CURVED_SHAPES};
+    let ctx = context(AllocatorKind::Gpu);
+    if !has_tessellation(&ctx) || !ctx.features().vertex_pipeline_stores {
+        return;
+    }
+    let max = ctx.limits().max_tessellation_generation_level;
+    for kind in [Curved::Pn, Curved::Phong] {
+        for shape in CURVED_SHAPES {
+            for (level, alpha) in [(5u32, 1.0f32), (8, 0.6)] {
+                let mesh = curved_mesh(shape).unwrap();
+                let (count, points) = capture_curved(&ctx, kind, &mesh, level, alpha).unwrap();
+                assert_clean(&ctx);
+                let patches = (mesh.indices.len() / 3) as u64;
+                let per = triangles([level as f32; 3], level as f32, Spacing::Equal, max);
+                assert_eq!(
+                    u64::from(count),
+                    patches * per.vertices,
+                    "{kind:?} {shape} {level}"
+                );
+                let (mut worst_p, mut worst_n) = (0.0f64, 0.0f64);
+                for q in &points {
+                    let t = q.triangle as usize;
+                    let corner = |k: usize| &mesh.vertices[mesh.indices[3 * t + k] as usize];
+                    let p: [DVec3; 3] =
+                        std::array::from_fn(|k| Vec3::from(corner(k).pos).as_dvec3());
+                    let n: [DVec3; 3] =
+                        std::array::from_fn(|k| Vec3::from(corner(k).normal).as_dvec3());
+                    let [u, v, w] = q.uvw.map(f64::from);
+                    let (cp, cn) = match kind {
+                        Curved::Pn => {
+                            let pn = PnTriangle::new(p, n);
+                            (pn.position(u, v, w), pn.normal_bernstein(u, v, w))
+                        }
+                        Curved::Phong => (
+                            phong(p, n, f64::from(alpha), (u, v, w)),
+                            phong_normal(n, (u, v, w)),
+                        ),
+                    };
+                    worst_p = worst_p.max((cp - q.position.as_dvec3()).length());
+                    worst_n = worst_n.max((cn - q.normal.as_dvec3()).length());
+                }
+                let what = format!("{kind:?} {shape} level {level} alpha {alpha}");
+                assert!(
+                    worst_p <= 1e-4 && worst_n <= 1e-4,
+                    "{what}: {worst_p} {worst_n}"
+                );
+                eprintln!(
+                    "{what}: {} points, worst {worst_p:e} (position), {worst_n:e} (normal)",
+                    points.len()
+                );
+            }
         }
     }
 }

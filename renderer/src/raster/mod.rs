@@ -10,6 +10,7 @@
 //! - [`clip`] and [`reference`]: a CPU reference rasterizer with Vulkan conventions (clip
 //!   space in, perspective-correct attributes, z-buffer), the oracle for GPU tests;
 //! - [`zpyramid`]: the hierarchical z-buffer's max pyramid and its conservative box test (§8.4).
+//! - [`tessellator`]: the fixed-function tessellator's counting rules (§14.6).
 //!
 //! Pixel `(x, y)` is column x, row y; rows go down (Vulkan framebuffer convention), so "top"
 //! means smaller y. Every function returns an explicit value for degenerate input (an empty
@@ -33,6 +34,7 @@ pub mod depth;
 pub mod fill;
 pub mod line;
 pub mod reference;
+pub mod tessellator;
 pub mod triangle;
 pub mod zpyramid;
 

@@ -1,10 +1,13 @@
 //! Chapter 14, "Advanced OpenGL", the programmable stages past vertex and fragment shaders, as
-//! Vulkan: geometry shaders (14.2), multiple render targets (14.4) and uniform blocks (14.5). Each technique is a worked example of one stage, with a
+//! Vulkan: geometry shaders (14.2), multiple render targets (14.4), uniform blocks (14.5) and tessellation (14.6). Each technique is a worked example of one stage, with a
 //! numerical check of what the stage computed against a CPU evaluation of the same equations.
 mod billboards;
 mod contour_fins;
+mod curved_triangles;
 mod gs_passthrough;
 mod mrt;
+mod teapot_gpu;
+mod tessellation;
 mod uniform_blocks;
 
 pub use billboards::{
@@ -13,7 +16,12 @@ pub use billboards::{
 pub use contour_fins::{
     capture_fins, contour_points, contour_points_of, fins_mv, FinRecord, FIN_EPS,
 };
+pub use curved_triangles::{capture_curved, curved_mesh, Curved, CurvedPoint, CURVED_SHAPES};
 pub use mrt::{mrt_light, MRT_BASE, MRT_KA_KD};
+pub use teapot_gpu::teapot_control_points;
+pub use tessellation::{
+    bezier_camera, bezier_mvp, capture_bezier, TessPoint, BEZIER_CONTROL, TESS_TRIANGLE,
+};
 pub use uniform_blocks::{UNIFORM_BLOCK_PROGRAMS, UNIFORM_BLOCK_READERS};
 
 use crate::error::{Error, Result};
@@ -29,6 +37,11 @@ pub(crate) const TECHNIQUES: &[TechniqueInfo] = &[
     contour_fins::INFO,
     mrt::INFO,
     uniform_blocks::INFO,
+    tessellation::TRIANGLE_INFO,
+    tessellation::BEZIER_INFO,
+    teapot_gpu::INFO,
+    curved_triangles::PHONG_INFO,
+    curved_triangles::PN_INFO,
 ];
 
 /// One render pass writing the output and a depth buffer (cleared each frame), with a

@@ -89,6 +89,9 @@ pub struct SceneOptions {
     /// A geometry shader between the vertex and fragment stages of the surface pipeline
     /// (it forwards the vertex shader's outputs at their locations).
     pub geometry: Option<&'static str>,
+    /// Tessellation stages (control, evaluation) and control points a patch: the draw is a
+    /// `PATCH_LIST` of the geometry's indexed vertices.
+    pub tessellation: Option<(&'static str, &'static str, u32)>,
 }
 
 impl Default for SceneOptions {
@@ -101,6 +104,7 @@ impl Default for SceneOptions {
             depth_bias: None,
             specialization: Vec::new(),
             geometry: None,
+            tessellation: None,
         }
     }
 }
@@ -181,6 +185,7 @@ impl MeshScene {
         let depth = depth_image(setup, name)?;
         let framebuffers = color.framebuffers(setup, &render_pass, Some(&depth), name)?;
         let stages: Vec<&str> = std::iter::once(geometry.vert)
+            .chain(opts.tessellation.iter().flat_map(|t| [t.0, t.1]))
             .chain(opts.geometry)
             .chain(std::iter::once(frag))
             .collect();
@@ -189,6 +194,9 @@ impl MeshScene {
             .vertex(geometry.layout)
             .cull(opts.cull)
             .depth();
+        if let Some((_, _, points)) = opts.tessellation {
+            desc = desc.patches(points);
+        }
         if let Some((constant, slope)) = opts.depth_bias {
             desc = desc.depth_bias(constant, slope);
         }
