@@ -598,3 +598,59 @@ fn curved_triangles_lie_on_the_cpu_pn_and_phong_patches() {
         }
     }
 }
+
+#[test]
+fn particles_match_the_cpu_integrator_step_for_step() {
+    use renderer::techniques::ch14::{simulate_cpu, simulate_gpu, ParticleKind, PARTICLES};
+    let ctx = context(AllocatorKind::Gpu);
+    let kinds = if ctx.features().transform_feedback {
+        vec![ParticleKind::TransformFeedback, ParticleKind::Compute]
+    } else {
+        eprintln!("no VK_EXT_transform_feedback: only the compute twin");
+        vec![ParticleKind::Compute]
+    };
+    // A small box, so that walls, corners and damping all happen within 100 steps; corners
+    // are hit, so the book's rule and the corrected one part.
+    let book = simulate_cpu(PARTICLES, 100, Vec3::splat(0.05), false);
+    let fixed = simulate_cpu(PARTICLES, 100, Vec3::splat(0.05), true);
+    let parted = book.1.iter().zip(&fixed.1).filter(|(a, b)| a != b).count();
+    assert!(
+        parted > 10,
+        "only {parted} particles differ between the rules"
+    );
+    for (boxsize, corner_fix) in [(0.05f32, false), (0.05, true)] {
+        let (cpu_p, cpu_v) = simulate_cpu(PARTICLES, 100, Vec3::splat(boxsize), corner_fix);
+        let (mut bounced, mut moved) = (0, 0);
+        for v in &cpu_v {
+            bounced += usize::from(v.length() < 0.1 * 3f32.sqrt() * 0.95);
+        }
+        for p in &cpu_p {
+            moved += usize::from(p.length() > 0.0);
+        }
+        assert!(
+            bounced > 100 && moved == PARTICLES as usize,
+            "{bounced} damped, {moved} moved"
+        );
+        for kind in &kinds {
+            let (p, v, query) = simulate_gpu(&ctx, *kind, 100, boxsize, corner_fix).unwrap();
+            assert_clean(&ctx);
+            let worst = p
+                .iter()
+                .zip(&cpu_p)
+                .chain(v.iter().zip(&cpu_v))
+                .map(|(a, b)| a.distance(*b))
+                .fold(0.0f32, f32::max);
+            assert!(
+                worst <= 1e-4,
+                "{kind:?} box {boxsize} fix {corner_fix}: worst {worst}"
+            );
+            if let Some([written, needed]) = query {
+                assert_eq!(written, u64::from(PARTICLES), "primitives written");
+                assert_eq!(needed, u64::from(PARTICLES), "primitives needed");
+            }
+            eprintln!(
+                "{kind:?} box {boxsize} corner-fix {corner_fix}: worst {worst:e}, query {query:?}"
+            );
+        }
+    }
+}

@@ -1,11 +1,12 @@
 //! Chapter 14, "Advanced OpenGL", the programmable stages past vertex and fragment shaders, as
-//! Vulkan: geometry shaders (14.2), multiple render targets (14.4), uniform blocks (14.5) and tessellation (14.6). Each technique is a worked example of one stage, with a
+//! Vulkan: geometry shaders (14.2), transform feedback (14.3), multiple render targets (14.4), uniform blocks (14.5) and tessellation (14.6). Each technique is a worked example of one stage, with a
 //! numerical check of what the stage computed against a CPU evaluation of the same equations.
 mod billboards;
 mod contour_fins;
 mod curved_triangles;
 mod gs_passthrough;
 mod mrt;
+mod particles;
 mod teapot_gpu;
 mod tessellation;
 mod uniform_blocks;
@@ -18,6 +19,10 @@ pub use contour_fins::{
 };
 pub use curved_triangles::{capture_curved, curved_mesh, Curved, CurvedPoint, CURVED_SHAPES};
 pub use mrt::{mrt_light, MRT_BASE, MRT_KA_KD};
+pub use particles::{
+    initial_particles, particle_step, simulate_cpu, simulate_gpu, steps_at, ParticleKind,
+    PARTICLES, PARTICLE_DT,
+};
 pub use teapot_gpu::teapot_control_points;
 pub use tessellation::{
     bezier_camera, bezier_mvp, capture_bezier, TessPoint, BEZIER_CONTROL, TESS_TRIANGLE,
@@ -35,6 +40,8 @@ pub(crate) const TECHNIQUES: &[TechniqueInfo] = &[
     billboards::BILLBOARDS_INFO,
     billboards::SUN_QUADS_INFO,
     contour_fins::INFO,
+    particles::XFB_INFO,
+    particles::COMPUTE_INFO,
     mrt::INFO,
     uniform_blocks::INFO,
     tessellation::TRIANGLE_INFO,
@@ -89,6 +96,22 @@ impl DepthPass {
         let output = frame.output;
         let images = self.color.images(output, Some(&self.depth));
         frame.begin(Pass::new(pass).render_pass(&self.render_pass, &images))?;
+        self.render_pass.begin(frame.cmd, fb);
+        Ok(())
+    }
+
+    /// [`DepthPass::begin`] for a pass that declares buffers too (vertex input, transform
+    /// feedback): the render pass is added to `pass`.
+    pub(super) fn begin_declared(&self, frame: &mut Frame, pass: Pass) -> Result<()> {
+        let fb = self.framebuffers.get(frame.slot).ok_or_else(|| {
+            Error::Parameter(format!(
+                "{}: no framebuffer for slot {}",
+                self.name, frame.slot
+            ))
+        })?;
+        let output = frame.output;
+        let images = self.color.images(output, Some(&self.depth));
+        frame.begin(pass.render_pass(&self.render_pass, &images))?;
         self.render_pass.begin(frame.cmd, fb);
         Ok(())
     }

@@ -1,0 +1,7 @@
+#version 450
+// 14.3: the particles in the book's yellow.
+layout(location = 0) out vec4 color;
+
+void main() {
+    color = vec4(1.0, 1.0, 0.0, 1.0);
+}
