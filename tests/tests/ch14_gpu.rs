@@ -654,3 +654,45 @@ fn particles_match_the_cpu_integrator_step_for_step() {
         }
     }
 }
+
+#[test]
+fn gpu_teapot_points_lie_on_the_cpu_teapot_patches() {
+    use renderer::curves::surface::Surface;
+    use renderer::curves::teapot::teapot_patches;
+    use renderer::techniques::ch14::capture_teapot;
+    let ctx = context(AllocatorKind::Gpu);
+    if !has_tessellation(&ctx) || !ctx.features().vertex_pipeline_stores {
+        return;
+    }
+    let patches = teapot_patches().unwrap();
+    for level in [4u32, 9] {
+        let (count, points) = capture_teapot(&ctx, level).unwrap();
+        assert_clean(&ctx);
+        let per = u64::from(level + 1).pow(2);
+        assert_eq!(
+            u64::from(count),
+            patches.len() as u64 * per,
+            "level {level}: invocations"
+        );
+        let (mut worst_p, mut worst_n, mut normals) = (0.0f64, 0.0f64, 0usize);
+        for q in &points {
+            let patch = &patches[q.patch as usize];
+            let (u, v) = (f64::from(q.uv[0]), f64::from(q.uv[1]));
+            worst_p = worst_p.max((patch.position(u, v) - q.position.as_dvec3()).length());
+            // Where the patch has a normal (not on its collapsed edges) the shader's is it.
+            if let Some(n) = patch.jet(u, v).normal() {
+                if patch.jet(u, v).pu.cross(patch.jet(u, v).pv).length() > 1e-3 {
+                    worst_n = worst_n.max((n - q.normal.as_dvec3()).length());
+                    normals += 1;
+                }
+            }
+        }
+        assert!(
+            normals * 10 > points.len() * 9,
+            "level {level}: {normals} normals compared"
+        );
+        assert!(worst_p <= 1e-4, "level {level}: position off by {worst_p}");
+        assert!(worst_n <= 1e-4, "level {level}: normal off by {worst_n}");
+        eprintln!("teapot level {level}: {} points, worst {worst_p:e} (position), {worst_n:e} (normal, {normals} compared)", points.len());
+    }
+}
