@@ -696,3 +696,45 @@ fn gpu_teapot_points_lie_on_the_cpu_teapot_patches() {
         eprintln!("teapot level {level}: {} points, worst {worst_p:e} (position), {worst_n:e} (normal, {normals} compared)", points.len());
     }
 }
+
+#[test]
+fn adaptive_teapot_levels_follow_the_projected_edges() {
+    use renderer::raster::tessellator::{quads, Spacing};
+    use renderer::techniques::ch14::{adaptive_levels, teapot_control_points, teapot_gpu_mvp};
+    let ctx = context(AllocatorKind::Gpu);
+    if !has_tessellation(&ctx) || !ctx.features().pipeline_statistics_query {
+        return;
+    }
+    let max = ctx.limits().max_tessellation_generation_level;
+    let points = teapot_control_points().unwrap();
+    // stats() renders one 64x64 frame at t = 0.
+    let mvp = teapot_gpu_mvp(1.0, 0.0);
+    for target in [2.0f32, 4.0, 9.0] {
+        // Bounds: a level within rounding of an integer may round either way.
+        let (mut low, mut high) = (0u64, 0u64);
+        for patch in points.chunks_exact(16) {
+            let outer = adaptive_levels(patch, mvp, [64.0, 64.0], target);
+            let count = |nudge: f32| {
+                // Clamped levels (1 and 64) are exact; the others may sit on an integer.
+                let o = outer.map(|l| if l > 1.0 && l < 64.0 { l + nudge } else { l });
+                let inner = [o[1].max(o[3]), o[0].max(o[2])];
+                quads(o, inner, Spacing::Equal, max).vertices
+            };
+            low += count(-1e-3);
+            high += count(1e-3);
+        }
+        let t = target.to_string();
+        let s = stats(
+            &ctx,
+            "teapot-gpu",
+            &[("adaptive", "true"), ("target-px", &t)],
+        )
+        .unwrap();
+        let got = s.tessellation_evaluation_invocations.unwrap();
+        assert!(
+            (low..=high).contains(&got),
+            "target {target} px: {got} TES invocations, the projected edges give {low}..={high}"
+        );
+        eprintln!("adaptive, {target} px a segment: {got} points (CPU {low}..={high})");
+    }
+}

@@ -23,7 +23,9 @@ pub use particles::{
     initial_particles, particle_step, simulate_cpu, simulate_gpu, steps_at, ParticleKind,
     PARTICLES, PARTICLE_DT,
 };
-pub use teapot_gpu::{capture_teapot, teapot_control_points, TeapotPoint};
+pub use teapot_gpu::{
+    adaptive_levels, capture_teapot, teapot_control_points, teapot_gpu_mvp, TeapotPoint,
+};
 pub use tessellation::{
     bezier_camera, bezier_mvp, capture_bezier, TessPoint, BEZIER_CONTROL, TESS_TRIANGLE,
 };

@@ -41,18 +41,43 @@ pub fn teapot_control_points() -> Result<Vec<[f32; 3]>> {
     Ok(out)
 }
 
-fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
-    let p = setup.params;
-    let points = teapot_control_points()?;
-    let indices: Vec<u32> = (0..points.len() as u32).collect();
-    let camera = Camera {
+/// `teapot`'s camera.
+fn camera() -> Camera {
+    Camera {
         eye: Vec3::new(6.0, -5.0, 4.0),
         center: Vec3::ZERO,
         up: Vec3::Z,
         fovy_degrees: 45.0,
         near: 1.0,
         far: 30.0,
+    }
+}
+
+/// The clip-space transform `teapot-gpu` draws with at `time` (what its control shader
+/// projects the patch corners by in adaptive mode).
+pub fn teapot_gpu_mvp(aspect: f32, time: f32) -> Mat4 {
+    let c = camera();
+    c.projection_vulkan(aspect) * c.view() * spin(time)
+}
+
+/// The outer levels (edges u = 0, v = 0, u = 1, v = 1) teapot.tesc's adaptive mode gives
+/// the patch with control points `p` (16, P_ij at i + 4j): each edge's projected length in
+/// pixels over `target_px`, clamped to [1, 64]. Inner levels are the larger across each way.
+pub fn adaptive_levels(p: &[[f32; 3]], mvp: Mat4, viewport: [f32; 2], target_px: f32) -> [f32; 4] {
+    let screen = |i: usize| {
+        let c = mvp * Vec3::from(p[i]).extend(1.0);
+        let n = c.truncate().truncate() / c.w;
+        (n * 0.5 + glam::Vec2::splat(0.5)) * glam::Vec2::from(viewport)
     };
+    let level = |a: usize, b: usize| (screen(a).distance(screen(b)) / target_px).clamp(1.0, 64.0);
+    [level(0, 12), level(0, 3), level(3, 15), level(12, 15)]
+}
+
+fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
+    let p = setup.params;
+    let points = teapot_control_points()?;
+    let indices: Vec<u32> = (0..points.len() as u32).collect();
+    let camera = camera();
     let material = lit_material(
         &camera,
         Vec3::new(4.0, -8.0, 10.0),
