@@ -15,10 +15,7 @@ use crate::error::{Error, Result};
 use crate::mesh::Mesh;
 use crate::technique::{Frame, Msaa, ParamKind, ParamSpec, Setup, Technique, TechniqueInfo};
 use crate::techniques::kit::{book_torus, mesh_or_obj, model_at, torus_camera, MESH_PARAMS};
-use crate::vk::{
-    Buffer, BufferDesc, Context, Feature, GraphicsPipelineDesc, Image, MemoryLocation, Pipeline,
-    RenderPass, RenderPassDesc, VertexLayout,
-};
+use crate::vk::{Buffer, Context, Feature, GraphicsPipelineDesc, Image, Pipeline, VertexLayout};
 use ash::vk;
 use glam::{Mat3, Mat4, Vec3};
 
@@ -126,45 +123,26 @@ pub fn fins_mv(time: f32) -> Mat4 {
     torus_camera().view() * model_at(time)
 }
 
-fn fins_pipeline(
-    ctx: &Context,
+/// The pipeline of the contour rule: fins.vert, then `geom`, then `frag` (drawing, with a
+/// depth test) or nothing (capturing).
+fn fins_desc(
     name: &str,
     geom: &str,
     frag: Option<&str>,
     fin_size: f32,
-    render_pass: vk::RenderPass,
     samples: u32,
-) -> Result<Pipeline> {
+) -> GraphicsPipelineDesc {
     let mut shaders = vec!["ch14/fins.vert", geom];
     shaders.extend(frag);
-    let mut desc = GraphicsPipelineDesc::new(name, &shaders)
+    let desc = GraphicsPipelineDesc::new(name, &shaders)
         .vertex(VertexLayout::mesh())
         .specialize(0, fin_size.to_bits())
         .samples(samples);
-    desc = if frag.is_some() {
+    if frag.is_some() {
         desc.depth()
     } else {
-        desc.rasterizer_discard()
-    };
-    Pipeline::graphics(ctx, &desc, render_pass, 0)
-}
-
-fn mesh_buffers(ctx: &Context, mesh: &Mesh, name: &str) -> Result<(Buffer, Buffer, u32)> {
-    let vertices = Buffer::with_data(
-        ctx,
-        mesh.vertex_bytes(),
-        vk::BufferUsageFlags::VERTEX_BUFFER,
-        &format!("{name}.vertices"),
-    )?;
-    let indices = Buffer::with_data(
-        ctx,
-        bytemuck::cast_slice(&mesh.indices),
-        vk::BufferUsageFlags::INDEX_BUFFER,
-        &format!("{name}.indices"),
-    )?;
-    let count = u32::try_from(mesh.indices.len())
-        .map_err(|_| Error::Parameter(format!("{name}: mesh '{}' too large", mesh.name)))?;
-    Ok((vertices, indices, count))
+        desc
+    }
 }
 
 /// Every triangle's contour points as the capturing geometry shader finds them (GPU) and as
@@ -184,64 +162,30 @@ pub fn capture_fins(
             "{name}: the mesh has no triangles"
         )));
     }
-    // No attachments: the pass hosts the draw; the geometry shader stores, nothing is drawn.
-    let render_pass = RenderPass::new(ctx, RenderPassDesc::single(name, Vec::new()))?;
-    let fb = render_pass.framebuffer(
-        &[],
-        vk::Extent2D {
-            width: 1,
-            height: 1,
-        },
-        &format!("{name}.fb"),
-    )?;
-    let pipeline = fins_pipeline(
-        ctx,
-        name,
-        "ch14/fins-capture.geom",
-        None,
-        fin_size,
-        render_pass.raw,
-        1,
-    )?;
-    let (vertices, indices, count) = mesh_buffers(ctx, mesh, name)?;
-    let out = Buffer::new(
-        ctx,
-        BufferDesc::new(triangles as u64 * 64, vk::BufferUsageFlags::STORAGE_BUFFER)
-            .location(MemoryLocation::GpuToCpu),
-        &format!("{name}.records"),
-    )?;
-    let sets = pipeline
-        .layout
-        .allocate_sets(0, 1, &format!("{name}.set0"))?;
-    pipeline.layout.write_buffer(sets.first()?, 0, 0, &out)?;
+    let (vertices, indices, count) = super::mesh_buffers(ctx, mesh, name)?;
     let push = Fins {
         mv,
         proj: Mat4::IDENTITY,
     };
-    ctx.one_shot(name, |cmd| {
-        render_pass.begin(cmd, &fb);
-        pipeline.bind(cmd, &sets.sets);
-        pipeline.push(cmd, &push)?;
-        // SAFETY: inside the render pass; every buffer outlives the submission (one_shot waits).
-        unsafe {
-            let d = ctx.device();
-            d.cmd_bind_vertex_buffers(cmd, 0, &[vertices.raw()], &[0]);
-            d.cmd_bind_index_buffer(cmd, indices.raw(), 0, vk::IndexType::UINT32);
-            d.cmd_draw_indexed(cmd, count, 1, 0, 0, 0);
-        }
-        render_pass.end(cmd);
-        // The geometry shader's stores must be visible to the host's read of the mapping.
-        crate::vk::sync::global_barrier(
-            ctx,
-            cmd,
-            crate::vk::sync::Access::GeometryShaderWrite,
-            crate::vk::sync::Access::HostRead,
-        );
-        Ok(())
-    })?;
-    let bytes = out
-        .mapped()
-        .ok_or_else(|| Error::Pipeline(format!("{name}: output buffer is not host-visible")))?;
+    // One record a triangle, at gl_PrimitiveIDIn: nothing is emitted, nothing drawn.
+    let bytes = super::capture(
+        ctx,
+        name,
+        fins_desc(name, "ch14/fins-capture.geom", None, fin_size, 1),
+        triangles as u64 * 64,
+        None,
+        |cmd, pipeline| {
+            pipeline.push(cmd, &push)?;
+            // SAFETY: inside the capture's render pass; the buffers outlive its submission.
+            unsafe {
+                let d = ctx.device();
+                d.cmd_bind_vertex_buffers(cmd, 0, &[vertices.raw()], &[0]);
+                d.cmd_bind_index_buffer(cmd, indices.raw(), 0, vk::IndexType::UINT32);
+                d.cmd_draw_indexed(cmd, count, 1, 0, 0, 0);
+            }
+            Ok(())
+        },
+    )?;
     let gpu = bytes
         .chunks_exact(64)
         .map(|c| {
@@ -276,16 +220,19 @@ fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
     let name = "contour-fins";
     let mesh = mesh_or_obj(setup, book_torus)?;
     let pass = DepthPass::new(setup, name, [0.08, 0.08, 0.1, 1.0])?;
-    let pipeline = fins_pipeline(
+    let pipeline = Pipeline::graphics(
         setup.ctx,
-        name,
-        "ch14/fins.geom",
-        Some("ch14/fins.frag"),
-        setup.params.f32("fin-size"),
+        &fins_desc(
+            name,
+            "ch14/fins.geom",
+            Some("ch14/fins.frag"),
+            setup.params.f32("fin-size"),
+            setup.samples,
+        ),
         pass.render_pass.raw,
-        setup.samples,
+        0,
     )?;
-    let (vertices, indices, index_count) = mesh_buffers(setup.ctx, &mesh, name)?;
+    let (vertices, indices, index_count) = super::mesh_buffers(setup.ctx, &mesh, name)?;
     Ok(Box::new(ContourFins {
         pass,
         pipeline,

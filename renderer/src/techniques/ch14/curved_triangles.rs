@@ -15,10 +15,7 @@ use crate::error::{Error, Result};
 use crate::mesh::{Mesh, Vertex};
 use crate::technique::{Msaa, ParamKind, ParamSpec, Setup, Technique, TechniqueInfo};
 use crate::techniques::kit::{lit_material, torus_camera, Geometry, MeshScene, SceneOptions};
-use crate::vk::{
-    Buffer, BufferDesc, Context, Feature, GraphicsPipelineDesc, MemoryLocation, Pipeline,
-    RenderPass, RenderPassDesc, VertexLayout,
-};
+use crate::vk::{Context, Feature, GraphicsPipelineDesc, VertexLayout};
 use ash::vk;
 use glam::{Mat4, Vec3};
 
@@ -184,83 +181,36 @@ pub fn capture_curved(
 ) -> Result<(u32, Vec<CurvedPoint>)> {
     let name = "curved-triangles.capture";
     let (tesc, _, capture) = kind.files();
-    let render_pass = RenderPass::new(ctx, RenderPassDesc::single(name, Vec::new()))?;
-    let fb = render_pass.framebuffer(
-        &[],
-        vk::Extent2D {
-            width: 1,
-            height: 1,
-        },
-        &format!("{name}.fb"),
-    )?;
-    let pipeline = Pipeline::graphics(
-        ctx,
-        &GraphicsPipelineDesc::new(name, &["ch14/tri-patch.vert", tesc, capture])
-            .vertex(VertexLayout::mesh())
-            .patches(3)
-            .specialize(1, (level as f32).to_bits())
-            .specialize(2, alpha.to_bits())
-            .rasterizer_discard(),
-        render_pass.raw,
-        0,
-    )?;
     let triangles = (mesh.indices.len() / 3) as u64;
     let per = u64::from(level + 1) * u64::from(level + 2);
     let capacity = u32::try_from(2 * triangles * per)
         .map_err(|_| Error::Parameter(format!("{name}: too many points")))?;
-    let out = Buffer::new(
+    let (vertices, indices, index_count) = super::mesh_buffers(ctx, mesh, name)?;
+    let desc = GraphicsPipelineDesc::new(name, &["ch14/tri-patch.vert", tesc, capture])
+        .vertex(VertexLayout::mesh())
+        .patches(3)
+        .specialize(1, (level as f32).to_bits())
+        .specialize(2, alpha.to_bits());
+    let bytes = super::capture(
         ctx,
-        BufferDesc::new(
-            16 + u64::from(capacity) * 48,
-            vk::BufferUsageFlags::STORAGE_BUFFER,
-        )
-        .location(MemoryLocation::CpuToGpu),
-        &format!("{name}.points"),
+        name,
+        desc,
+        super::CAPTURE_HEADER + u64::from(capacity) * 48,
+        Some(capacity),
+        |cmd, _| {
+            // SAFETY: inside the capture's render pass; the buffers outlive its submission.
+            unsafe {
+                let d = ctx.device();
+                d.cmd_bind_vertex_buffers(cmd, 0, &[vertices.raw()], &[0]);
+                d.cmd_bind_index_buffer(cmd, indices.raw(), 0, vk::IndexType::UINT32);
+                d.cmd_draw_indexed(cmd, index_count, 1, 0, 0, 0);
+            }
+            Ok(())
+        },
     )?;
-    out.write(0, bytemuck::cast_slice(&[0u32, capacity, 0, 0]))?;
-    let vertices = Buffer::with_data(
-        ctx,
-        mesh.vertex_bytes(),
-        vk::BufferUsageFlags::VERTEX_BUFFER,
-        &format!("{name}.vertices"),
-    )?;
-    let indices = Buffer::with_data(
-        ctx,
-        bytemuck::cast_slice(&mesh.indices),
-        vk::BufferUsageFlags::INDEX_BUFFER,
-        &format!("{name}.indices"),
-    )?;
-    let sets = pipeline
-        .layout
-        .allocate_sets(0, 1, &format!("{name}.set0"))?;
-    pipeline.layout.write_buffer(sets.first()?, 0, 0, &out)?;
-    let index_count = mesh.indices.len() as u32;
-    ctx.one_shot(name, |cmd| {
-        render_pass.begin(cmd, &fb);
-        pipeline.bind(cmd, &sets.sets);
-        // SAFETY: inside the render pass; the buffers outlive the submission (one_shot waits).
-        unsafe {
-            let d = ctx.device();
-            d.cmd_bind_vertex_buffers(cmd, 0, &[vertices.raw()], &[0]);
-            d.cmd_bind_index_buffer(cmd, indices.raw(), 0, vk::IndexType::UINT32);
-            d.cmd_draw_indexed(cmd, index_count, 1, 0, 0, 0);
-        }
-        render_pass.end(cmd);
-        crate::vk::sync::global_barrier(
-            ctx,
-            cmd,
-            crate::vk::sync::Access::General,
-            crate::vk::sync::Access::HostRead,
-        );
-        Ok(())
-    })?;
-    let bytes = out
-        .mapped()
-        .ok_or_else(|| Error::Pipeline(format!("{name}: output buffer is not host-visible")))?;
-    let head: [u32; 4] = bytemuck::pod_read_unaligned(&bytes[..16]);
-    let points = bytes[16..]
-        .chunks_exact(48)
-        .take(head[0].min(capacity) as usize)
+    let (count, records) = super::appended(&bytes, 48);
+    let points = records
+        .iter()
         .map(|c| {
             let v: [f32; 12] = bytemuck::pod_read_unaligned(c);
             CurvedPoint {
@@ -271,7 +221,7 @@ pub fn capture_curved(
             }
         })
         .collect();
-    Ok((head[0], points))
+    Ok((count, points))
 }
 
 const LEVEL: ParamSpec = ParamSpec {

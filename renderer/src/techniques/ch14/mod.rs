@@ -32,9 +32,15 @@ pub use tessellation::{
 pub use uniform_blocks::{UNIFORM_BLOCK_PROGRAMS, UNIFORM_BLOCK_READERS};
 
 use crate::error::{Error, Result};
+use crate::mesh::Mesh;
 use crate::technique::{Frame, Setup, TechniqueInfo};
 use crate::techniques::kit::{depth_attachment, depth_image, ColorTarget};
-use crate::vk::{Framebuffer, Image, Pass, RenderPass, RenderPassDesc};
+use crate::vk::sync::{global_barrier, Access};
+use crate::vk::{
+    Buffer, BufferDesc, Context, Framebuffer, GraphicsPipelineDesc, Image, MemoryLocation, Pass,
+    Pipeline, RenderPass, RenderPassDesc,
+};
+use ash::vk;
 
 /// The techniques of chapter 14, in book order.
 pub(crate) const TECHNIQUES: &[TechniqueInfo] = &[
@@ -127,4 +133,95 @@ impl DepthPass {
     pub(super) fn depth(&self) -> Option<&Image> {
         self.depth_output.then_some(&self.depth)
     }
+}
+
+/// A mesh's vertex and index buffers and its index count.
+pub(super) fn mesh_buffers(
+    ctx: &Context,
+    mesh: &Mesh,
+    name: &str,
+) -> Result<(Buffer, Buffer, u32)> {
+    let vertices = Buffer::with_data(
+        ctx,
+        mesh.vertex_bytes(),
+        vk::BufferUsageFlags::VERTEX_BUFFER,
+        &format!("{name}.vertices"),
+    )?;
+    let indices = Buffer::with_data(
+        ctx,
+        bytemuck::cast_slice(&mesh.indices),
+        vk::BufferUsageFlags::INDEX_BUFFER,
+        &format!("{name}.indices"),
+    )?;
+    let count = u32::try_from(mesh.indices.len())
+        .map_err(|_| Error::Parameter(format!("{name}: mesh '{}' too large", mesh.name)))?;
+    Ok((vertices, indices, count))
+}
+
+/// Bytes before the records of an appending capture: (count, capacity, 0, 0) as u32.
+pub(super) const CAPTURE_HEADER: u64 = 16;
+
+/// Runs one draw whose shaders store what they computed instead of drawing it, the CPU
+/// checks' way into a stage: an attachment-less render pass, the pipeline of `desc`
+/// (rasterization discarded), `bytes` of host-visible storage at set 0 binding 0, `draw`
+/// binding its inputs and drawing. With `capacity`, the buffer starts with
+/// [`CAPTURE_HEADER`] = (count, capacity, 0, 0) and the shaders append records after it
+/// (atomic count; records past the capacity are dropped). Returns the buffer's contents.
+pub(super) fn capture(
+    ctx: &Context,
+    name: &str,
+    desc: GraphicsPipelineDesc,
+    bytes: u64,
+    capacity: Option<u32>,
+    draw: impl FnOnce(vk::CommandBuffer, &Pipeline) -> Result<()>,
+) -> Result<Vec<u8>> {
+    let render_pass = RenderPass::new(ctx, RenderPassDesc::single(name, Vec::new()))?;
+    let fb = render_pass.framebuffer(
+        &[],
+        vk::Extent2D {
+            width: 1,
+            height: 1,
+        },
+        &format!("{name}.fb"),
+    )?;
+    let pipeline = Pipeline::graphics(ctx, &desc.rasterizer_discard(), render_pass.raw, 0)?;
+    let out = Buffer::new(
+        ctx,
+        BufferDesc::new(bytes, vk::BufferUsageFlags::STORAGE_BUFFER)
+            .location(MemoryLocation::CpuToGpu),
+        &format!("{name}.captured"),
+    )?;
+    if let Some(c) = capacity {
+        out.write(0, bytemuck::cast_slice(&[0u32, c, 0, 0]))?;
+    }
+    let sets = pipeline
+        .layout
+        .allocate_sets(0, 1, &format!("{name}.set0"))?;
+    pipeline.layout.write_buffer(sets.first()?, 0, 0, &out)?;
+    ctx.one_shot(name, |cmd| {
+        render_pass.begin(cmd, &fb);
+        pipeline.bind(cmd, &sets.sets);
+        draw(cmd, &pipeline)?;
+        render_pass.end(cmd);
+        // The shaders' stores must be visible to the host's read of the mapping.
+        global_barrier(ctx, cmd, Access::General, Access::HostRead);
+        Ok(())
+    })?;
+    out.mapped()
+        .map(<[u8]>::to_vec)
+        .ok_or_else(|| Error::Pipeline(format!("{name}: the capture buffer is not host-visible")))
+}
+
+/// The records an appending [`capture`] holds: the shaders' count, and each record's bytes.
+pub(super) fn appended(bytes: &[u8], stride: usize) -> (u32, Vec<&[u8]>) {
+    let head = CAPTURE_HEADER as usize;
+    if bytes.len() < head || stride == 0 {
+        return (0, Vec::new());
+    }
+    let h: [u32; 4] = bytemuck::pod_read_unaligned(&bytes[..head]);
+    let records = bytes[head..]
+        .chunks_exact(stride)
+        .take(h[0].min(h[1]) as usize)
+        .collect();
+    (h[0], records)
 }

@@ -167,90 +167,58 @@ pub struct TeapotPoint {
 /// evaluation shader places them (the capturing twin of `teapot.tese`, the same include),
 /// with the count of evaluation invocations.
 pub fn capture_teapot(ctx: &crate::vk::Context, level: u32) -> Result<(u32, Vec<TeapotPoint>)> {
-    use crate::vk::sync::{global_barrier, Access};
-    use crate::vk::{Buffer, BufferDesc, GraphicsPipelineDesc, MemoryLocation, Pipeline};
-    use crate::vk::{RenderPass, RenderPassDesc};
+    use crate::vk::{Buffer, GraphicsPipelineDesc};
     let name = "teapot-gpu.capture";
     if !(1..=64).contains(&level) {
         return Err(Error::Parameter(format!("{name}: level must be 1..=64")));
     }
     let points = teapot_control_points()?;
-    let render_pass = RenderPass::new(ctx, RenderPassDesc::single(name, Vec::new()))?;
-    let fb = render_pass.framebuffer(
-        &[],
-        vk::Extent2D {
-            width: 1,
-            height: 1,
-        },
-        &format!("{name}.fb"),
-    )?;
-    let pipeline = Pipeline::graphics(
-        ctx,
-        &GraphicsPipelineDesc::new(
-            name,
-            &[
-                "ch14/patch.vert",
-                "ch14/teapot.tesc",
-                "ch14/teapot-capture.tese",
-            ],
-        )
-        .vertex(VertexLayout {
-            stride: 12,
-            attributes: vec![(0, vk::Format::R32G32B32_SFLOAT, 0)],
-        })
-        .patches(16)
-        .specialize(1, (level as f32).to_bits())
-        .rasterizer_discard(),
-        render_pass.raw,
-        0,
-    )?;
     let patches = (points.len() / 16) as u32;
     let capacity = 2 * patches * (level + 1) * (level + 1);
-    let out = Buffer::new(
-        ctx,
-        BufferDesc::new(
-            16 + u64::from(capacity) * 48,
-            vk::BufferUsageFlags::STORAGE_BUFFER,
-        )
-        .location(MemoryLocation::CpuToGpu),
-        &format!("{name}.points"),
-    )?;
-    out.write(0, bytemuck::cast_slice(&[0u32, capacity, 0, 0]))?;
     let control = Buffer::with_data(
         ctx,
         bytemuck::cast_slice(&points),
         vk::BufferUsageFlags::VERTEX_BUFFER,
         &format!("{name}.control-points"),
     )?;
-    let sets = pipeline
-        .layout
-        .allocate_sets(0, 1, &format!("{name}.set0"))?;
-    pipeline.layout.write_buffer(sets.first()?, 0, 0, &out)?;
     let transform = crate::techniques::kit::Transform {
         mvp: Mat4::IDENTITY,
         mv: Mat4::IDENTITY,
     };
-    ctx.one_shot(name, |cmd| {
-        render_pass.begin(cmd, &fb);
-        pipeline.bind(cmd, &sets.sets);
-        pipeline.push(cmd, &transform)?;
-        // SAFETY: inside the render pass; the buffers outlive the submission (one_shot waits).
-        unsafe {
-            ctx.device()
-                .cmd_bind_vertex_buffers(cmd, 0, &[control.raw()], &[0]);
-            ctx.device().cmd_draw(cmd, points.len() as u32, 1, 0, 0);
-        }
-        render_pass.end(cmd);
-        global_barrier(ctx, cmd, Access::General, Access::HostRead);
-        Ok(())
-    })?;
-    let bytes = out
-        .mapped()
-        .ok_or_else(|| Error::Pipeline(format!("{name}: output buffer is not host-visible")))?;
-    let head: [u32; 4] = bytemuck::pod_read_unaligned(&bytes[..16]);
-    let captured = bytes[16..]
-        .chunks_exact(48)
-        .take(head[0].min(capacity) as usize)
+    let desc = GraphicsPipelineDesc::new(
+        name,
+        &[
+            "ch14/patch.vert",
+            "ch14/teapot.tesc",
+            "ch14/teapot-capture.tese",
+        ],
+    )
+    .vertex(VertexLayout {
+        stride: 12,
+        attributes: vec![(0, vk::Format::R32G32B32_SFLOAT, 0)],
+    })
+    .patches(16)
+    .specialize(1, (level as f32).to_bits());
+    let bytes = super::capture(
+        ctx,
+        name,
+        desc,
+        super::CAPTURE_HEADER + u64::from(capacity) * 48,
+        Some(capacity),
+        |cmd, pipeline| {
+            pipeline.push(cmd, &transform)?;
+            // SAFETY: inside the capture's render pass; the buffer outlives its submission.
+            unsafe {
+                ctx.device()
+                    .cmd_bind_vertex_buffers(cmd, 0, &[control.raw()], &[0]);
+                ctx.device().cmd_draw(cmd, points.len() as u32, 1, 0, 0);
+            }
+            Ok(())
+        },
+    )?;
+    let (count, records) = super::appended(&bytes, 48);
+    let captured = records
+        .iter()
         .map(|c| {
             let v: [f32; 12] = bytemuck::pod_read_unaligned(c);
             TeapotPoint {
@@ -261,5 +229,5 @@ pub fn capture_teapot(ctx: &crate::vk::Context, level: u32) -> Result<(u32, Vec<
             }
         })
         .collect();
-    Ok((head[0], captured))
+    Ok((count, captured))
 }

@@ -19,10 +19,7 @@ use crate::raster::tessellator::Spacing;
 use crate::scene::Camera;
 use crate::technique::{Frame, Msaa, ParamKind, ParamSpec, Setup, Technique, TechniqueInfo};
 use crate::techniques::kit::model_at;
-use crate::vk::{
-    Buffer, BufferDesc, Context, Feature, GraphicsPipelineDesc, Image, MemoryLocation, Pipeline,
-    RenderPass, RenderPassDesc, VertexLayout,
-};
+use crate::vk::{Buffer, Context, Feature, GraphicsPipelineDesc, Image, Pipeline, VertexLayout};
 use ash::vk;
 use glam::{Mat4, Vec3, Vec4};
 
@@ -101,10 +98,7 @@ fn create(
     let pipeline = Pipeline::graphics(
         setup.ctx,
         &GraphicsPipelineDesc::new(name, &["ch14/patch.vert", tesc, tese, "ch14/wire.frag"])
-            .vertex(VertexLayout {
-                stride: 12,
-                attributes: vec![(0, vk::Format::R32G32B32_SFLOAT, 0)],
-            })
+            .vertex(control_layout())
             .patches(control.len() as u32)
             .polygon_mode(vk::PolygonMode::LINE)
             .samples(setup.samples)
@@ -213,95 +207,49 @@ pub fn capture_bezier(
     inner: [f32; 2],
 ) -> Result<(u32, Vec<TessPoint>)> {
     let name = "bezier-patch.capture";
-    let render_pass = RenderPass::new(ctx, RenderPassDesc::single(name, Vec::new()))?;
-    let fb = render_pass.framebuffer(
-        &[],
-        vk::Extent2D {
-            width: 1,
-            height: 1,
-        },
-        &format!("{name}.fb"),
-    )?;
-    let pipeline = Pipeline::graphics(
-        ctx,
-        &GraphicsPipelineDesc::new(
-            name,
-            &[
-                "ch14/patch.vert",
-                "ch14/bezier.tesc",
-                "ch14/bezier-capture.tese",
-            ],
-        )
-        .vertex(VertexLayout {
-            stride: 12,
-            attributes: vec![(0, vk::Format::R32G32B32_SFLOAT, 0)],
-        })
-        .patches(16)
-        .rasterizer_discard(),
-        render_pass.raw,
-        0,
-    )?;
     // Room for every point of the largest levels (65 × 65), and more for repeats.
     let capacity: u32 = 4 * 65 * 65;
-    let out = Buffer::new(
-        ctx,
-        BufferDesc::new(
-            16 + u64::from(capacity) * 32,
-            vk::BufferUsageFlags::STORAGE_BUFFER,
-        )
-        .location(MemoryLocation::CpuToGpu),
-        &format!("{name}.points"),
-    )?;
-    out.write(0, bytemuck::cast_slice(&[0u32, capacity, 0, 0]))?;
     let control = Buffer::with_data(
         ctx,
         bytemuck::cast_slice(&BEZIER_CONTROL),
         vk::BufferUsageFlags::VERTEX_BUFFER,
         &format!("{name}.control-points"),
     )?;
-    let sets = pipeline
-        .layout
-        .allocate_sets(0, 1, &format!("{name}.set0"))?;
-    pipeline.layout.write_buffer(sets.first()?, 0, 0, &out)?;
     let push = Tess {
         mvp: Mat4::IDENTITY,
         outer: Vec4::from(outer),
         inner: Vec4::new(inner[0], inner[1], 0.0, 0.0),
     };
-    ctx.one_shot(name, |cmd| {
-        // The host wrote the counter; the shader's atomics then read and write it.
-        crate::vk::sync::global_barrier(
-            ctx,
-            cmd,
-            crate::vk::sync::Access::HostWrite,
-            crate::vk::sync::Access::General,
-        );
-        render_pass.begin(cmd, &fb);
-        pipeline.bind(cmd, &sets.sets);
-        pipeline.push(cmd, &push)?;
-        // SAFETY: inside the render pass; the buffers outlive the submission (one_shot waits).
-        unsafe {
-            ctx.device()
-                .cmd_bind_vertex_buffers(cmd, 0, &[control.raw()], &[0]);
-            ctx.device().cmd_draw(cmd, 16, 1, 0, 0);
-        }
-        render_pass.end(cmd);
-        crate::vk::sync::global_barrier(
-            ctx,
-            cmd,
-            crate::vk::sync::Access::General,
-            crate::vk::sync::Access::HostRead,
-        );
-        Ok(())
-    })?;
-    let bytes = out
-        .mapped()
-        .ok_or_else(|| Error::Pipeline(format!("{name}: output buffer is not host-visible")))?;
-    let head: [u32; 4] = bytemuck::pod_read_unaligned(&bytes[..16]);
-    let count = head[0];
-    let points = bytes[16..]
-        .chunks_exact(32)
-        .take(count.min(capacity) as usize)
+    let desc = GraphicsPipelineDesc::new(
+        name,
+        &[
+            "ch14/patch.vert",
+            "ch14/bezier.tesc",
+            "ch14/bezier-capture.tese",
+        ],
+    )
+    .vertex(control_layout())
+    .patches(16);
+    let bytes = super::capture(
+        ctx,
+        name,
+        desc,
+        super::CAPTURE_HEADER + u64::from(capacity) * 32,
+        Some(capacity),
+        |cmd, pipeline| {
+            pipeline.push(cmd, &push)?;
+            // SAFETY: inside the capture's render pass; the buffer outlives its submission.
+            unsafe {
+                ctx.device()
+                    .cmd_bind_vertex_buffers(cmd, 0, &[control.raw()], &[0]);
+                ctx.device().cmd_draw(cmd, 16, 1, 0, 0);
+            }
+            Ok(())
+        },
+    )?;
+    let (count, records) = super::appended(&bytes, 32);
+    let points = records
+        .iter()
         .map(|c| {
             let v: [f32; 8] = bytemuck::pod_read_unaligned(c);
             TessPoint {
@@ -311,6 +259,14 @@ pub fn capture_bezier(
         })
         .collect();
     Ok((count, points))
+}
+
+/// One vec3 control point a vertex.
+fn control_layout() -> VertexLayout {
+    VertexLayout {
+        stride: 12,
+        attributes: vec![(0, vk::Format::R32G32B32_SFLOAT, 0)],
+    }
 }
 
 const fn level(name: &'static str, default: &'static str, help: &'static str) -> ParamSpec {
