@@ -112,19 +112,7 @@ fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
         0,
     )?;
     let mesh = book_torus();
-    let vertices = Buffer::with_data(
-        ctx,
-        mesh.vertex_bytes(),
-        vk::BufferUsageFlags::VERTEX_BUFFER,
-        &format!("{name}.vertices"),
-    )?;
-    let indices = Buffer::with_data(
-        ctx,
-        bytemuck::cast_slice(&mesh.indices),
-        vk::BufferUsageFlags::INDEX_BUFFER,
-        &format!("{name}.indices"),
-    )?;
-    let index_count = mesh.indices.len() as u32;
+    let (vertices, indices, index_count) = super::mesh_buffers(ctx, &mesh, name)?;
     let show_pass = RenderPass::new(
         ctx,
         RenderPassDesc::single(

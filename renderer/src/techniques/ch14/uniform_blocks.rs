@@ -117,18 +117,7 @@ fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
     });
     let [s0, s1] = sets;
     let mesh = book_knot();
-    let vertices = Buffer::with_data(
-        ctx,
-        mesh.vertex_bytes(),
-        vk::BufferUsageFlags::VERTEX_BUFFER,
-        &format!("{name}.vertices"),
-    )?;
-    let indices = Buffer::with_data(
-        ctx,
-        bytemuck::cast_slice(&mesh.indices),
-        vk::BufferUsageFlags::INDEX_BUFFER,
-        &format!("{name}.indices"),
-    )?;
+    let (vertices, indices, index_count) = super::mesh_buffers(ctx, &mesh, name)?;
     Ok(Box::new(UniformBlocks {
         pass,
         pipelines,
@@ -136,7 +125,7 @@ fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
         _lighting: lighting,
         vertices,
         indices,
-        index_count: mesh.indices.len() as u32,
+        index_count,
         extent: setup.extent,
         layout,
     }))
