@@ -1,5 +1,6 @@
 //! Chapter 9, "Modern OpenGL: the beginning", as Vulkan: one file per technique.
 mod draw_calls;
+mod instancing;
 mod interpolation;
 mod knot_textured;
 mod triangle;
@@ -7,6 +8,7 @@ mod triangle;
 pub use draw_calls::{
     calls_per_frame, layout as draw_calls_layout, Mode as DrawMode, Object as DrawObject,
 };
+pub use instancing::{instance_offset, instancing_camera, instancing_model, INSTANCES};
 pub use interpolation::RGB_TRIANGLE;
 pub use triangle::TRIANGLE;
 
@@ -18,4 +20,5 @@ pub(crate) const TECHNIQUES: &[TechniqueInfo] = &[
     triangle::INFO,
     interpolation::INFO,
     knot_textured::INFO,
+    instancing::INFO,
 ];

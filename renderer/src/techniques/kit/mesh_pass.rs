@@ -92,6 +92,10 @@ pub struct SceneOptions {
     /// Tessellation stages (control, evaluation) and control points a patch: the draw is a
     /// `PATCH_LIST` of the geometry's indexed vertices.
     pub tessellation: Option<(&'static str, &'static str, u32)>,
+    /// Instances of the surface (`gl_InstanceIndex` 0..n), by one instanced draw or, with
+    /// `separate_draws`, by n draws of one instance each (`firstInstance` = i).
+    pub instances: u32,
+    pub separate_draws: bool,
 }
 
 impl Default for SceneOptions {
@@ -105,6 +109,8 @@ impl Default for SceneOptions {
             specialization: Vec::new(),
             geometry: None,
             tessellation: None,
+            instances: 1,
+            separate_draws: false,
         }
     }
 }
@@ -132,6 +138,8 @@ pub struct MeshScene {
     vertices: Buffer,
     indices: Buffer,
     index_count: u32,
+    instances: u32,
+    separate_draws: bool,
     _material: Buffer,
     _texture: Option<(Texture, Sampler)>,
 }
@@ -333,6 +341,8 @@ impl MeshScene {
             vertices,
             indices,
             index_count,
+            instances: opts.instances.max(1),
+            separate_draws: opts.separate_draws,
             _material: material_buf,
             _texture: texture,
         })
@@ -395,7 +405,13 @@ impl MeshScene {
         unsafe {
             d.cmd_bind_vertex_buffers(frame.cmd, 0, &[self.vertices.raw()], &[0]);
             d.cmd_bind_index_buffer(frame.cmd, self.indices.raw(), 0, vk::IndexType::UINT32);
-            d.cmd_draw_indexed(frame.cmd, self.index_count, 1, 0, 0, 0);
+            if self.separate_draws {
+                for i in 0..self.instances {
+                    d.cmd_draw_indexed(frame.cmd, self.index_count, 1, 0, 0, i);
+                }
+            } else {
+                d.cmd_draw_indexed(frame.cmd, self.index_count, self.instances, 0, 0, 0);
+            }
         }
         if let Some(o) = &self.overlay {
             o.pipeline.bind(frame.cmd, &[]);
@@ -418,5 +434,8 @@ impl Technique for MeshScene {
     }
     fn depth(&self) -> Option<&Image> {
         MeshScene::depth(self)
+    }
+    fn draws_per_frame(&self) -> Option<u64> {
+        (self.instances > 1).then_some(u64::from(self.instances))
     }
 }
