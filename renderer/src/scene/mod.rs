@@ -47,6 +47,50 @@ impl Camera {
     }
 }
 
+/// 9.8's rotation by mouse drag (later the book's `GlutRotateWindow::getRotation`): angles in
+/// degrees per axis; a drag of (dx, dy) pixels since the last event turns x by −dy·180/200 and
+/// z by −dx·180/200, y stays 0; z and y are wrapped into (−360, 360) (x is not, as printed).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct MouseRotation {
+    /// rot.x, rot.y, rot.z in degrees.
+    pub rot: Vec3,
+    old: (f32, f32),
+}
+
+impl MouseRotation {
+    /// A button went down at (x, y) (window pixels): the drag starts there.
+    pub fn press(&mut self, x: f32, y: f32) {
+        self.old = (x, y);
+    }
+
+    /// The pointer moved to (x, y) with the button held.
+    pub fn drag(&mut self, x: f32, y: f32) {
+        let (ox, oy) = self.old;
+        self.rot.x -= (oy - y) * 180.0 / 200.0;
+        self.rot.z -= (ox - x) * 180.0 / 200.0;
+        self.rot.y = 0.0;
+        let wrap = |a: f32| {
+            if a > 360.0 {
+                a - 360.0
+            } else if a < -360.0 {
+                a + 360.0
+            } else {
+                a
+            }
+        };
+        self.rot.z = wrap(self.rot.z);
+        self.rot.y = wrap(self.rot.y);
+        self.old = (x, y);
+    }
+
+    /// mv = rotateZ(−rot.z) · rotateY(rot.y) · rotateX(rot.x).
+    pub fn matrix(&self) -> Mat4 {
+        Mat4::from_rotation_z(-self.rot.z.to_radians())
+            * Mat4::from_rotation_y(self.rot.y.to_radians())
+            * Mat4::from_rotation_x(self.rot.x.to_radians())
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -85,5 +129,31 @@ mod tests {
         let near = c.projection_vulkan(1.0) * Vec4::new(0.0, 0.0, -0.5, 1.0);
         let far = c.projection_vulkan(1.0) * Vec4::new(0.0, 0.0, -20.0, 1.0);
         assert!((near.z / near.w).abs() < 1e-6 && (far.z / far.w - 1.0).abs() < 1e-6);
+    }
+
+    #[test]
+    fn mouse_drag_turns_as_the_book_says() {
+        let mut m = MouseRotation::default();
+        m.press(100.0, 100.0);
+        m.drag(120.0, 90.0);
+        // rot.x −= (100 − 90)·0.9, rot.z −= (100 − 120)·0.9.
+        assert_eq!(m.rot, Vec3::new(-9.0, 0.0, 18.0));
+        // mv = Rz(−18°) Rx(−9°), by hand: x' = Rx then Rz on (0, 1, 0).
+        let (a, b) = ((-9f32).to_radians(), (-18f32).to_radians());
+        let after_x = Vec3::new(0.0, a.cos(), a.sin());
+        let want = Vec3::new(
+            b.cos() * after_x.x - b.sin() * after_x.y,
+            b.sin() * after_x.x + b.cos() * after_x.y,
+            after_x.z,
+        );
+        let got = m.matrix().transform_vector3(Vec3::Y);
+        assert!((got - want).length() < 1e-6, "{got} vs {want}");
+        // z wraps into (−360, 360); x does not.
+        // A drag of 500 px left: rot.z −= (120 − (−380))·0.9 = 450 → −432, wrapped to −72.
+        m.drag(-380.0, 590.0);
+        assert!((m.rot.z - -72.0).abs() < 1e-4, "{}", m.rot.z);
+        assert_eq!(m.rot.x, -9.0 + 450.0);
+        m.drag(120.0 - 800.0, 590.0);
+        assert!(m.rot.z > -360.0 && m.rot.z < 360.0, "{}", m.rot.z);
     }
 }
