@@ -179,18 +179,8 @@ fn create_draw_calls(setup: &Setup) -> Result<Box<dyn Technique>> {
         0,
     )?;
     let cube = Mesh::cube(Vec3::splat(-0.5), Vec3::ONE);
-    let vertices = Buffer::with_data(
-        ctx,
-        cube.vertex_bytes(),
-        vk::BufferUsageFlags::VERTEX_BUFFER,
-        &format!("{name}.vertices"),
-    )?;
-    let indices = Buffer::with_data(
-        ctx,
-        bytemuck::cast_slice(&cube.indices),
-        vk::BufferUsageFlags::INDEX_BUFFER,
-        &format!("{name}.indices"),
-    )?;
+    let (vertices, indices, index_count) =
+        crate::techniques::kit::index_buffers(ctx, cube.vertex_bytes(), &cube.indices, name)?;
     let object_size = std::mem::size_of::<Object>() as u64;
     // Dynamic offsets must be multiples of minUniformBufferOffsetAlignment (a power of two).
     let align = ctx.limits().min_uniform_buffer_offset_alignment.max(1);
@@ -234,7 +224,6 @@ fn create_draw_calls(setup: &Setup) -> Result<Box<dyn Technique>> {
         .layout
         .write_buffer_range(ds, 0, 0, &uniforms, 0, object_size)?;
     pipeline.layout.write_buffer(ds, 0, 1, &storage)?;
-    let index_count = cube.indices.len() as u32;
     let indirect = if mode == Mode::Indirect {
         let commands: Vec<vk::DrawIndexedIndirectCommand> = (0..n)
             .map(|i| vk::DrawIndexedIndirectCommand {

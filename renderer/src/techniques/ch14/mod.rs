@@ -135,27 +135,13 @@ impl DepthPass {
     }
 }
 
-/// A mesh's vertex and index buffers and its index count.
+/// A mesh's vertex and index buffers and its index count (the kit's, from a [`Mesh`]).
 pub(super) fn mesh_buffers(
     ctx: &Context,
     mesh: &Mesh,
     name: &str,
 ) -> Result<(Buffer, Buffer, u32)> {
-    let vertices = Buffer::with_data(
-        ctx,
-        mesh.vertex_bytes(),
-        vk::BufferUsageFlags::VERTEX_BUFFER,
-        &format!("{name}.vertices"),
-    )?;
-    let indices = Buffer::with_data(
-        ctx,
-        bytemuck::cast_slice(&mesh.indices),
-        vk::BufferUsageFlags::INDEX_BUFFER,
-        &format!("{name}.indices"),
-    )?;
-    let count = u32::try_from(mesh.indices.len())
-        .map_err(|_| Error::Parameter(format!("{name}: mesh '{}' too large", mesh.name)))?;
-    Ok((vertices, indices, count))
+    crate::techniques::kit::index_buffers(ctx, mesh.vertex_bytes(), &mesh.indices, name)
 }
 
 /// Bytes before the records of an appending capture: (count, capacity, 0, 0) as u32.

@@ -215,17 +215,22 @@ impl State {
                 .buffer(&self.pos[0], Access::TransferWrite)
                 .buffer(&self.vel[0], Access::TransferWrite),
         )?;
-        let region = [vk::BufferCopy::default().size(u64::from(PARTICLES) * 12)];
-        // SAFETY: outside a render pass; all buffers live as long as self.
-        unsafe {
-            let d = frame.ctx.device();
-            d.cmd_copy_buffer(frame.cmd, self.initial[0].raw(), self.pos[0].raw(), &region);
-            d.cmd_copy_buffer(frame.cmd, self.initial[1].raw(), self.vel[0].raw(), &region);
-        }
+        self.copy_initial(frame.ctx, frame.cmd);
         frame.end_pass();
         self.current = 0;
         self.steps = 0;
         Ok(())
+    }
+
+    /// Records pair 0 ← the initial state (outside a render pass; the caller orders it).
+    fn copy_initial(&self, ctx: &Context, cmd: vk::CommandBuffer) {
+        let region = [vk::BufferCopy::default().size(u64::from(PARTICLES) * 12)];
+        // SAFETY: outside a render pass; all buffers live as long as self.
+        unsafe {
+            let d = ctx.device();
+            d.cmd_copy_buffer(cmd, self.initial[0].raw(), self.pos[0].raw(), &region);
+            d.cmd_copy_buffer(cmd, self.initial[1].raw(), self.vel[0].raw(), &region);
+        }
     }
 
     /// The step's declarations: the current pair read as `read`, the other written as `write`.
@@ -603,7 +608,6 @@ pub fn simulate_gpu(
         ParticleKind::Compute => vk::BufferUsageFlags::STORAGE_BUFFER,
     };
     let mut state = State::new(ctx, name, usage, true)?;
-    let region = [vk::BufferCopy::default().size(u64::from(PARTICLES) * 12)];
     let p = push(1.0, 0.0, boxsize, corner_fix);
     let d = ctx.device();
     let mut query = None;
@@ -619,12 +623,9 @@ pub fn simulate_gpu(
                 .map_err(|e| Error::Pipeline(format!("{name}: vkCreateQueryPool: {e}")))?;
             ctx.set_name(pool, &format!("{name}.stream-query"));
             let recorded = ctx.one_shot(name, |cmd| {
-                // SAFETY: outside a render pass; the buffers outlive the submission.
-                unsafe {
-                    d.cmd_reset_query_pool(cmd, pool, 0, 1);
-                    d.cmd_copy_buffer(cmd, state.initial[0].raw(), state.pos[0].raw(), &region);
-                    d.cmd_copy_buffer(cmd, state.initial[1].raw(), state.vel[0].raw(), &region);
-                }
+                // SAFETY: outside a render pass; the pool outlives the submission.
+                unsafe { d.cmd_reset_query_pool(cmd, pool, 0, 1) };
+                state.copy_initial(ctx, cmd);
                 crate::vk::sync::global_barrier(
                     ctx,
                     cmd,
@@ -679,11 +680,7 @@ pub fn simulate_gpu(
         ParticleKind::Compute => {
             let (kernel, sets) = compute_kernel(ctx, name, &state)?;
             ctx.one_shot(name, |cmd| {
-                // SAFETY: outside a render pass; the buffers outlive the submission.
-                unsafe {
-                    d.cmd_copy_buffer(cmd, state.initial[0].raw(), state.pos[0].raw(), &region);
-                    d.cmd_copy_buffer(cmd, state.initial[1].raw(), state.vel[0].raw(), &region);
-                }
+                state.copy_initial(ctx, cmd);
                 crate::vk::sync::global_barrier(
                     ctx,
                     cmd,

@@ -51,6 +51,31 @@ pub struct LineVertex {
     pub color: [f32; 3],
 }
 
+/// A mesh's vertex and index buffers (`{name}.vertices`, `{name}.indices`) and its index
+/// count, for an indexed draw.
+pub fn index_buffers(
+    ctx: &crate::vk::Context,
+    vertices: &[u8],
+    indices: &[u32],
+    name: &str,
+) -> Result<(Buffer, Buffer, u32)> {
+    let count = u32::try_from(indices.len())
+        .map_err(|_| Error::Parameter(format!("{name}: too many indices")))?;
+    let vertex_buffer = Buffer::with_data(
+        ctx,
+        vertices,
+        vk::BufferUsageFlags::VERTEX_BUFFER,
+        &format!("{name}.vertices"),
+    )?;
+    let index_buffer = Buffer::with_data(
+        ctx,
+        bytemuck::cast_slice(indices),
+        vk::BufferUsageFlags::INDEX_BUFFER,
+        &format!("{name}.indices"),
+    )?;
+    Ok((vertex_buffer, index_buffer, count))
+}
+
 /// What the vertex stage draws: the book's mesh by default, or other vertex data and shader.
 pub struct Geometry<'a> {
     pub label: &'a str,
@@ -212,18 +237,14 @@ impl MeshScene {
             desc = desc.specialize(id, value);
         }
         let pipeline = Pipeline::graphics(ctx, &desc, render_pass.raw, 0)?;
-        let vertices = Buffer::with_data(
-            ctx,
-            geometry.vertices,
-            vk::BufferUsageFlags::VERTEX_BUFFER,
-            &format!("{name}.vertices"),
-        )?;
-        let indices = Buffer::with_data(
-            ctx,
-            bytemuck::cast_slice(geometry.indices),
-            vk::BufferUsageFlags::INDEX_BUFFER,
-            &format!("{name}.indices"),
-        )?;
+        if u32::try_from(geometry.indices.len()).is_err() {
+            return Err(Error::Parameter(format!(
+                "mesh '{}' has too many indices",
+                geometry.label
+            )));
+        }
+        let (vertices, indices, index_count) =
+            index_buffers(ctx, geometry.vertices, geometry.indices, name)?;
         let overlay = if opts.overlay.is_empty() {
             None
         } else {
@@ -321,9 +342,6 @@ impl MeshScene {
             None => None,
         };
         let _ = ds;
-        let index_count = u32::try_from(geometry.indices.len()).map_err(|_| {
-            Error::Parameter(format!("mesh '{}' has too many indices", geometry.label))
-        })?;
         Ok(MeshScene {
             name,
             camera,

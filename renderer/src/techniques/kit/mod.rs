@@ -10,5 +10,7 @@ pub use fixtures::{
     book_knot, book_torus, knot_camera, mesh_or_obj, model_at, texture_or_file, torus_camera,
     FRAME_PARAM, MESH_PARAM, MESH_PARAMS, MESH_TEXTURE_PARAMS, TEXTURE_PARAM, UP_PARAM,
 };
-pub use mesh_pass::{lit_material, Geometry, LineVertex, MeshScene, SceneOptions, Transform};
+pub use mesh_pass::{
+    index_buffers, lit_material, Geometry, LineVertex, MeshScene, SceneOptions, Transform,
+};
 pub use targets::{depth_attachment, depth_image, ColorTarget, DEPTH_FORMAT};
