@@ -1,4 +1,5 @@
-//! `billboards` and `sun-quads` (14.2): quads grown from points by a geometry shader. One
+//! `billboards` (14.2) and the sprite pass `sun-quads` shares: quads grown from points by a
+//! geometry shader. One
 //! vertex buffer of the book's three points (xyz, size in w), `POINT_LIST` topology, a
 //! geometry shader taking `points` and emitting two triangles (6 vertices) each, push
 //! constants shared by the vertex and geometry stages (one range, both stage bits).
@@ -11,7 +12,7 @@
 //! the CPU, against which a test checks the pixels each sprite covers.
 use super::DepthPass;
 use crate::error::Result;
-use crate::technique::{Frame, Msaa, ParamKind, ParamSpec, Setup, Technique, TechniqueInfo};
+use crate::technique::{Frame, Msaa, Setup, Technique, TechniqueInfo};
 use crate::techniques::kit::{knot_camera, model_at};
 use crate::vk::{Buffer, Feature, GraphicsPipelineDesc, Image, Pipeline, VertexLayout};
 use ash::vk;
@@ -53,23 +54,8 @@ pub fn billboard_quads(mvp: Mat4) -> Vec<[Vec4; 6]> {
         .collect()
 }
 
-/// The clip-space corners of each sun-bisector quad (f along the first axis, g the second).
-pub fn sun_quads(mvp: Mat4, sun: Vec3) -> Vec<[Vec4; 6]> {
-    BILLBOARDS
-        .iter()
-        .map(|b| {
-            let c = mvp * Vec4::new(b[0], b[1], b[2], 1.0);
-            let size = 0.5 * b[3];
-            let v = -c.truncate().normalize();
-            let f = (v + sun).normalize() * size;
-            let g = f.cross(sun).normalize() * size;
-            quad(c, g, f)
-        })
-        .collect()
-}
-
 /// Corners p + x·second + y·first for (x, y) in the shaders' order.
-fn quad(c: Vec4, first: Vec3, second: Vec3) -> [Vec4; 6] {
+pub(super) fn quad(c: Vec4, first: Vec3, second: Vec3) -> [Vec4; 6] {
     let p = c.truncate();
     let at = |x: f32, y: f32| (p + x * second + y * first).extend(c.w);
     [
@@ -89,7 +75,7 @@ pub fn sprite_mvp(aspect: f32, time: f32) -> Mat4 {
     camera.projection_vulkan(aspect) * camera.view() * model_at(time)
 }
 
-struct Sprite {
+pub(super) struct Sprite {
     pass: DepthPass,
     pipeline: Pipeline,
     points: Buffer,
@@ -98,7 +84,12 @@ struct Sprite {
     vectors: (Vec4, Vec4),
 }
 
-fn create(setup: &Setup, name: &'static str, geom: &str, vectors: (Vec4, Vec4)) -> Result<Sprite> {
+pub(super) fn create(
+    setup: &Setup,
+    name: &'static str,
+    geom: &str,
+    vectors: (Vec4, Vec4),
+) -> Result<Sprite> {
     let pass = DepthPass::new(setup, name, [0.1, 0.1, 0.12, 1.0])?;
     let layout = VertexLayout {
         stride: 16,
@@ -163,40 +154,6 @@ fn create_billboards(setup: &Setup) -> Result<Box<dyn Technique>> {
     )?))
 }
 
-/// The `sun` parameters as a unit vector (clip space, as the book's shader takes it).
-pub fn sun_direction(x: f32, y: f32, z: f32) -> Result<Vec3> {
-    let v = Vec3::new(x, y, z);
-    if v.length() < 1e-6 {
-        return Err(crate::error::Error::Parameter(
-            "sun-quads: the sun direction (sun-x, sun-y, sun-z) must not be zero".into(),
-        ));
-    }
-    Ok(v.normalize())
-}
-
-fn create_sun_quads(setup: &Setup) -> Result<Box<dyn Technique>> {
-    let p = setup.params;
-    let sun = sun_direction(p.f32("sun-x"), p.f32("sun-y"), p.f32("sun-z"))?;
-    Ok(Box::new(create(
-        setup,
-        "sun-quads",
-        "ch14/sun-quads.geom",
-        (sun.extend(0.0), Vec4::ZERO),
-    )?))
-}
-
-const fn sun_param(name: &'static str, default: &'static str) -> ParamSpec {
-    ParamSpec {
-        name,
-        kind: ParamKind::Float {
-            min: -1.0,
-            max: 1.0,
-        },
-        default,
-        help: "component of the sun direction (clip space; normalized)",
-    }
-}
-
 pub(crate) const BILLBOARDS_INFO: TechniqueInfo = TechniqueInfo {
     name: "billboards",
     section: "14.2",
@@ -205,18 +162,4 @@ pub(crate) const BILLBOARDS_INFO: TechniqueInfo = TechniqueInfo {
     msaa: Msaa::Yes,
     features: &[Feature::GeometryShader],
     create: create_billboards,
-};
-
-pub(crate) const SUN_QUADS_INFO: TechniqueInfo = TechniqueInfo {
-    name: "sun-quads",
-    section: "14.2",
-    description: "the billboards' points grown into quads bisecting the view and sun directions by a geometry shader",
-    params: &[
-        sun_param("sun-x", "0.3"),
-        sun_param("sun-y", "0.8"),
-        sun_param("sun-z", "0.5"),
-    ],
-    msaa: Msaa::Yes,
-    features: &[Feature::GeometryShader],
-    create: create_sun_quads,
 };

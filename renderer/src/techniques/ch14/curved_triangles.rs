@@ -1,4 +1,5 @@
-//! `pn-triangles` and `phong-tessellation` (14.6, Fig. 14.23): triangles curved by the
+//! The curved-triangle pass of `pn-triangles` and `phong-tessellation` (14.6, Fig. 14.23):
+//! triangles curved by the
 //! tessellation stages from their corners and normals alone. The draw is a `PATCH_LIST` of 3
 //! control points (an indexed mesh drawn as patches); the control shader forwards corners and
 //! normals (PN: invocation 0 also computes the ten position and six normal coefficients as
@@ -13,9 +14,9 @@
 //! `curves::pn` (`PnTriangle`, `phong`).
 use crate::error::{Error, Result};
 use crate::mesh::{Mesh, Vertex};
-use crate::technique::{Msaa, ParamKind, ParamSpec, Setup, Technique, TechniqueInfo};
+use crate::technique::{ParamKind, ParamSpec, Setup, Technique};
 use crate::techniques::kit::{lit_material, torus_camera, Geometry, MeshScene, SceneOptions};
-use crate::vk::{Context, Feature, GraphicsPipelineDesc, VertexLayout};
+use crate::vk::{Context, GraphicsPipelineDesc, VertexLayout};
 use ash::vk;
 use glam::{Mat4, Vec3};
 
@@ -112,7 +113,11 @@ fn model(time: f32) -> Mat4 {
     Mat4::from_rotation_z(0.4 * time) * Mat4::from_rotation_x(-0.5)
 }
 
-fn create(setup: &Setup, name: &'static str, kind: Curved) -> Result<Box<dyn Technique>> {
+pub(super) fn create(
+    setup: &Setup,
+    name: &'static str,
+    kind: Curved,
+) -> Result<Box<dyn Technique>> {
     let p = setup.params;
     let mesh = curved_mesh(p.text("shape"))?;
     let camera = torus_camera();
@@ -150,14 +155,6 @@ fn create(setup: &Setup, name: &'static str, kind: Curved) -> Result<Box<dyn Tec
         None,
         opts,
     )?))
-}
-
-fn create_pn(setup: &Setup) -> Result<Box<dyn Technique>> {
-    create(setup, "pn-triangles", Curved::Pn)
-}
-
-fn create_phong(setup: &Setup) -> Result<Box<dyn Technique>> {
-    create(setup, "phong-tessellation", Curved::Phong)
 }
 
 /// One generated point: its patch (triangle index), (u, v, w), position and normal.
@@ -224,45 +221,16 @@ pub fn capture_curved(
     Ok((count, points))
 }
 
-const LEVEL: ParamSpec = ParamSpec {
+pub(super) const LEVEL: ParamSpec = ParamSpec {
     name: "level",
     kind: ParamKind::Int { min: 1, max: 64 },
     default: "5",
     help: "inner and outer tessellation levels (Fig. 14.23: 5)",
 };
 
-const SHAPE: ParamSpec = ParamSpec {
+pub(super) const SHAPE: ParamSpec = ParamSpec {
     name: "shape",
     kind: ParamKind::Choice(&CURVED_SHAPES),
     default: "octahedron",
     help: "control mesh: one triangle with outward-leaning normals, or an octahedron with radial normals",
-};
-
-pub(crate) const PN_INFO: TechniqueInfo = TechniqueInfo {
-    name: "pn-triangles",
-    section: "14.6 (Fig. 14.23)",
-    description: "curved PN triangles by TCS/TES: cubic position and quadratic normal patches from corners and normals (patch outputs)",
-    params: &[LEVEL, SHAPE],
-    msaa: Msaa::Yes,
-    features: &[Feature::TessellationShader],
-    create: create_pn,
-};
-
-pub(crate) const PHONG_INFO: TechniqueInfo = TechniqueInfo {
-    name: "phong-tessellation",
-    section: "14.6",
-    description: "Phong tessellation by TCS/TES: each point projected onto the corners' tangent planes and blended by alpha",
-    params: &[
-        LEVEL,
-        SHAPE,
-        ParamSpec {
-            name: "alpha",
-            kind: ParamKind::Float { min: 0.0, max: 1.0 },
-            default: "1",
-            help: "blend between the flat and the projected point (the book's listing: 1)",
-        },
-    ],
-    msaa: Msaa::Yes,
-    features: &[Feature::TessellationShader],
-    create: create_phong,
 };

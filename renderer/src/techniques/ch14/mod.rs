@@ -1,19 +1,23 @@
 //! Chapter 14, "Advanced OpenGL", the programmable stages past vertex and fragment shaders, as
 //! Vulkan: geometry shaders (14.2), transform feedback (14.3), multiple render targets (14.4), uniform blocks (14.5) and tessellation (14.6). Each technique is a worked example of one stage, with a
 //! numerical check of what the stage computed against a CPU evaluation of the same equations.
+mod bezier_patch;
 mod billboards;
 mod contour_fins;
 mod curved_triangles;
 mod gs_passthrough;
 mod mrt;
 mod particles;
+mod particles_compute;
+mod phong_tessellation;
+mod pn_triangles;
+mod sun_quads;
 mod teapot_gpu;
 mod tessellation;
 mod uniform_blocks;
 
-pub use billboards::{
-    billboard_quads, sprite_mvp, sun_direction, sun_quads, BILLBOARDS, BILLBOARD_EYE,
-};
+pub use bezier_patch::{bezier_camera, bezier_mvp, capture_bezier, TessPoint, BEZIER_CONTROL};
+pub use billboards::{billboard_quads, sprite_mvp, BILLBOARDS, BILLBOARD_EYE};
 pub use contour_fins::{
     capture_fins, contour_points, contour_points_of, fins_mv, FinRecord, FIN_EPS,
 };
@@ -23,12 +27,11 @@ pub use particles::{
     initial_particles, particle_step, simulate_cpu, simulate_gpu, steps_at, ParticleKind,
     PARTICLES, PARTICLE_DT,
 };
+pub use sun_quads::{sun_direction, sun_quads};
 pub use teapot_gpu::{
     adaptive_levels, capture_teapot, teapot_control_points, teapot_gpu_mvp, TeapotPoint,
 };
-pub use tessellation::{
-    bezier_camera, bezier_mvp, capture_bezier, TessPoint, BEZIER_CONTROL, TESS_TRIANGLE,
-};
+pub use tessellation::TESS_TRIANGLE;
 pub use uniform_blocks::{UNIFORM_BLOCK_PROGRAMS, UNIFORM_BLOCK_READERS};
 
 use crate::error::{Error, Result};
@@ -46,17 +49,17 @@ use ash::vk;
 pub(crate) const TECHNIQUES: &[TechniqueInfo] = &[
     gs_passthrough::INFO,
     billboards::BILLBOARDS_INFO,
-    billboards::SUN_QUADS_INFO,
+    sun_quads::SUN_QUADS_INFO,
     contour_fins::INFO,
     particles::XFB_INFO,
-    particles::COMPUTE_INFO,
+    particles_compute::COMPUTE_INFO,
     mrt::INFO,
     uniform_blocks::INFO,
     tessellation::TRIANGLE_INFO,
-    tessellation::BEZIER_INFO,
+    bezier_patch::BEZIER_INFO,
     teapot_gpu::INFO,
-    curved_triangles::PHONG_INFO,
-    curved_triangles::PN_INFO,
+    phong_tessellation::PHONG_INFO,
+    pn_triangles::PN_INFO,
 ];
 
 /// One render pass writing the output and a depth buffer (cleared each frame), with a

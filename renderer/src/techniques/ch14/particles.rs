@@ -43,7 +43,7 @@ const DAMP: f32 = 0.9;
 /// Push constants of ch14/particles.glsl.
 #[repr(C)]
 #[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
-struct Push {
+pub(super) struct Push {
     mvp: Mat4,
     boxsize: Vec4,
     dt: f32,
@@ -150,17 +150,22 @@ pub enum ParticleKind {
 }
 
 /// The particle buffers: pairs (position, velocity) A and B, and the initial state to reset to.
-struct State {
-    pos: [Buffer; 2],
-    vel: [Buffer; 2],
+pub(super) struct State {
+    pub(super) pos: [Buffer; 2],
+    pub(super) vel: [Buffer; 2],
     initial: [Buffer; 2],
     /// Which pair holds the state, and after how many steps.
-    current: usize,
-    steps: u32,
+    pub(super) current: usize,
+    pub(super) steps: u32,
 }
 
 impl State {
-    fn new(ctx: &Context, name: &str, usage: vk::BufferUsageFlags, host: bool) -> Result<State> {
+    pub(super) fn new(
+        ctx: &Context,
+        name: &str,
+        usage: vk::BufferUsageFlags,
+        host: bool,
+    ) -> Result<State> {
         let (p0, v0) = initial_particles(PARTICLES);
         let size = u64::from(PARTICLES) * 12;
         let location = if host {
@@ -201,7 +206,7 @@ impl State {
     }
 
     /// Pair `current` ← the initial state (a timed pass of its own).
-    fn reset(&mut self, frame: &mut Frame) -> Result<()> {
+    pub(super) fn reset(&mut self, frame: &mut Frame) -> Result<()> {
         if self.steps == u32::MAX {
             // Filled (and waited for) at creation, by the host or an upload copy.
             for b in &self.initial {
@@ -234,7 +239,7 @@ impl State {
     }
 
     /// The step's declarations: the current pair read as `read`, the other written as `write`.
-    fn step_pass<'a>(&'a self, name: &'a str, read: Access, write: Access) -> Pass<'a> {
+    pub(super) fn step_pass<'a>(&'a self, name: &'a str, read: Access, write: Access) -> Pass<'a> {
         let (s, d) = (self.current, 1 - self.current);
         Pass::new(name)
             .buffer(&self.pos[s], read)
@@ -249,7 +254,7 @@ fn particle_mvp(aspect: f32, time: f32) -> Mat4 {
     camera.projection_vulkan(aspect) * camera.view() * model_at(0.2 * time)
 }
 
-fn push(aspect: f32, time: f32, boxsize: f32, corner_fix: bool) -> Push {
+pub(super) fn push(aspect: f32, time: f32, boxsize: f32, corner_fix: bool) -> Push {
     Push {
         mvp: particle_mvp(aspect, time),
         boxsize: Vec4::new(boxsize, boxsize, boxsize, 0.0),
@@ -457,20 +462,12 @@ impl Technique for ParticlesXfb {
     }
 }
 
-struct ParticlesCompute {
-    pass: super::DepthPass,
-    draw: Pipeline,
-    kernel: Pipeline,
-    sets: DescriptorSets,
-    state: State,
-    aspect: f32,
-    boxsize: f32,
-    corner_fix: bool,
-    speed: f32,
-}
-
 /// The compute kernel and its two descriptor sets (A → B, B → A).
-fn compute_kernel(ctx: &Context, name: &str, state: &State) -> Result<(Pipeline, DescriptorSets)> {
+pub(super) fn compute_kernel(
+    ctx: &Context,
+    name: &str,
+    state: &State,
+) -> Result<(Pipeline, DescriptorSets)> {
     let kernel = Pipeline::compute(ctx, &format!("{name}.kernel"), "ch14/particles.comp")?;
     let sets = kernel.layout.allocate_sets(0, 2, &format!("{name}.sets"))?;
     for (k, &ds) in sets.sets.iter().enumerate() {
@@ -483,7 +480,7 @@ fn compute_kernel(ctx: &Context, name: &str, state: &State) -> Result<(Pipeline,
     Ok((kernel, sets))
 }
 
-fn dispatch_step(
+pub(super) fn dispatch_step(
     ctx: &Context,
     cmd: vk::CommandBuffer,
     kernel: &Pipeline,
@@ -493,95 +490,6 @@ fn dispatch_step(
     kernel.bind(cmd, &[sets.sets[state.current]]);
     // SAFETY: outside a render pass, the compute pipeline and its set bound.
     unsafe { ctx.device().cmd_dispatch(cmd, PARTICLES.div_ceil(64), 1, 1) };
-}
-
-fn create_compute(setup: &Setup) -> Result<Box<dyn Technique>> {
-    let name = "particles-compute";
-    let ctx = setup.ctx;
-    let pass = super::DepthPass::new(setup, name, [0.05, 0.05, 0.08, 1.0])?;
-    let draw = Pipeline::graphics(
-        ctx,
-        &GraphicsPipelineDesc::new(name, &["ch14/particles-draw.vert", "ch14/particles.frag"])
-            .vertex(VertexLayout {
-                stride: 12,
-                attributes: vec![(0, vk::Format::R32G32B32_SFLOAT, 0)],
-            })
-            .topology(vk::PrimitiveTopology::POINT_LIST)
-            .samples(setup.samples)
-            .depth(),
-        pass.render_pass.raw,
-        0,
-    )?;
-    let state = State::new(
-        ctx,
-        name,
-        vk::BufferUsageFlags::VERTEX_BUFFER | vk::BufferUsageFlags::STORAGE_BUFFER,
-        false,
-    )?;
-    let (kernel, sets) = compute_kernel(ctx, name, &state)?;
-    Ok(Box::new(ParticlesCompute {
-        pass,
-        draw,
-        kernel,
-        sets,
-        state,
-        aspect: setup.aspect(),
-        boxsize: setup.params.f32("box"),
-        corner_fix: setup.params.bool("corner-fix"),
-        speed: setup.params.f32("speed"),
-    }))
-}
-
-impl Technique for ParticlesCompute {
-    fn record(&mut self, frame: &mut Frame) -> Result<()> {
-        let target = steps_at(frame.time * self.speed)?;
-        if self.state.steps == u32::MAX || target < self.state.steps {
-            self.state.reset(frame)?;
-        }
-        let p = push(self.aspect, frame.time, self.boxsize, self.corner_fix);
-        if self.state.steps < target {
-            frame.begin(self.state.step_pass(
-                "simulate",
-                Access::ComputeShaderRead,
-                Access::ComputeShaderWrite,
-            ))?;
-            let mut first = true;
-            while self.state.steps < target {
-                if !first {
-                    frame.sync(self.state.step_pass(
-                        "step",
-                        Access::ComputeShaderRead,
-                        Access::ComputeShaderWrite,
-                    ))?;
-                }
-                first = false;
-                self.kernel.push(frame.cmd, &p)?;
-                dispatch_step(frame.ctx, frame.cmd, &self.kernel, &self.sets, &self.state);
-                self.state.current = 1 - self.state.current;
-                self.state.steps += 1;
-            }
-            frame.end_pass();
-        }
-        let s = self.state.current;
-        self.pass.begin_declared(
-            frame,
-            Pass::new("draw").buffer(&self.state.pos[s], Access::VertexBufferRead),
-        )?;
-        self.draw.bind(frame.cmd, &[]);
-        self.draw.push(frame.cmd, &p)?;
-        // SAFETY: inside the render pass; the buffer lives as long as self.
-        unsafe {
-            let d = frame.ctx.device();
-            d.cmd_bind_vertex_buffers(frame.cmd, 0, &[self.state.pos[s].raw()], &[0]);
-            d.cmd_draw(frame.cmd, PARTICLES, 1, 0, 0);
-        }
-        self.pass.end(frame);
-        Ok(())
-    }
-
-    fn depth(&self) -> Option<&Image> {
-        self.pass.depth()
-    }
 }
 
 /// The state after `steps` steps computed on the GPU by `kind`, read back, and (transform
@@ -711,7 +619,7 @@ pub fn simulate_gpu(
     ))
 }
 
-const PARAMS: &[ParamSpec] = &[
+pub(super) const PARAMS: &[ParamSpec] = &[
     ParamSpec {
         name: "box",
         kind: ParamKind::Float { min: 0.01, max: 10.0 },
@@ -740,14 +648,4 @@ pub(crate) const XFB_INFO: TechniqueInfo = TechniqueInfo {
     msaa: Msaa::Yes,
     features: &[Feature::TransformFeedback],
     create: create_xfb,
-};
-
-pub(crate) const COMPUTE_INFO: TechniqueInfo = TechniqueInfo {
-    name: "particles-compute",
-    section: "14.3",
-    description: "the transform-feedback particle system's rule as a compute shader over storage buffers, drawn from them as vertex input",
-    params: PARAMS,
-    msaa: Msaa::Yes,
-    features: &[],
-    create: create_compute,
 };
