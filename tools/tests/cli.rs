@@ -1534,12 +1534,19 @@ fn bench_compare_flags_a_slower_run() {
         "{text}"
     );
 
-    // A base whose runs took `k` times the measured GPU time.
+    // A base whose runs took `k` times the measured median GPU time, with a 1% spread: scaling
+    // each measured run instead would scale a disturbed run's noise by `k` too, and the noise
+    // gate would then (rightly) give no verdict.
     let scaled = |k: f64, name: &str| {
         let mut b = v.clone();
-        for run in b["results"][0]["runs"].as_array_mut().unwrap() {
-            let g = run["gpu_ms"].as_f64().unwrap();
-            run["gpu_ms"] = serde_json::json!(g * k);
+        let g = r["gpu_ms"]["median"].as_f64().unwrap();
+        for (i, run) in b["results"][0]["runs"]
+            .as_array_mut()
+            .unwrap()
+            .iter_mut()
+            .enumerate()
+        {
+            run["gpu_ms"] = serde_json::json!(g * k * (1.0 + 0.01 * i as f64));
         }
         let p = d.join(name);
         std::fs::write(&p, serde_json::to_string(&b).unwrap()).unwrap();
