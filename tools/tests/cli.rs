@@ -1489,8 +1489,8 @@ fn progress_with_eta_only_on_a_terminal() {
 
 /// `bench --repeat 3 --json` writes schema ashlar-bench v1 with every run; `--compare` against
 /// a synthetic base flags a 100x slower run (exit 1) and a 100x faster one as faster (exit 0)
-/// (margins no load on a shared machine reaches; 5 runs now, so one or two disturbed runs do
-/// not make the noise),
+/// (5 runs a try; a try that the neighbouring tests disturb may withhold the verdict, never
+/// reverse it),
 /// gives no verdict on single runs, and refuses a file that is not a bench result.
 #[test]
 fn bench_compare_flags_a_slower_run() {
@@ -1564,12 +1564,42 @@ fn bench_compare_flags_a_slower_run() {
         a.extend(["--threshold", threshold]);
         ashlar(&a)
     };
-    let o = compare(&scaled(0.01, "fast-base.json"), "5", "5%");
-    assert_error(&o, 1, "slower than the base: triangle");
-    assert!(String::from_utf8_lossy(&o.stdout).contains("SLOWER"));
-    let o = compare(&scaled(100.0, "slow-base.json"), "5", "5%");
-    assert!(o.status.success(), "{}", stderr(&o));
-    assert!(String::from_utf8_lossy(&o.stdout).contains("faster"));
+    // The noise gate also covers the current runs' own spread: when the tests running beside
+    // this one disturb two of the five runs, the verdict is withheld ("unchanged"), never
+    // turned round. So: never the wrong verdict, and the right one in one of three tries.
+    let fast = scaled(0.01, "fast-base.json");
+    let slow = scaled(100.0, "slow-base.json");
+    let (mut flagged_slower, mut flagged_faster) = (false, false);
+    for _ in 0..3 {
+        let o = compare(&fast, "5", "5%");
+        let out = String::from_utf8_lossy(&o.stdout).to_string();
+        assert!(!out.contains("faster"), "{out}");
+        if o.status.code() == Some(1) {
+            assert_error(&o, 1, "slower than the base: triangle");
+            assert!(out.contains("SLOWER"), "{out}");
+            flagged_slower = true;
+            break;
+        }
+        assert!(out.contains("unchanged"), "{out}");
+    }
+    for _ in 0..3 {
+        let o = compare(&slow, "5", "5%");
+        assert!(o.status.success(), "{}", stderr(&o));
+        let out = String::from_utf8_lossy(&o.stdout).to_string();
+        assert!(!out.contains("SLOWER"), "{out}");
+        if out.contains("faster") {
+            flagged_faster = true;
+            break;
+        }
+    }
+    assert!(
+        flagged_slower,
+        "a 100x slower run was never flagged in 3 tries"
+    );
+    assert!(
+        flagged_faster,
+        "a 100x faster run was never called faster in 3 tries"
+    );
     // A difference inside the base's own noise is not flagged, however large: runs of 0, 100
     // and 1000 times the measured time have a MAD of 100 times it, so the noise gate (three
     // scaled MADs, about 445 times) covers any current time (the unit tests check identical

@@ -3,6 +3,7 @@ mod draw_calls;
 mod instancing;
 mod interpolation;
 mod knot_textured;
+mod render_to_texture;
 mod triangle;
 
 pub use draw_calls::{
@@ -10,6 +11,9 @@ pub use draw_calls::{
 };
 pub use instancing::{instance_offset, instancing_camera, instancing_model, INSTANCES};
 pub use interpolation::RGB_TRIANGLE;
+pub use render_to_texture::{
+    rtt_cube, rtt_cube_camera, rtt_cube_model, rtt_knot_camera, rtt_knot_model, RTT_GREY, RTT_SIZE,
+};
 pub use triangle::TRIANGLE;
 
 use crate::technique::TechniqueInfo;
@@ -21,4 +25,5 @@ pub(crate) const TECHNIQUES: &[TechniqueInfo] = &[
     interpolation::INFO,
     knot_textured::INFO,
     instancing::INFO,
+    render_to_texture::INFO,
 ];

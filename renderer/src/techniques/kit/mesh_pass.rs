@@ -121,6 +121,13 @@ pub struct SceneOptions {
     /// `separate_draws`, by n draws of one instance each (`firstInstance` = i).
     pub instances: u32,
     pub separate_draws: bool,
+    /// The colour the output is cleared to.
+    pub clear: [f32; 4],
+    /// How the texture (if any) is sampled.
+    pub sampler: SamplerDesc,
+    /// The texture is an image an earlier pass of the same frame rendered: the surface pass
+    /// declares its fragment-shader read, so the tracker derives the seam (render-to-texture).
+    pub texture_rendered: bool,
 }
 
 impl Default for SceneOptions {
@@ -136,6 +143,9 @@ impl Default for SceneOptions {
             tessellation: None,
             instances: 1,
             separate_draws: false,
+            clear: [0.0, 0.0, 0.0, 1.0],
+            sampler: SamplerDesc::default().anisotropy(8),
+            texture_rendered: false,
         }
     }
 }
@@ -165,6 +175,7 @@ pub struct MeshScene {
     index_count: u32,
     instances: u32,
     separate_draws: bool,
+    texture_rendered: bool,
     _material: Buffer,
     _texture: Option<(Texture, Sampler)>,
 }
@@ -204,7 +215,7 @@ impl MeshScene {
         texture: Option<Texture>,
         opts: SceneOptions,
     ) -> Result<MeshScene> {
-        let clear = [0.0, 0.0, 0.0, 1.0];
+        let clear = opts.clear;
         let ctx = setup.ctx;
         // The output (or, with --msaa, a multisampled target resolved into it) and the depth.
         let color = ColorTarget::new(setup, name)?;
@@ -322,11 +333,7 @@ impl MeshScene {
         let ds = sets.first()?;
         let texture = match texture {
             Some(t) => {
-                let sampler = Sampler::new(
-                    ctx,
-                    SamplerDesc::default().anisotropy(8),
-                    &format!("{name}.sampler"),
-                )?;
+                let sampler = Sampler::new(ctx, opts.sampler, &format!("{name}.sampler"))?;
                 for &ds in &sets.sets {
                     pipeline.layout.write_image(
                         ds,
@@ -361,6 +368,7 @@ impl MeshScene {
             index_count,
             instances: opts.instances.max(1),
             separate_draws: opts.separate_draws,
+            texture_rendered: opts.texture_rendered,
             _material: material_buf,
             _texture: texture,
         })
@@ -370,6 +378,11 @@ impl MeshScene {
     /// from `Technique::prepared`.
     pub fn write_material(&self, bytes: &[u8]) -> Result<()> {
         self._material.write(0, bytes)
+    }
+
+    /// The sampled texture's image, if any.
+    pub fn texture_image(&self) -> Option<&Image> {
+        self._texture.as_ref().map(|(t, _)| &t.image)
     }
 
     /// The depth buffer, when the frame loop reads it back.
@@ -404,7 +417,11 @@ impl MeshScene {
         })?;
         let output = frame.output;
         let images = self.color.images(output, Some(&self.depth));
-        frame.begin(Pass::new("shade").render_pass(&self.render_pass, &images))?;
+        let mut pass = Pass::new("shade");
+        if let (true, Some((t, _))) = (self.texture_rendered, &self._texture) {
+            pass = pass.image(&t.image, crate::vk::Access::FragmentShaderRead);
+        }
+        frame.begin(pass.render_pass(&self.render_pass, &images))?;
         self.render_pass.begin(frame.cmd, fb);
         let set = if self.slot_uniforms.is_empty() {
             self.sets.first()?
