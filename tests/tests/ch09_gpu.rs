@@ -1,8 +1,11 @@
 //! Chapter 9's texture examples on the GPU, each against a CPU evaluation of the same mapping:
-//! `render-to-texture` (9.12).
+//! `render-to-texture` (9.12), `point-sprites` (9.13).
 use glam::{Mat4, Vec3, Vec4Swizzles};
 use renderer::color::transfer::{srgb_decode, srgb_encode};
-use renderer::techniques::ch09::{rtt_cube_camera, rtt_cube_model, RTT_GREY, RTT_SIZE};
+use renderer::techniques::ch09::{
+    rtt_cube_camera, rtt_cube_model, sprite_camera, sprite_model, sprite_order, sprite_points,
+    RTT_GREY, RTT_SIZE, SPRITE_SIZE, SPRITE_TEXTURE,
+};
 use renderer::vk::{AllocatorKind, FileFormat};
 use tests::{context, render, rgba8};
 
@@ -176,4 +179,164 @@ fn the_cube_shows_the_target_at_each_faces_texture_coordinates() {
         "mean error {mean:.2} levels over {compared} pixels"
     );
     assert!(frac > 0.99, "{:.1}% within 12 levels", frac * 100.0);
+}
+
+/// The sprites' order: a permutation, farthest eye-space depth first.
+#[test]
+fn sorted_sprites_go_back_to_front() {
+    let points = sprite_points();
+    assert_eq!(points.len(), 1000);
+    assert!(points.iter().all(|p| p.abs().max_element() <= 5.0));
+    let camera = sprite_camera();
+    for t in [0.0, 0.5, 3.0] {
+        let mv = camera.view() * sprite_model(t);
+        let order = sprite_order(&points, mv);
+        let mut seen = vec![false; points.len()];
+        for &i in &order {
+            assert!(!std::mem::replace(&mut seen[i as usize], true), "{i} twice");
+        }
+        let z: Vec<f32> = order
+            .iter()
+            .map(|&i| mv.transform_point3(points[i as usize]).z)
+            .collect();
+        assert!(
+            z.windows(2).all(|w| w[0] <= w[1]),
+            "not back to front at t={t}"
+        );
+        // Everything is in front of the eye: the farthest first is the most negative z.
+        assert!(z[0] < z[z.len() - 1] && z[z.len() - 1] < 0.0);
+    }
+}
+
+/// The CPU's composite of the sprites in `order`: per pixel, each sprite that covers it adds
+/// its alpha a (the texture's red at gl_PointCoord, bilinear) as a·a + (1 − a)·dst, in linear
+/// space (the GPU's 8-bit storage between blends and its filtering weights stay within half a
+/// level on average); `None` where a sprite's edge passes too close to the pixel centre to call.
+fn composite(order: &[u32], t: f32, size: u32) -> Vec<Option<f32>> {
+    let points = sprite_points();
+    let camera = sprite_camera();
+    let mvp = camera.projection_vulkan(1.0) * camera.view() * sprite_model(t);
+    let tex = renderer::texture::procedural::fire_sprite(SPRITE_TEXTURE);
+    let half = SPRITE_SIZE * 0.5;
+    let mut out: Vec<Option<f32>> = vec![Some(0.0); (size * size) as usize];
+    for &i in order {
+        let c = mvp * points[i as usize].extend(1.0);
+        if c.w <= 0.0 || c.z < 0.0 || c.z > c.w {
+            continue;
+        }
+        let (cx, cy) = (
+            (c.x / c.w + 1.0) * 0.5 * size as f32,
+            (c.y / c.w + 1.0) * 0.5 * size as f32,
+        );
+        let (x0, x1) = (
+            (cx - half - 1.0).max(0.0) as u32,
+            ((cx + half + 1.0) as u32).min(size),
+        );
+        let (y0, y1) = (
+            (cy - half - 1.0).max(0.0) as u32,
+            ((cy + half + 1.0) as u32).min(size),
+        );
+        for y in y0..y1 {
+            for x in x0..x1 {
+                let (dx, dy) = (x as f32 + 0.5 - cx, y as f32 + 0.5 - cy);
+                let edge = (dx.abs() - half).abs().min((dy.abs() - half).abs());
+                let px = &mut out[(y * size + x) as usize];
+                if edge < 0.05 {
+                    *px = None;
+                    continue;
+                }
+                if dx.abs() > half || dy.abs() > half {
+                    continue;
+                }
+                let (s, r) = (0.5 + dx / SPRITE_SIZE, 0.5 + dy / SPRITE_SIZE);
+                let a = bilinear_unorm_red(&tex, s, r);
+                if let Some(d) = px {
+                    *d = a * a + (1.0 - a) * *d;
+                }
+            }
+        }
+    }
+    out
+}
+
+fn bilinear_unorm_red(tex: &image::RgbaImage, u: f32, v: f32) -> f32 {
+    let (w, h) = (tex.width() as f32, tex.height() as f32);
+    let (x, y) = (u * w - 0.5, v * h - 0.5);
+    let (x0, y0) = (x.floor(), y.floor());
+    let (fx, fy) = (x - x0, y - y0);
+    let r = |i: f32, j: f32| {
+        tex.get_pixel(i.clamp(0.0, w - 1.0) as u32, j.clamp(0.0, h - 1.0) as u32)
+            .0[0] as f32
+            / 255.0
+    };
+    let top = r(x0, y0) + (r(x0 + 1.0, y0) - r(x0, y0)) * fx;
+    let bottom = r(x0, y0 + 1.0) + (r(x0 + 1.0, y0 + 1.0) - r(x0, y0 + 1.0)) * fx;
+    top + (bottom - top) * fy
+}
+
+/// Both orders composite on the GPU as the book's blending does on the CPU, and the orders
+/// differ visibly: unsorted is buffer order, sorted is back to front.
+#[test]
+fn sprites_blend_in_the_order_drawn() {
+    let ctx = context(AllocatorKind::Gpu);
+    let (size, t) = (160u32, 0.5f32);
+    let points = sprite_points();
+    let camera = sprite_camera();
+    let mv = camera.view() * sprite_model(t);
+    let unsorted: Vec<u32> = (0..points.len() as u32).collect();
+    let sorted = sprite_order(&points, mv);
+    let cpu = [composite(&unsorted, t, size), composite(&sorted, t, size)];
+    let mut order_matters = 0;
+    for (k, sort) in ["false", "true"].iter().enumerate() {
+        let gpu = rgba8(render(
+            &ctx,
+            "point-sprites",
+            &[("sort", sort)],
+            size,
+            FileFormat::Png,
+            t,
+        ));
+        let (mut compared, mut close, mut sum) = (0u32, 0u32, 0.0f64);
+        // A margin of half a sprite: sprites whose centres are off screen are clipped.
+        for y in 8..size - 8 {
+            for x in 8..size - 8 {
+                let i = (y * size + x) as usize;
+                let (Some(a), Some(b)) = (cpu[k][i], cpu[1 - k][i]) else {
+                    continue;
+                };
+                let want = (srgb_encode(a) * 255.0).round() as i32;
+                let other = (srgb_encode(b) * 255.0).round() as i32;
+                let got = gpu.get_pixel(x, y).0[0] as i32;
+                let err = (got - want).abs();
+                compared += 1;
+                sum += f64::from(err);
+                close += u32::from(err <= 3);
+                if (want - other).abs() > 12 && err <= 3 {
+                    order_matters += 1;
+                }
+            }
+        }
+        let mean = sum / f64::from(compared);
+        let frac = f64::from(close) / f64::from(compared);
+        eprintln!(
+            "sort={sort}: {compared} pixels, mean error {mean:.3}, {:.2}% within 3",
+            frac * 100.0
+        );
+        assert!(
+            compared > 10_000,
+            "sort={sort}: only {compared} pixels compared"
+        );
+        assert!(mean < 0.75, "sort={sort}: mean error {mean:.2} levels");
+        assert!(
+            frac > 0.99,
+            "sort={sort}: {:.1}% within 3 levels",
+            frac * 100.0
+        );
+    }
+    // Pixels where the two orders differ by more than 12 levels, each matched by its own order.
+    eprintln!("{order_matters} pixels tell the orders apart");
+    assert!(
+        order_matters > 2000,
+        "only {order_matters} pixels tell the orders apart"
+    );
 }

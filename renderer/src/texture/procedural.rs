@@ -221,6 +221,25 @@ fn normalize(v: [f32; 3]) -> [f32; 3] {
     [v[0] / len, v[1] / len, v[2] / len]
 }
 
+/// The point sprite of 9.13 (the book loads Fire.bmp): a round glow, brightest at the centre,
+/// zero from the inscribed circle outwards. Red is (1 − d)^1.5 of the distance d from the
+/// centre (1 at the circle), green its square and blue half its fourth power (a fire's
+/// colours); linear values, for a UNORM texture whose red channel the shader uses as alpha.
+pub fn fire_sprite(size: u32) -> RgbaImage {
+    let mut img = RgbaImage::new(size, size);
+    let half = size as f32 * 0.5;
+    for (x, y, p) in img.enumerate_pixels_mut() {
+        let (dx, dy) = (
+            (x as f32 + 0.5 - half) / half,
+            (y as f32 + 0.5 - half) / half,
+        );
+        let r = (1.0 - (dx * dx + dy * dy).sqrt()).max(0.0).powf(1.5);
+        let q = |v: f32| (v * 255.0).round() as u8;
+        *p = Rgba([q(r), q(r * r), q(0.5 * r.powi(4)), 255]);
+    }
+    img
+}
+
 /// Linear [0,1] to 8-bit sRGB.
 fn encode_srgb(linear: f32) -> u8 {
     let c = linear.clamp(0.0, 1.0);
@@ -235,6 +254,24 @@ fn encode_srgb(linear: f32) -> u8 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_fire_sprite_fades_from_the_centre_to_nothing_at_the_circle() {
+        let img = fire_sprite(32);
+        // The four centre texels are 0.5/16 from the centre: (1 − 0.044)^1.5.
+        let centre = ((1.0f32 - (2.0f32).sqrt() * 0.5 / 16.0).powf(1.5) * 255.0).round() as u8;
+        assert_eq!(img.get_pixel(15, 16).0[0], centre);
+        // Nothing at or outside the inscribed circle.
+        for (x, y, p) in img.enumerate_pixels() {
+            let d = ((x as f32 - 15.5).powi(2) + (y as f32 - 15.5).powi(2)).sqrt() / 16.0;
+            if d >= 1.0 {
+                assert_eq!(p.0[0], 0, "({x}, {y})");
+            }
+        }
+        // Falls off along a radius.
+        let row: Vec<u8> = (16..32).map(|x| img.get_pixel(x, 16).0[0]).collect();
+        assert!(row.windows(2).all(|w| w[0] >= w[1]), "{row:?}");
+    }
 
     fn luma(img: &RgbaImage, x: u32, y: u32) -> f32 {
         let p = img.get_pixel(x, y).0;

@@ -51,6 +51,14 @@ pub struct Features {
     /// Indirect draws may start at an instance other than 0 (drawIndirectFirstInstance): the
     /// draw-call technique's indirect mode selects each object's data by its instance index.
     pub draw_indirect_first_instance: bool,
+    /// Point sizes other than 1 (largePoints): point sprites of `gl_PointSize` 15.
+    pub large_points: bool,
+    /// Occlusion queries may count samples exactly (occlusionQueryPrecise), not only report
+    /// "some passed".
+    pub occlusion_query_precise: bool,
+    /// `vkCmdDrawIndexedIndirectCount` (Vulkan 1.2 drawIndirectCount): the draw count read
+    /// from a buffer a compute shader wrote.
+    pub draw_indirect_count: bool,
 }
 
 /// One optional device feature, as a technique declares it needs it.
@@ -68,6 +76,9 @@ pub enum Feature {
     FragmentStores,
     GeometryStreams,
     DrawIndirectFirstInstance,
+    LargePoints,
+    OcclusionQueryPrecise,
+    DrawIndirectCount,
 }
 
 impl Feature {
@@ -86,6 +97,9 @@ impl Feature {
             Feature::FragmentStores => "fragmentStoresAndAtomics",
             Feature::GeometryStreams => "geometryStreams",
             Feature::DrawIndirectFirstInstance => "drawIndirectFirstInstance",
+            Feature::LargePoints => "largePoints",
+            Feature::OcclusionQueryPrecise => "occlusionQueryPrecise",
+            Feature::DrawIndirectCount => "drawIndirectCount",
         }
     }
 }
@@ -106,6 +120,9 @@ impl Features {
             Feature::FragmentStores => self.fragment_stores,
             Feature::GeometryStreams => self.geometry_streams,
             Feature::DrawIndirectFirstInstance => self.draw_indirect_first_instance,
+            Feature::LargePoints => self.large_points,
+            Feature::OcclusionQueryPrecise => self.occlusion_query_precise,
+            Feature::DrawIndirectCount => self.draw_indirect_count,
         }
     }
 
@@ -413,6 +430,9 @@ fn query_features(instance: &ash::Instance, physical: vk::PhysicalDevice) -> (Fe
                 && xfb.geometry_streams == vk::TRUE
                 && base.geometry_shader == vk::TRUE,
             draw_indirect_first_instance: base.draw_indirect_first_instance == vk::TRUE,
+            large_points: base.large_points == vk::TRUE,
+            occlusion_query_precise: base.occlusion_query_precise == vk::TRUE,
+            draw_indirect_count: v12.draw_indirect_count == vk::TRUE,
         },
         v12.timeline_semaphore == vk::TRUE,
     )
@@ -731,9 +751,13 @@ impl Context {
             .multi_draw_indirect(features.multi_draw_indirect)
             .draw_indirect_first_instance(features.draw_indirect_first_instance)
             .wide_lines(features.wide_lines)
+            .large_points(features.large_points)
+            .occlusion_query_precise(features.occlusion_query_precise)
             .vertex_pipeline_stores_and_atomics(features.vertex_pipeline_stores)
             .fragment_stores_and_atomics(features.fragment_stores);
-        let mut v12 = vk::PhysicalDeviceVulkan12Features::default().timeline_semaphore(true);
+        let mut v12 = vk::PhysicalDeviceVulkan12Features::default()
+            .timeline_semaphore(true)
+            .draw_indirect_count(features.draw_indirect_count);
         let mut xfb = vk::PhysicalDeviceTransformFeedbackFeaturesEXT::default()
             .transform_feedback(features.transform_feedback)
             .geometry_streams(features.geometry_streams);

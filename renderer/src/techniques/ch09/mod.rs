@@ -3,6 +3,7 @@ mod draw_calls;
 mod instancing;
 mod interpolation;
 mod knot_textured;
+mod point_sprites;
 mod render_to_texture;
 mod triangle;
 
@@ -11,6 +12,9 @@ pub use draw_calls::{
 };
 pub use instancing::{instance_offset, instancing_camera, instancing_model, INSTANCES};
 pub use interpolation::RGB_TRIANGLE;
+pub use point_sprites::{
+    sprite_camera, sprite_model, sprite_order, sprite_points, SPRITES, SPRITE_SIZE, SPRITE_TEXTURE,
+};
 pub use render_to_texture::{
     rtt_cube, rtt_cube_camera, rtt_cube_model, rtt_knot_camera, rtt_knot_model, RTT_GREY, RTT_SIZE,
 };
@@ -26,4 +30,5 @@ pub(crate) const TECHNIQUES: &[TechniqueInfo] = &[
     knot_textured::INFO,
     instancing::INFO,
     render_to_texture::INFO,
+    point_sprites::INFO,
 ];

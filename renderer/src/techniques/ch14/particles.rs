@@ -55,16 +55,8 @@ pub(super) struct Push {
 /// The initial state: every particle at the origin, velocities uniform in [−0.1, 0.1]³ from
 /// a fixed seed (splitmix64).
 pub fn initial_particles(n: u32) -> (Vec<Vec3>, Vec<Vec3>) {
-    let mut state = 0x1405_2014_u64;
-    let mut uniform = || {
-        state = state.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = state;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^= z >> 31;
-        let unit = (z >> 40) as f32 / (1u64 << 24) as f32;
-        -0.1 + 0.2 * unit
-    };
+    let mut rng = crate::util::SplitMix64::new(0x1405_2014);
+    let mut uniform = || -0.1 + 0.2 * rng.unit();
     let vel = (0..n)
         .map(|_| Vec3::new(uniform(), uniform(), uniform()))
         .collect();
