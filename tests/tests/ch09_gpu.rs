@@ -1,10 +1,11 @@
 //! Chapter 9's texture examples on the GPU, each against a CPU evaluation of the same mapping:
-//! `render-to-texture` (9.12), `point-sprites` (9.13).
+//! `texture-3d` and `cube-map` (9.10), `render-to-texture` (9.12), `point-sprites` (9.13).
 use glam::{Mat4, Vec3, Vec4Swizzles};
 use renderer::color::transfer::{srgb_decode, srgb_encode};
 use renderer::techniques::ch09::{
-    rtt_cube_camera, rtt_cube_model, sprite_camera, sprite_model, sprite_order, sprite_points,
-    RTT_GREY, RTT_SIZE, SPRITE_SIZE, SPRITE_TEXTURE,
+    cube_map_camera, rtt_cube_camera, rtt_cube_model, skybox_matrix, sprite_camera, sprite_model,
+    sprite_order, sprite_points, CUBE_FACE, MIRROR_SPHERE, RTT_GREY, RTT_SIZE, SPRITE_SIZE,
+    SPRITE_TEXTURE, VOLUME_SEED, VOLUME_SIZE,
 };
 use renderer::vk::{AllocatorKind, FileFormat};
 use tests::{context, render, rgba8};
@@ -339,4 +340,283 @@ fn sprites_blend_in_the_order_drawn() {
         order_matters > 2000,
         "only {order_matters} pixels tell the orders apart"
     );
+}
+
+/// A frame of `name` with `sets`, colour and depth read back.
+fn colour_and_depth(
+    ctx: &renderer::vk::Context,
+    name: &str,
+    sets: &[(&str, &str)],
+    n: u32,
+    t: f32,
+) -> (image::RgbaImage, Vec<f32>) {
+    let info = renderer::techniques::find(name).unwrap();
+    let sets: Vec<(String, String)> = sets
+        .iter()
+        .map(|(k, v)| (k.to_string(), v.to_string()))
+        .collect();
+    let params = renderer::technique::Params::new(info, &sets).unwrap();
+    let mut fl = renderer::frames::FrameLoop::new(
+        ctx,
+        info,
+        &params,
+        renderer::vk::vk::Extent2D {
+            width: n,
+            height: n,
+        },
+        FileFormat::Png.color_format(),
+        renderer::frames::Readout::Auto,
+        true,
+    )
+    .unwrap();
+    fl.submit(t).unwrap();
+    let r = fl.finish().unwrap().pop().unwrap();
+    drop(fl);
+    tests::assert_clean(ctx);
+    let Some(renderer::vk::Pixels::Depth { values, .. }) = r.depth.clone() else {
+        panic!("{name}: no depth came back");
+    };
+    (rgba8(r.image.unwrap().into_pixels().unwrap()), values)
+}
+
+/// Trilinear sampling of an RGBA8 UNORM volume (slices in z) with REPEAT addressing.
+fn trilinear(v: &[u8], n: u32, p: Vec3) -> [f32; 3] {
+    let c = [p.x, p.y, p.z].map(|u| u * n as f32 - 0.5);
+    let f = c.map(f32::floor);
+    let w = [0, 1, 2].map(|k| c[k] - f[k]);
+    let texel = |d: [i64; 3], ch: usize| {
+        let i = [0, 1, 2].map(|k| (f[k] as i64 + d[k]).rem_euclid(i64::from(n)) as usize);
+        v[((i[2] * n as usize + i[1]) * n as usize + i[0]) * 4 + ch] as f32 / 255.0
+    };
+    [0, 1, 2].map(|ch| {
+        let mut sum = 0.0;
+        for dz in 0..2 {
+            for dy in 0..2 {
+                for dx in 0..2 {
+                    let weight = [dx, dy, dz]
+                        .iter()
+                        .zip(w)
+                        .map(|(&d, w)| if d == 1 { w } else { 1.0 - w })
+                        .product::<f32>();
+                    sum += weight * texel([dx, dy, dz], ch);
+                }
+            }
+        }
+        sum
+    })
+}
+
+/// Each covered pixel shows the volume at its object-space position × scale: the position is
+/// recovered from the pixel's depth through the inverse model-view-projection.
+#[test]
+fn the_knot_samples_the_volume_at_its_object_space_position() {
+    let ctx = context(AllocatorKind::Gpu);
+    let (n, t, scale) = (128u32, 0.5f32, 0.2f32);
+    let (colour, depth) = colour_and_depth(
+        &ctx,
+        "texture-3d",
+        &[("lit", "false"), ("scale", "0.2")],
+        n,
+        t,
+    );
+    let camera = renderer::techniques::kit::knot_camera();
+    let inv =
+        (camera.projection_vulkan(1.0) * camera.view() * renderer::techniques::kit::model_at(t))
+            .inverse();
+    let volume = renderer::texture::procedural::noise_volume(VOLUME_SIZE, VOLUME_SEED);
+    let (mut compared, mut sum, mut worst, mut over3) = (0u32, 0.0f64, 0i32, 0u32);
+    for y in 1..n - 1 {
+        for x in 1..n - 1 {
+            let d = depth[(y * n + x) as usize];
+            // Inside the surface: every neighbour covered at a nearby depth.
+            let smooth = (-1i32..=1).all(|dy| {
+                (-1i32..=1).all(|dx| {
+                    let e = depth[((y as i32 + dy) as u32 * n + (x as i32 + dx) as u32) as usize];
+                    e < 1.0 && (e - d).abs() < 1e-2
+                })
+            });
+            if !smooth {
+                continue;
+            }
+            let ndc = glam::Vec4::new(
+                (x as f32 + 0.5) / n as f32 * 2.0 - 1.0,
+                (y as f32 + 0.5) / n as f32 * 2.0 - 1.0,
+                d,
+                1.0,
+            );
+            let o = inv * ndc;
+            let p = o.xyz() / o.w;
+            let want = trilinear(&volume, VOLUME_SIZE, p * scale)
+                .map(|c| (srgb_encode(c) * 255.0).round() as i32);
+            let got = colour.get_pixel(x, y).0;
+            let err = (0..3)
+                .map(|c| (got[c] as i32 - want[c]).abs())
+                .max()
+                .unwrap();
+            compared += 1;
+            sum += f64::from(err);
+            worst = worst.max(err);
+            over3 += u32::from(err > 3);
+        }
+    }
+    let mean = sum / f64::from(compared.max(1));
+    eprintln!(
+        "texture-3d: {compared} pixels, mean error {mean:.3}, {over3} over 3 levels, worst {worst}"
+    );
+    assert!(compared > 2000, "only {compared} pixels compared");
+    assert!(mean < 1.0, "mean error {mean:.2} levels");
+    // The depth buffer's precision moves the recovered position a little where the noise is
+    // steep: a few pixels, never far.
+    assert!(
+        over3 * 100 <= compared,
+        "{over3} of {compared} pixels over 3 levels"
+    );
+    assert!(worst <= 16, "worst error {worst} levels");
+}
+
+/// The cube-map lookup of the Vulkan specification, written out independently of the
+/// renderer: the major axis picks the face, (sc/|ma| + 1)/2 and (tc/|ma| + 1)/2 the point, the
+/// face bilinear in linear space. `None` within 1.5 texels of a face's edge, where the
+/// driver filters across the seam.
+fn cube_lookup(faces: &[u8], n: u32, d: Vec3) -> Option<[i32; 3]> {
+    let a = d.abs();
+    let (face, sc, tc, ma) = if a.x >= a.y && a.x >= a.z {
+        if d.x > 0.0 {
+            (0, -d.z, -d.y, a.x)
+        } else {
+            (1, d.z, -d.y, a.x)
+        }
+    } else if a.y >= a.z {
+        if d.y > 0.0 {
+            (2, d.x, d.z, a.y)
+        } else {
+            (3, d.x, -d.z, a.y)
+        }
+    } else if d.z > 0.0 {
+        (4, d.x, -d.y, a.z)
+    } else {
+        (5, -d.x, -d.y, a.z)
+    };
+    let (s, t) = ((sc / ma + 1.0) * 0.5, (tc / ma + 1.0) * 0.5);
+    let m = 1.5 / n as f32;
+    if s < m || s > 1.0 - m || t < m || t > 1.0 - m {
+        return None;
+    }
+    let face_bytes = &faces[(face * n * n * 4) as usize..((face + 1) * n * n * 4) as usize];
+    let img = image::RgbaImage::from_raw(n, n, face_bytes.to_vec())?;
+    Some(bilinear(&img, s, t).map(|c| (srgb_encode(c) * 255.0).round() as i32))
+}
+
+/// Inside the cube: every pixel is the cube map in the direction of its ray from the centre.
+#[test]
+fn the_inside_of_the_cube_is_the_map_along_each_ray() {
+    let ctx = context(AllocatorKind::Gpu);
+    let n = 128u32;
+    let img = rgba8(render(
+        &ctx,
+        "cube-map",
+        &[("show", "inside")],
+        n,
+        FileFormat::Png,
+        0.5,
+    ));
+    let faces = renderer::texture::procedural::environment_cube(CUBE_FACE);
+    let inv = skybox_matrix(&cube_map_camera(), 1.0).inverse();
+    let (mut compared, mut worst, mut sum) = (0u32, 0i32, 0.0f64);
+    for y in 0..n {
+        for x in 0..n {
+            let ndc = glam::Vec4::new(
+                (x as f32 + 0.5) / n as f32 * 2.0 - 1.0,
+                (y as f32 + 0.5) / n as f32 * 2.0 - 1.0,
+                0.5,
+                1.0,
+            );
+            let p = inv * ndc;
+            let Some(want) = cube_lookup(&faces, CUBE_FACE, p.xyz() / p.w) else {
+                continue;
+            };
+            let got = img.get_pixel(x, y).0;
+            let err = (0..3)
+                .map(|c| (got[c] as i32 - want[c]).abs())
+                .max()
+                .unwrap();
+            compared += 1;
+            sum += f64::from(err);
+            worst = worst.max(err);
+        }
+    }
+    let mean = sum / f64::from(compared);
+    eprintln!("cube-map inside: {compared} pixels, mean {mean:.3}, worst {worst}");
+    assert!(compared > n * n * 9 / 10, "only {compared} pixels compared");
+    assert!(mean < 0.3, "mean error {mean:.2} levels");
+    assert!(worst <= 3, "worst error {worst} levels");
+}
+
+/// The mirror sphere: each pixel is the cube map along the eye ray reflected about the
+/// sphere's analytic normal, where the ray meets the analytic sphere (the mesh's normals and
+/// silhouette are a tessellation of it: compared away from the rim, statistically).
+#[test]
+fn the_sphere_reflects_the_map_about_its_normal() {
+    let ctx = context(AllocatorKind::Gpu);
+    let n = 128u32;
+    let img = rgba8(render(
+        &ctx,
+        "cube-map",
+        &[("object", "sphere")],
+        n,
+        FileFormat::Png,
+        0.5,
+    ));
+    let faces = renderer::texture::procedural::environment_cube(CUBE_FACE);
+    let camera = cube_map_camera();
+    let inv = (camera.projection_vulkan(1.0) * camera.view()).inverse();
+    let r = MIRROR_SPHERE.0;
+    let (mut compared, mut close, mut sum) = (0u32, 0u32, 0.0f64);
+    for y in 0..n {
+        for x in 0..n {
+            let at = |z: f32| {
+                let p = inv
+                    * glam::Vec4::new(
+                        (x as f32 + 0.5) / n as f32 * 2.0 - 1.0,
+                        (y as f32 + 0.5) / n as f32 * 2.0 - 1.0,
+                        z,
+                        1.0,
+                    );
+                p.xyz() / p.w
+            };
+            let (o, d) = (camera.eye, (at(1.0) - at(0.0)).normalize());
+            // |o + t d| = r, nearest root.
+            let b = o.dot(d);
+            let disc = b * b - (o.length_squared() - r * r);
+            if disc <= 0.0 {
+                continue;
+            }
+            let hit = o + (-b - disc.sqrt()) * d;
+            let normal = hit / r;
+            if normal.dot(-d) < 0.3 {
+                continue;
+            }
+            let reflected = d - 2.0 * d.dot(normal) * normal;
+            let Some(want) = cube_lookup(&faces, CUBE_FACE, reflected) else {
+                continue;
+            };
+            let got = img.get_pixel(x, y).0;
+            let err = (0..3)
+                .map(|c| (got[c] as i32 - want[c]).abs())
+                .max()
+                .unwrap();
+            compared += 1;
+            sum += f64::from(err);
+            close += u32::from(err <= 8);
+        }
+    }
+    let mean = sum / f64::from(compared);
+    let frac = f64::from(close) / f64::from(compared);
+    eprintln!(
+        "cube-map sphere: {compared} pixels, mean {mean:.3}, {:.2}% within 8",
+        frac * 100.0
+    );
+    assert!(compared > 2000, "only {compared} pixels compared");
+    assert!(mean < 1.0, "mean error {mean:.2} levels");
+    assert!(frac > 0.985, "{:.1}% within 8 levels", frac * 100.0);
 }

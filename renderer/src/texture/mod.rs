@@ -282,6 +282,91 @@ impl Texture {
     }
 }
 
+impl Texture {
+    /// Uploads one level of any image `desc` describes (a 3D volume, a cube map's six faces, a
+    /// 2D array) from tightly packed texels, layer after layer (cube faces in Vulkan's order
+    /// +X, −X, +Y, −Y, +Z, −Z) and slice after slice, and leaves it in `FragmentShaderRead`.
+    pub fn from_texels(
+        ctx: &Context,
+        desc: ImageDesc,
+        texels: &[u8],
+        name: &str,
+    ) -> Result<Texture> {
+        let texel = crate::vk::format_texel_size(desc.format).ok_or_else(|| {
+            Error::Parameter(format!("{name}: no texel size for {:?}", desc.format))
+        })?;
+        let e = desc.extent_3d();
+        let layers = desc.layers();
+        let want = u64::from(e.width)
+            * u64::from(e.height)
+            * u64::from(e.depth)
+            * u64::from(layers)
+            * u64::from(texel);
+        if texels.len() as u64 != want {
+            return Err(Error::Parameter(format!(
+                "{name}: {} bytes of texels for an image of {want}",
+                texels.len()
+            )));
+        }
+        let desc = desc
+            .mip_levels(1)
+            .usage(desc.usage | vk::ImageUsageFlags::SAMPLED | vk::ImageUsageFlags::TRANSFER_DST);
+        let image = Image::new(ctx, desc, name)?;
+        let staging = Buffer::new(
+            ctx,
+            BufferDesc::new(want, vk::BufferUsageFlags::TRANSFER_SRC)
+                .location(MemoryLocation::CpuToGpu),
+            &format!("{name}.staging"),
+        )?;
+        staging.write(0, texels)?;
+        ctx.one_shot(&format!("upload {name}"), |cmd| {
+            let range = vk::ImageSubresourceRange {
+                aspect_mask: vk::ImageAspectFlags::COLOR,
+                base_mip_level: 0,
+                level_count: 1,
+                base_array_layer: 0,
+                layer_count: layers,
+            };
+            crate::vk::sync::image_barrier(
+                ctx,
+                cmd,
+                image.raw(),
+                range,
+                Access::Nothing,
+                Access::TransferWrite,
+            );
+            let copy = [vk::BufferImageCopy::default()
+                .image_subresource(vk::ImageSubresourceLayers {
+                    aspect_mask: vk::ImageAspectFlags::COLOR,
+                    mip_level: 0,
+                    base_array_layer: 0,
+                    layer_count: layers,
+                })
+                .image_extent(e)];
+            // SAFETY: image in TRANSFER_DST, staging alive until one_shot returns.
+            unsafe {
+                ctx.device().cmd_copy_buffer_to_image(
+                    cmd,
+                    staging.raw(),
+                    image.raw(),
+                    vk::ImageLayout::TRANSFER_DST_OPTIMAL,
+                    &copy,
+                )
+            };
+            crate::vk::sync::image_barrier(
+                ctx,
+                cmd,
+                image.raw(),
+                range,
+                Access::TransferWrite,
+                Access::FragmentShaderRead,
+            );
+            Ok(())
+        })?;
+        Ok(Texture { image })
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::decode;

@@ -240,6 +240,140 @@ pub fn fire_sprite(size: u32) -> RgbaImage {
     img
 }
 
+/// The 3D texture of 9.10 (the book loads one from a file): a `size`³ RGBA8 volume of
+/// periodic 3D value-noise fBm (3 octaves, 4 lattice cells across the base octave), one
+/// independent field per colour channel, alpha 255; slices follow each other in z. Periodic in
+/// every axis, so `REPEAT` addressing tiles it without seams. Same arguments, same bytes.
+pub fn noise_volume(size: u32, seed: u32) -> Vec<u8> {
+    const CELLS: u32 = 4;
+    let mut out = Vec::with_capacity((size as usize).pow(3) * 4);
+    for z in 0..size {
+        for y in 0..size {
+            for x in 0..size {
+                let p = [x, y, z].map(|c| (c as f32 + 0.5) / size as f32 * CELLS as f32);
+                for channel in 0..3u32 {
+                    let v = fbm3(
+                        p,
+                        CELLS,
+                        seed.wrapping_add(channel.wrapping_mul(0x2545_F491)),
+                    );
+                    // Stretch the fBm's narrow spread (about 0.2..0.8) over the range.
+                    let c = ((v - 0.5) * 1.8 + 0.5).clamp(0.0, 1.0);
+                    out.push((c * 255.0).round() as u8);
+                }
+                out.push(255);
+            }
+        }
+    }
+    out
+}
+
+/// Periodic 3D value noise in [0, 1] (period `period` lattice cells on every axis).
+fn value_noise3(p: [f32; 3], period: u32, seed: u32) -> f32 {
+    let f = p.map(f32::floor);
+    let i = f.map(|v| v as i64);
+    let t = [0, 1, 2].map(|k| quintic(p[k] - f[k]));
+    let per = i64::from(period);
+    let v = |dx: i64, dy: i64, dz: i64| {
+        let w = [i[0] + dx, i[1] + dy, i[2] + dz].map(|c| c.rem_euclid(per) as u32);
+        let id = w[0].wrapping_mul(0x8DA6_B343)
+            ^ w[1].wrapping_mul(0xD816_3841)
+            ^ w[2].wrapping_mul(0xCB1A_B31F);
+        unit(hash(id, seed))
+    };
+    let lerp = |a: f32, b: f32, t: f32| a + (b - a) * t;
+    let plane = |dz: i64| {
+        lerp(
+            lerp(v(0, 0, dz), v(1, 0, dz), t[0]),
+            lerp(v(0, 1, dz), v(1, 1, dz), t[0]),
+            t[1],
+        )
+    };
+    lerp(plane(0), plane(1), t[2])
+}
+
+fn fbm3(p: [f32; 3], period: u32, seed: u32) -> f32 {
+    let (mut sum, mut norm, mut amp, mut freq) = (0.0, 0.0, 1.0, 1u32);
+    for o in 0..3u32 {
+        let q = p.map(|c| c * freq as f32);
+        sum += amp
+            * value_noise3(
+                q,
+                period * freq,
+                seed.wrapping_add(o.wrapping_mul(0x68E3_1DA4)),
+            );
+        norm += amp;
+        amp *= 0.5;
+        freq *= 2;
+    }
+    sum / norm
+}
+
+/// The direction through point (s, t) ∈ [0, 1]² of cube face `face` (Vulkan's order +X, −X,
+/// +Y, −Y, +Z, −Z), by the cube-map table of the Vulkan specification (as OpenGL's): face +X
+/// has s along −z and t along −y, and so on. Not normalized.
+pub fn cube_face_direction(face: u32, s: f32, t: f32) -> [f32; 3] {
+    let (sc, tc) = (2.0 * s - 1.0, 2.0 * t - 1.0);
+    match face {
+        0 => [1.0, -tc, -sc],
+        1 => [-1.0, -tc, sc],
+        2 => [sc, 1.0, tc],
+        3 => [sc, -1.0, -tc],
+        4 => [sc, -tc, 1.0],
+        _ => [-sc, -tc, -1.0],
+    }
+}
+
+/// The environment of 9.10's cube-map examples (the book loads a .dds), z up, linear RGB: a
+/// sky from a pale horizon to a blue zenith with a sun towards (1, 0.5, 0.6), and below the
+/// horizon a checkered ground plane z = −1 of unit squares fading into haze with distance, so
+/// a reflection shows which way it looks.
+pub fn environment(dir: [f32; 3]) -> [f32; 3] {
+    let len = (dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2])
+        .sqrt()
+        .max(1e-20);
+    let d = dir.map(|c| c / len);
+    let horizon = [0.75, 0.8, 0.85];
+    let mix = |a: [f32; 3], b: [f32; 3], t: f32| [0, 1, 2].map(|k| a[k] + (b[k] - a[k]) * t);
+    if d[2] >= 0.0 {
+        let sky = mix(horizon, [0.1, 0.25, 0.7], d[2].sqrt());
+        let sun = normalize([1.0, 0.5, 0.6]);
+        let c = d[0] * sun[0] + d[1] * sun[1] + d[2] * sun[2];
+        let glow = smoothstep(0.990, 0.998, c);
+        mix(sky, [1.0, 0.95, 0.8], glow)
+    } else {
+        let k = -1.0 / d[2];
+        let (x, y) = (d[0] * k, d[1] * k);
+        let dark = (x.floor() as i64 + y.floor() as i64).rem_euclid(2) == 0;
+        let ground = if dark {
+            [0.25, 0.15, 0.08]
+        } else {
+            [0.6, 0.5, 0.35]
+        };
+        mix(ground, horizon, (1.0 - (-0.08 * k).exp()).clamp(0.0, 1.0))
+    }
+}
+
+/// The six `size`×`size` faces of [`environment`] as sRGB RGBA8, each texel the environment in
+/// the direction of its centre, faces in Vulkan's layer order (for a `CUBE_COMPATIBLE` image).
+pub fn environment_cube(size: u32) -> Vec<u8> {
+    let mut out = Vec::with_capacity((size * size * 6 * 4) as usize);
+    for face in 0..6 {
+        for y in 0..size {
+            for x in 0..size {
+                let (s, t) = (
+                    (x as f32 + 0.5) / size as f32,
+                    (y as f32 + 0.5) / size as f32,
+                );
+                let c = environment(cube_face_direction(face, s, t));
+                out.extend(c.map(encode_srgb));
+                out.push(255);
+            }
+        }
+    }
+    out
+}
+
 /// Linear [0,1] to 8-bit sRGB.
 fn encode_srgb(linear: f32) -> u8 {
     let c = linear.clamp(0.0, 1.0);
@@ -254,6 +388,64 @@ fn encode_srgb(linear: f32) -> u8 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn cube_faces_point_along_their_axes() {
+        // Each face's centre is its axis.
+        let axes = [
+            [1.0, 0.0, 0.0],
+            [-1.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [0.0, -1.0, 0.0],
+            [0.0, 0.0, 1.0],
+            [0.0, 0.0, -1.0],
+        ];
+        for (f, a) in axes.iter().enumerate() {
+            assert_eq!(cube_face_direction(f as u32, 0.5, 0.5), *a);
+        }
+        // +X at (s, t) = (1, 1): sc = tc = 1, so (1, −1, −1).
+        assert_eq!(cube_face_direction(0, 1.0, 1.0), [1.0, -1.0, -1.0]);
+        // The environment: sky above, ground below, the sun brightest towards the sun.
+        let up = environment([0.0, 0.0, 1.0]);
+        assert!(up[2] > up[0]);
+        let sun = environment([1.0, 0.5, 0.6]);
+        assert!(sun.iter().all(|&c| c > 0.79));
+        let down = environment([0.0, 0.0, -1.0]);
+        assert!(down[2] < 0.4);
+    }
+
+    #[test]
+    fn the_noise_volume_tiles_and_varies() {
+        let n = 16u32;
+        let v = noise_volume(n, 3);
+        assert_eq!(v.len(), (n * n * n * 4) as usize);
+        assert_eq!(v, noise_volume(n, 3));
+        let at =
+            |x: u32, y: u32, z: u32, c: usize| v[(((z * n + y) * n + x) * 4) as usize + c] as i32;
+        // Wrapping from the last texel to the first is a step like any other.
+        let step = |a: (u32, u32, u32), b: (u32, u32, u32)| {
+            (0..3)
+                .map(|c| (at(a.0, a.1, a.2, c) - at(b.0, b.1, b.2, c)).abs())
+                .max()
+                .unwrap()
+        };
+        let (mut inner, mut wrap) = (0, 0);
+        for y in 0..n {
+            for z in 0..n {
+                inner = inner.max(step((n - 2, y, z), (n - 3, y, z)));
+                wrap = wrap.max(step((n - 1, y, z), (0, y, z)));
+            }
+        }
+        assert!(wrap <= inner + 24, "seam {wrap} vs inner steps {inner}");
+        // The three channels are different fields, and each spans a good part of the range.
+        assert!((0..(n * n * n) as usize).any(|i| v[i * 4] != v[i * 4 + 1]));
+        for c in 0..3 {
+            let (lo, hi) = (0..(n * n * n) as usize)
+                .map(|i| v[i * 4 + c])
+                .fold((255, 0), |(l, h), x| (l.min(x), h.max(x)));
+            assert!(hi - lo > 120, "channel {c} spans {lo}..{hi}");
+        }
+    }
 
     #[test]
     fn the_fire_sprite_fades_from_the_centre_to_nothing_at_the_circle() {

@@ -19,7 +19,7 @@ pub mod transform_feedback;
 pub use ash::vk;
 pub use buffer::{Buffer, BufferDesc};
 pub use context::{enumerate_devices, Context, ContextOptions, DeviceReport, Feature, Features};
-pub use image::{Image, ImageDesc, Sampler, SamplerDesc};
+pub use image::{format_texel_size, Image, ImageDesc, Sampler, SamplerDesc};
 pub use memory::{AllocatorKind, MemoryLocation};
 pub use passes::{Pass, Seam, Tracker};
 pub use pipeline::{Blend, GraphicsPipelineDesc, Pipeline, PipelineLayout, VertexLayout};

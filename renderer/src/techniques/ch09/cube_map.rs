@@ -1,0 +1,277 @@
+//! `cube-map` (9.10): a cube-map texture, seen from inside and as a reflection. The six faces
+//! are a CPU-built environment ([`environment_cube`]: sky, sun and a checkered ground) uploaded
+//! into one `CUBE_COMPATIBLE` image of six layers with one copy, sampled through a `CUBE` view
+//! as `samplerCube`.
+//!
+//! One render pass, two pipelines. The inside of the cube (the book's first example) is the
+//! cube [−1, 1]³ drawn around the eye with the view's rotation only, its object-space position
+//! the lookup direction and its depth forced to the far plane (`gl_Position.xyww`), with no
+//! depth test or write. Over it, the object (`--set object=knot|sphere`) reflects the cube map:
+//! world-space position and normal (the normal by the inverse transpose of the model matrix,
+//! the book's `nm`), the incident direction from the eye, `reflect`, one lookup. The book's
+//! shader mixes eye and world space and passes the to-eye vector where `reflect` wants the
+//! incident one (see ch09/reflect.frag); this is the corrected form. `--set show=inside` draws
+//! the inside alone.
+//!
+//! [`environment_cube`]: crate::texture::procedural::environment_cube
+use crate::error::{Error, Result};
+use crate::mesh::Mesh;
+use crate::scene::Camera;
+use crate::technique::{Frame, Msaa, ParamKind, ParamSpec, Setup, Technique, TechniqueInfo};
+use crate::techniques::kit::{
+    book_knot, depth_attachment, depth_image, index_buffers, knot_camera, model_at, ColorTarget,
+    Transform,
+};
+use crate::texture::Texture;
+use crate::vk::{
+    Buffer, BufferDesc, Framebuffer, GraphicsPipelineDesc, Image, ImageDesc, MemoryLocation, Pass,
+    Pipeline, RenderPass, RenderPassDesc, Sampler, SamplerDesc, VertexLayout,
+};
+use ash::vk;
+use glam::{Mat3, Mat4, Vec3};
+
+/// Texels along each face's edge.
+pub const CUBE_FACE: u32 = 256;
+/// The sphere of `object=sphere`: radius and tessellation.
+pub const MIRROR_SPHERE: (f32, u32, u32) = (2.5, 96, 48);
+
+/// The camera: the knot's (eye (5, 5, 5)).
+pub fn cube_map_camera() -> Camera {
+    knot_camera()
+}
+
+/// The view-projection of the inside of the cube: the camera's rotation only.
+pub fn skybox_matrix(camera: &Camera, aspect: f32) -> Mat4 {
+    let rotation = Mat4::from_mat3(Mat3::from_mat4(camera.view()));
+    camera.projection_vulkan(aspect) * rotation
+}
+
+struct Mesh3 {
+    vertices: Buffer,
+    indices: Buffer,
+    count: u32,
+}
+
+fn mesh3(setup: &Setup, mesh: &Mesh, name: &str) -> Result<Mesh3> {
+    let (vertices, indices, count) =
+        index_buffers(setup.ctx, mesh.vertex_bytes(), &mesh.indices, name)?;
+    Ok(Mesh3 {
+        vertices,
+        indices,
+        count,
+    })
+}
+
+struct CubeMap {
+    render_pass: RenderPass,
+    framebuffers: Vec<Framebuffer>,
+    color: ColorTarget,
+    depth: Image,
+    depth_output: bool,
+    sky: Pipeline,
+    sky_sets: crate::vk::pipeline::DescriptorSets,
+    box_mesh: Mesh3,
+    mirror: Option<(Pipeline, crate::vk::pipeline::DescriptorSets, Mesh3)>,
+    camera: Camera,
+    aspect: f32,
+    _eye: Buffer,
+    _environment: (Texture, Sampler),
+}
+
+fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
+    let name = "cube-map";
+    let ctx = setup.ctx;
+    let color = ColorTarget::new(setup, name)?;
+    let render_pass = RenderPass::new(
+        ctx,
+        RenderPassDesc::single(
+            name,
+            color.attachments(setup, [0.0, 0.0, 0.0, 1.0], Some(depth_attachment(setup))),
+        ),
+    )?;
+    let depth = depth_image(setup, name)?;
+    let framebuffers = color.framebuffers(setup, &render_pass, Some(&depth), name)?;
+    let texels = crate::texture::procedural::environment_cube(CUBE_FACE);
+    let environment = Texture::from_texels(
+        ctx,
+        ImageDesc::new_cube(
+            CUBE_FACE,
+            vk::Format::R8G8B8A8_SRGB,
+            vk::ImageUsageFlags::SAMPLED,
+        ),
+        &texels,
+        &format!("{name}.environment"),
+    )?;
+    // One level: bilinear within a face (the seams between faces are filtered across by
+    // the cube sampler, as in OpenGL's seamless cube maps).
+    let sampler = Sampler::new(
+        ctx,
+        SamplerDesc::default()
+            .mipmap(vk::SamplerMipmapMode::NEAREST)
+            .address(vk::SamplerAddressMode::CLAMP_TO_EDGE),
+        &format!("{name}.sampler"),
+    )?;
+    // The inside: no depth test or write, drawn first; it covers every pixel.
+    let sky = Pipeline::graphics(
+        ctx,
+        &GraphicsPipelineDesc::new(
+            &format!("{name}.inside"),
+            &["ch09/skybox.vert", "ch09/skybox.frag"],
+        )
+        .samples(setup.samples)
+        .vertex(VertexLayout::mesh())
+        .cull(vk::CullModeFlags::NONE),
+        render_pass.raw,
+        0,
+    )?;
+    let sky_sets = sky
+        .layout
+        .allocate_sets(0, 1, &format!("{name}.inside.set0"))?;
+    sky.layout.write_image(
+        sky_sets.first()?,
+        0,
+        1,
+        environment.image.view(),
+        Some(&sampler),
+        vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
+    )?;
+    let box_mesh = mesh3(
+        setup,
+        &Mesh::cube(Vec3::splat(-1.0), Vec3::splat(2.0)),
+        &format!("{name}.box"),
+    )?;
+    let camera = cube_map_camera();
+    let eye = Buffer::new(
+        ctx,
+        BufferDesc::new(16, vk::BufferUsageFlags::UNIFORM_BUFFER)
+            .location(MemoryLocation::CpuToGpu),
+        &format!("{name}.eye"),
+    )?;
+    eye.write(0, bytemuck::cast_slice(&camera.eye.extend(1.0).to_array()))?;
+    let mirror = if setup.params.text("show") == "inside" {
+        None
+    } else {
+        let mesh = match setup.params.text("object") {
+            "sphere" => {
+                let (r, slices, stacks) = MIRROR_SPHERE;
+                Mesh::sphere(r, slices, stacks)
+            }
+            _ => book_knot(),
+        };
+        let pipeline = Pipeline::graphics(
+            ctx,
+            &GraphicsPipelineDesc::new(
+                &format!("{name}.reflect"),
+                &["ch09/reflect.vert", "ch09/reflect.frag"],
+            )
+            .samples(setup.samples)
+            .vertex(VertexLayout::mesh())
+            .cull(vk::CullModeFlags::BACK)
+            .depth(),
+            render_pass.raw,
+            0,
+        )?;
+        let sets = pipeline
+            .layout
+            .allocate_sets(0, 1, &format!("{name}.reflect.set0"))?;
+        pipeline.layout.write_buffer(sets.first()?, 0, 0, &eye)?;
+        pipeline.layout.write_image(
+            sets.first()?,
+            0,
+            1,
+            environment.image.view(),
+            Some(&sampler),
+            vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
+        )?;
+        Some((
+            pipeline,
+            sets,
+            mesh3(setup, &mesh, &format!("{name}.object"))?,
+        ))
+    };
+    Ok(Box::new(CubeMap {
+        render_pass,
+        framebuffers,
+        color,
+        depth,
+        depth_output: setup.depth_output,
+        sky,
+        sky_sets,
+        box_mesh,
+        mirror,
+        camera,
+        aspect: setup.aspect(),
+        _eye: eye,
+        _environment: (environment, sampler),
+    }))
+}
+
+fn draw(d: &ash::Device, cmd: vk::CommandBuffer, m: &Mesh3) {
+    // SAFETY: inside the render pass with a bound pipeline; the buffers live as long as the
+    // technique.
+    unsafe {
+        d.cmd_bind_vertex_buffers(cmd, 0, &[m.vertices.raw()], &[0]);
+        d.cmd_bind_index_buffer(cmd, m.indices.raw(), 0, vk::IndexType::UINT32);
+        d.cmd_draw_indexed(cmd, m.count, 1, 0, 0, 0);
+    }
+}
+
+impl Technique for CubeMap {
+    fn record(&mut self, frame: &mut Frame) -> Result<()> {
+        let fb = self.framebuffers.get(frame.slot).ok_or_else(|| {
+            Error::Parameter(format!("cube-map: no framebuffer for slot {}", frame.slot))
+        })?;
+        let images = self.color.images(frame.output, Some(&self.depth));
+        frame.begin(Pass::new("shade").render_pass(&self.render_pass, &images))?;
+        self.render_pass.begin(frame.cmd, fb);
+        let d = frame.ctx.device();
+        self.sky.bind(frame.cmd, &self.sky_sets.sets);
+        self.sky.push(
+            frame.cmd,
+            &Transform {
+                mvp: skybox_matrix(&self.camera, self.aspect),
+                mv: Mat4::IDENTITY,
+            },
+        )?;
+        draw(d, frame.cmd, &self.box_mesh);
+        if let Some((pipeline, sets, mesh)) = &self.mirror {
+            let model = model_at(frame.time);
+            let mvp = self.camera.projection_vulkan(self.aspect) * self.camera.view() * model;
+            pipeline.bind(frame.cmd, &sets.sets);
+            pipeline.push(frame.cmd, &Transform { mvp, mv: model })?;
+            draw(d, frame.cmd, mesh);
+        }
+        self.render_pass.end(frame.cmd);
+        frame.end_pass();
+        Ok(())
+    }
+    fn depth(&self) -> Option<&Image> {
+        self.depth_output.then_some(&self.depth)
+    }
+}
+
+const SHOWS: [&str; 2] = ["reflection", "inside"];
+const OBJECTS: [&str; 2] = ["knot", "sphere"];
+
+pub(crate) const INFO: TechniqueInfo = TechniqueInfo {
+    name: "cube-map",
+    section: "9.10",
+    description: "a cube map seen from inside (a sky box) and reflected by the knot (or a sphere)",
+    params: &[
+        ParamSpec {
+            name: "show",
+            kind: ParamKind::Choice(&SHOWS),
+            default: "reflection",
+            help: "the reflecting object over the inside of the cube, or the inside alone",
+        },
+        ParamSpec {
+            name: "object",
+            kind: ParamKind::Choice(&OBJECTS),
+            default: "knot",
+            help: "what reflects the cube map",
+        },
+    ],
+    msaa: Msaa::Yes,
+    features: &[],
+    create,
+};
