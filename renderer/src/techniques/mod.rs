@@ -6,6 +6,7 @@
 //! every `TechniqueInfo` defined under this folder is registered and has a golden image.
 pub mod ch01;
 pub mod ch05;
+pub mod ch08;
 pub mod ch09;
 pub mod ch11;
 pub mod ch12;
@@ -25,6 +26,7 @@ use std::sync::LazyLock;
 const CHAPTERS: &[&[TechniqueInfo]] = &[
     ch01::TECHNIQUES,
     ch05::TECHNIQUES,
+    ch08::TECHNIQUES,
     ch09::TECHNIQUES,
     ch11::TECHNIQUES,
     ch12::TECHNIQUES,

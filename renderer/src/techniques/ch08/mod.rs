@@ -1,0 +1,11 @@
+//! Chapter 8, "Hidden surface removal", on the GPU: one file per technique.
+mod depth_complexity;
+
+pub use depth_complexity::{
+    complexity_camera, complexity_mesh, complexity_model, COMPLEXITY_OBJECTS,
+};
+
+use crate::technique::TechniqueInfo;
+
+/// The techniques of chapter 8, in book order.
+pub(crate) const TECHNIQUES: &[TechniqueInfo] = &[depth_complexity::INFO];
