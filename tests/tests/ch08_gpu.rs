@@ -1,14 +1,16 @@
 //! Chapter 8 on the GPU against the CPU: `depth-complexity` (8.1.2) per pixel against the
-//! reference rasterizer's coverage count.
+//! reference rasterizer's coverage count; `painter` (8.5.1-8.5.2): BSP order equals the
+//! z-buffer, the painter's order cannot.
 use glam::Vec4;
 use renderer::raster::clip::Vertex;
 use renderer::raster::depth::DepthFormat;
 use renderer::raster::reference::{CullMode, FrontFace, Rasterizer};
 use renderer::techniques::ch08::{
-    complexity_camera, complexity_mesh, complexity_model, COMPLEXITY_OBJECTS,
+    complexity_camera, complexity_mesh, complexity_model, painter_camera, painter_model,
+    painter_order, painter_scene, PainterKey, COMPLEXITY_OBJECTS,
 };
 use renderer::vk::{AllocatorKind, FileFormat};
-use tests::{context, render, rgba32f};
+use tests::{context, render, rgba32f, rgba8};
 
 /// The row of tori through the CPU reference rasterizer: the per-pixel number of fragments
 /// (no depth test decides what is counted), back faces culled or not.
@@ -96,4 +98,89 @@ fn culling_back_faces_halves_the_complexity_of_closed_objects() {
         .sum();
     let ratio = front as f64 / all as f64;
     assert!((ratio - 0.5).abs() < 0.01, "front/all = {ratio:.4}");
+}
+
+/// Pixels where two renders differ, leaving out those next to a colour edge of `reference`
+/// (rasterization of the BSP's cut pieces may move an edge pixel).
+fn differing(a: &image::RgbaImage, reference: &image::RgbaImage) -> (u32, u32) {
+    let (w, h) = reference.dimensions();
+    let (mut inner, mut edge) = (0, 0);
+    for y in 0..h {
+        for x in 0..w {
+            if a.get_pixel(x, y) == reference.get_pixel(x, y) {
+                continue;
+            }
+            let c = reference.get_pixel(x, y);
+            let near_edge = (-1i32..=1).any(|dy| {
+                (-1i32..=1).any(|dx| {
+                    let (nx, ny) = (x as i32 + dx, y as i32 + dy);
+                    nx >= 0
+                        && ny >= 0
+                        && (nx as u32) < w
+                        && (ny as u32) < h
+                        && reference.get_pixel(nx as u32, ny as u32) != c
+                })
+            });
+            if near_edge {
+                edge += 1;
+            } else {
+                inner += 1;
+            }
+        }
+    }
+    (inner, edge)
+}
+
+/// At several rotations: the BSP's back-to-front order, drawn without a depth buffer, gives
+/// the z-buffer's image; the painter's order (either key) gets a crossing of the cycle wrong.
+#[test]
+fn bsp_order_equals_the_z_buffer_and_the_painter_fails_on_the_cycle() {
+    let ctx = context(AllocatorKind::Gpu);
+    let n = 160u32;
+    for t in [0.0f32, 0.5, 4.0, 9.0] {
+        let shot =
+            |sets: &[(&str, &str)]| rgba8(render(&ctx, "painter", sets, n, FileFormat::Png, t));
+        let zbuffer = shot(&[("order", "zbuffer")]);
+        let bsp = shot(&[("order", "bsp")]);
+        let (inner, edge) = differing(&bsp, &zbuffer);
+        assert_eq!(
+            inner, 0,
+            "t={t}: the BSP order differs from the z-buffer inside polygons"
+        );
+        assert!(edge < n * 2, "t={t}: {edge} edge pixels differ");
+        for key in ["center", "min"] {
+            let painter = shot(&[("order", "painter"), ("key", key)]);
+            let (inner, _) = differing(&painter, &zbuffer);
+            assert!(
+                inner > 50,
+                "t={t} key={key}: the painter's image is right ({inner} pixels differ)"
+            );
+        }
+    }
+}
+
+/// The painter's order is by decreasing distance: farthest key first.
+#[test]
+fn the_painter_draws_the_farthest_first() {
+    let polygons: Vec<_> = painter_scene().into_iter().map(|(p, _)| p).collect();
+    let camera = painter_camera();
+    let mv = camera.view() * painter_model(0.5);
+    for key in [PainterKey::Center, PainterKey::Min] {
+        let order = painter_order(&polygons, mv, key);
+        let depth = |i: usize| {
+            let z: Vec<f32> = polygons[i]
+                .vertices
+                .iter()
+                .map(|&v| -mv.transform_point3(v).z)
+                .collect();
+            match key {
+                PainterKey::Center => z.iter().sum::<f32>() / z.len() as f32,
+                PainterKey::Min => z.iter().copied().fold(f32::INFINITY, f32::min),
+            }
+        };
+        let d: Vec<f32> = order.iter().map(|&i| depth(i)).collect();
+        assert!(d.windows(2).all(|w| w[0] >= w[1]), "{key:?}: {d:?}");
+        // The floor, farthest below everything, comes first.
+        assert_eq!(order[0], 3, "{key:?}");
+    }
 }
