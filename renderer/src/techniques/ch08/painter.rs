@@ -36,7 +36,7 @@ pub fn painter_scene() -> Vec<(Polygon, [f32; 3])> {
         Vec3::new(r * a.cos(), r * a.sin(), 0.0)
     };
     let mut out = Vec::new();
-    for i in 0..3 {
+    for (i, colour) in colours.into_iter().enumerate() {
         let (a, b) = (corner(i), corner((i + 1) % 3));
         let along = (b - a).normalize();
         let across = Vec3::Z.cross(along) * 0.35;
@@ -53,7 +53,7 @@ pub fn painter_scene() -> Vec<(Polygon, [f32; 3])> {
             at(s1) + across,
             at(s0) + across,
         ];
-        out.push((Polygon::new(v, i as u32), colours[i]));
+        out.push((Polygon::new(v, i as u32), colour));
     }
     let f = 3.5;
     out.push((
