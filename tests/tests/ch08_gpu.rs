@@ -1,10 +1,15 @@
 //! Chapter 8 on the GPU against the CPU: `depth-complexity` (8.1.2) per pixel against the
 //! reference rasterizer's coverage count; `painter` (8.5.1-8.5.2): BSP order equals the
-//! z-buffer, the painter's order cannot.
+//! z-buffer, the painter's order cannot; `occlusion-query` (8.8): box sample counts against
+//! the reference rasterizer, and culling that never changes the image.
 use glam::Vec4;
 use renderer::raster::clip::Vertex;
 use renderer::raster::depth::DepthFormat;
 use renderer::raster::reference::{CullMode, FrontFace, Rasterizer};
+use renderer::techniques::ch08::{
+    box_matrix, query_camera, query_object_mesh, query_object_model, query_occluders, world_box,
+    QUERY_GRID,
+};
 use renderer::techniques::ch08::{
     complexity_camera, complexity_mesh, complexity_model, painter_camera, painter_model,
     painter_order, painter_scene, PainterKey, COMPLEXITY_OBJECTS,
@@ -182,5 +187,173 @@ fn the_painter_draws_the_farthest_first() {
         assert!(d.windows(2).all(|w| w[0] >= w[1]), "{key:?}: {d:?}");
         // The floor, farthest below everything, comes first.
         assert_eq!(order[0], 3, "{key:?}");
+    }
+}
+
+/// A frame loop over `name` with `sets` (PNG colour, no depth readback).
+fn frame_loop(
+    ctx: &renderer::vk::Context,
+    name: &str,
+    sets: &[(&str, &str)],
+    n: u32,
+) -> renderer::frames::FrameLoop {
+    let info = renderer::techniques::find(name).unwrap();
+    let sets: Vec<(String, String)> = sets
+        .iter()
+        .map(|(k, v)| (k.to_string(), v.to_string()))
+        .collect();
+    let params = renderer::technique::Params::new(info, &sets).unwrap();
+    renderer::frames::FrameLoop::new(
+        ctx,
+        info,
+        &params,
+        renderer::vk::vk::Extent2D {
+            width: n,
+            height: n,
+        },
+        FileFormat::Png.color_format(),
+        renderer::frames::Readout::Auto,
+        false,
+    )
+    .unwrap()
+}
+
+/// Triangles of `mesh` under `mvp` as reference-rasterizer vertices.
+fn clip_vertices(mesh: &renderer::mesh::Mesh, mvp: glam::Mat4) -> Vec<Vertex<0>> {
+    mesh.vertices
+        .iter()
+        .map(|v| Vertex::new(mvp * Vec4::new(v.pos[0], v.pos[1], v.pos[2], 1.0), []))
+        .collect()
+}
+
+/// `cull=boxes precise=true`, one frame: each object's box query counts the samples of the
+/// box (both faces) that pass the strict-less depth test against the walls: the reference
+/// rasterizer's count of the same box over the same walls.
+#[test]
+fn box_queries_count_the_samples_the_reference_rasterizer_passes() {
+    let ctx = context(AllocatorKind::Gpu);
+    if !ctx.features().occlusion_query_precise {
+        eprintln!("skipped: no occlusionQueryPrecise on this device");
+        return;
+    }
+    let (n, t) = (128u32, 0.5f32);
+    let mut fl = frame_loop(
+        &ctx,
+        "occlusion-query",
+        &[("cull", "boxes"), ("precise", "true")],
+        n,
+    );
+    fl.submit(t).unwrap();
+    fl.finish().unwrap();
+    let results = fl.results().unwrap();
+    drop(fl);
+    tests::assert_clean(&ctx);
+    let samples: Vec<u64> = results["last_samples"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_u64().unwrap())
+        .collect();
+    assert_eq!(samples.len(), QUERY_GRID * QUERY_GRID);
+
+    let camera = query_camera();
+    let vp = camera.projection_vulkan(1.0) * camera.view();
+    let mut walls = Rasterizer::new(n, n, DepthFormat::Float32).unwrap();
+    walls.cull = CullMode::Back;
+    for (lo, hi) in query_occluders() {
+        let m = renderer::mesh::Mesh::cube(lo, hi - lo);
+        walls.draw_indexed(&clip_vertices(&m, vp), &m.indices, |_| Vec4::ONE);
+    }
+    let (lo, hi) = query_object_mesh().bounds();
+    let local = renderer::spatial::Aabb::new(lo, hi);
+    let unit = renderer::mesh::Mesh::cube(glam::Vec3::ZERO, glam::Vec3::ONE);
+    let (mut hidden, mut worst) = (0, 0.0f64);
+    for (i, &gpu) in samples.iter().enumerate() {
+        let b = world_box(&local, query_object_model(i, t));
+        let cpu = {
+            let mut total = 0;
+            for tri in unit.indices.chunks_exact(3) {
+                let mut r = walls.clone();
+                r.cull = CullMode::None;
+                total += r
+                    .draw_indexed(&clip_vertices(&unit, vp * box_matrix(&b)), tri, |_| {
+                        Vec4::ONE
+                    })
+                    .depth_passed;
+            }
+            total
+        };
+        assert_eq!(
+            gpu == 0,
+            cpu == 0,
+            "object {i}: GPU {gpu} samples, CPU {cpu}"
+        );
+        hidden += usize::from(cpu == 0);
+        let rel = (gpu as f64 - cpu as f64).abs() / (cpu.max(1) as f64);
+        assert!(
+            rel <= 0.02 || gpu.abs_diff(cpu) <= 3,
+            "object {i}: GPU {gpu}, CPU {cpu}"
+        );
+        worst = worst.max(rel);
+    }
+    eprintln!(
+        "box queries: {hidden} of {} hidden on both, worst relative difference {worst:.4}",
+        samples.len()
+    );
+    assert!(
+        hidden >= 10,
+        "only {hidden} boxes hidden: the walls hide too little"
+    );
+    assert!(
+        hidden < samples.len() - 10,
+        "{hidden} boxes hidden: too much"
+    );
+}
+
+/// CHC-style culling, frames at a fixed time: once every slot has results, hidden objects
+/// are skipped and the image is still exactly the one drawn without culling.
+#[test]
+fn chc_culls_objects_without_changing_the_image() {
+    let ctx = context(AllocatorKind::Gpu);
+    let (n, t) = (128u32, 0.5f32);
+    let reference = rgba8(render(
+        &ctx,
+        "occlusion-query",
+        &[("cull", "none")],
+        n,
+        FileFormat::Png,
+        t,
+    ));
+    for cull in ["chc", "boxes"] {
+        let mut fl = frame_loop(&ctx, "occlusion-query", &[("cull", cull)], n);
+        let mut last = None;
+        for _ in 0..10 {
+            if let Some(r) = fl.submit(t).unwrap() {
+                last = Some(r);
+            }
+        }
+        let mut rest = fl.finish().unwrap();
+        let last = rest.pop().or(last).unwrap();
+        let results = fl.results().unwrap();
+        drop(fl);
+        tests::assert_clean(&ctx);
+        let image = rgba8(last.image.unwrap().into_pixels().unwrap());
+        assert!(
+            image == reference,
+            "cull={cull}: the culled image differs from drawing everything"
+        );
+        let frames = results["frames"].as_array().unwrap();
+        let end = &frames[frames.len() - 1];
+        let culled = end["culled"].as_u64().unwrap();
+        eprintln!(
+            "cull={cull}: last frame drew {} and culled {culled}",
+            end["drawn"]
+        );
+        assert!(culled >= 10, "cull={cull}: only {culled} culled");
+        assert_eq!(
+            frames[0]["culled"].as_u64(),
+            Some(0),
+            "nothing is known before the first results"
+        );
     }
 }

@@ -23,7 +23,7 @@ pub use image::{format_texel_size, Image, ImageDesc, Sampler, SamplerDesc};
 pub use memory::{AllocatorKind, MemoryLocation};
 pub use passes::{Pass, Seam, Tracker};
 pub use pipeline::{Blend, GraphicsPipelineDesc, Pipeline, PipelineLayout, VertexLayout};
-pub use query::{GpuTimer, PassTiming, PipelineStats};
+pub use query::{GpuTimer, OcclusionQueries, PassTiming, PipelineStats};
 pub use readback::{FileFormat, Pixels, Readback};
 pub use render_pass::{
     Attachment, Framebuffer, RenderPass, RenderPassDesc, Subpass, SubpassDependency,

@@ -468,6 +468,133 @@ impl Drop for GpuTimer {
     }
 }
 
+/// A pool of occlusion queries (8.8) whose results the command buffer itself copies into a
+/// host-visible buffer, one `u64` sample count per query: after the frame's fence a plain
+/// memory read, no `vkGetQueryPoolResults` round trip.
+pub struct OcclusionQueries {
+    ctx: Context,
+    pool: vk::QueryPool,
+    count: u32,
+    results: Buffer,
+}
+
+impl OcclusionQueries {
+    pub fn new(ctx: &Context, count: u32, name: &str) -> Result<OcclusionQueries> {
+        let count = count.max(1);
+        let info = vk::QueryPoolCreateInfo::default()
+            .query_type(vk::QueryType::OCCLUSION)
+            .query_count(count);
+        // SAFETY: valid create info.
+        let pool =
+            unsafe { ctx.device().create_query_pool(&info, None) }.call("vkCreateQueryPool")?;
+        ctx.set_name(pool, &format!("{name}.occlusion"));
+        let results = match Buffer::new(
+            ctx,
+            BufferDesc::new(u64::from(count) * 8, vk::BufferUsageFlags::TRANSFER_DST)
+                .location(MemoryLocation::GpuToCpu),
+            &format!("{name}.samples"),
+        ) {
+            Ok(b) => b,
+            Err(e) => {
+                ctx.defer(Deferred::QueryPool(pool));
+                return Err(e);
+            }
+        };
+        Ok(OcclusionQueries {
+            ctx: ctx.clone(),
+            pool,
+            count,
+            results,
+        })
+    }
+
+    pub fn count(&self) -> u32 {
+        self.count
+    }
+
+    /// Resets every query; outside a render pass, before the first `begin`.
+    pub fn reset(&self, cmd: vk::CommandBuffer) {
+        // SAFETY: cmd is recording outside a render pass.
+        unsafe {
+            self.ctx
+                .device()
+                .cmd_reset_query_pool(cmd, self.pool, 0, self.count)
+        };
+    }
+
+    /// Starts query `i`: samples passing the depth test from here to [`Self::end`] are counted,
+    /// exactly with `precise` (occlusionQueryPrecise), else any non-zero value means "some".
+    pub fn begin(&self, cmd: vk::CommandBuffer, i: u32, precise: bool) -> Result<()> {
+        if i >= self.count {
+            return Err(Error::Parameter(format!(
+                "occlusion query {i} of {}",
+                self.count
+            )));
+        }
+        let flags = if precise {
+            vk::QueryControlFlags::PRECISE
+        } else {
+            vk::QueryControlFlags::empty()
+        };
+        // SAFETY: the query was reset this frame and is not active.
+        unsafe { self.ctx.device().cmd_begin_query(cmd, self.pool, i, flags) };
+        Ok(())
+    }
+
+    pub fn end(&self, cmd: vk::CommandBuffer, i: u32) {
+        // SAFETY: query i is active (begin checked the index).
+        unsafe { self.ctx.device().cmd_end_query(cmd, self.pool, i) };
+    }
+
+    /// The host-visible buffer the results land in (declare its transfer write).
+    pub fn buffer(&self) -> &Buffer {
+        &self.results
+    }
+
+    /// Copies every result into [`Self::buffer`] (waiting for them on the GPU timeline) and
+    /// makes the copy visible to the host; outside a render pass, after every `end`. Queries
+    /// that were not used this frame must not be copied: `used` is how many from 0 were.
+    pub fn copy(&self, cmd: vk::CommandBuffer, used: u32) {
+        let n = used.min(self.count);
+        if n == 0 {
+            return;
+        }
+        let flags = vk::QueryResultFlags::TYPE_64 | vk::QueryResultFlags::WAIT;
+        // SAFETY: queries 0..n were written this frame; the buffer holds `count` u64s.
+        unsafe {
+            self.ctx.device().cmd_copy_query_pool_results(
+                cmd,
+                self.pool,
+                0,
+                n,
+                self.results.raw(),
+                0,
+                8,
+                flags,
+            )
+        };
+        global_barrier(&self.ctx, cmd, Access::TransferWrite, Access::HostRead);
+    }
+
+    /// The samples each query counted, as of the last completed copy.
+    pub fn samples(&self) -> Result<Vec<u64>> {
+        let bytes = self
+            .results
+            .mapped()
+            .ok_or_else(|| Error::Parameter("occlusion results are not host-visible".into()))?;
+        Ok(bytes
+            .chunks_exact(8)
+            .map(|c| u64::from_le_bytes([c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7]]))
+            .collect())
+    }
+}
+
+impl Drop for OcclusionQueries {
+    fn drop(&mut self) {
+        self.ctx.defer(Deferred::QueryPool(self.pool));
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

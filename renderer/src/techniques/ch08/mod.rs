@@ -1,14 +1,20 @@
 //! Chapter 8, "Hidden surface removal", on the GPU: one file per technique.
 mod depth_complexity;
+mod occlusion_query;
 mod painter;
 
 pub use depth_complexity::{
     complexity_camera, complexity_mesh, complexity_model, COMPLEXITY_OBJECTS,
 };
 
+pub use occlusion_query::{
+    box_matrix, query_camera, query_object_mesh, query_object_model, query_occluders, world_box,
+    QUERY_GRID,
+};
 pub use painter::{painter_camera, painter_model, painter_order, painter_scene, PainterKey};
 
 use crate::technique::TechniqueInfo;
 
 /// The techniques of chapter 8, in book order.
-pub(crate) const TECHNIQUES: &[TechniqueInfo] = &[depth_complexity::INFO, painter::INFO];
+pub(crate) const TECHNIQUES: &[TechniqueInfo] =
+    &[depth_complexity::INFO, painter::INFO, occlusion_query::INFO];
