@@ -1,7 +1,8 @@
 //! Chapter 8 on the GPU against the CPU: `depth-complexity` (8.1.2) per pixel against the
 //! reference rasterizer's coverage count; `painter` (8.5.1-8.5.2): BSP order equals the
 //! z-buffer, the painter's order cannot; `occlusion-query` (8.8): box sample counts against
-//! the reference rasterizer, and culling that never changes the image.
+//! the reference rasterizer, and culling that never changes the image; `hzb-culling` (8.4):
+//! the instances the GPU keeps are those `raster::zpyramid` keeps.
 use glam::Vec4;
 use renderer::raster::clip::Vertex;
 use renderer::raster::depth::DepthFormat;
@@ -14,6 +15,7 @@ use renderer::techniques::ch08::{
     complexity_camera, complexity_mesh, complexity_model, painter_camera, painter_model,
     painter_order, painter_scene, PainterKey, COMPLEXITY_OBJECTS,
 };
+use renderer::techniques::ch08::{hzb_camera, hzb_instances, hzb_occluders};
 use renderer::vk::{AllocatorKind, FileFormat};
 use tests::{context, render, rgba32f, rgba8};
 
@@ -356,4 +358,140 @@ fn chc_culls_objects_without_changing_the_image() {
             "nothing is known before the first results"
         );
     }
+}
+
+/// The CPU side of the HZB test: the walls' depth from the reference rasterizer, its
+/// `ZPyramid`, and per instance the box's screen rectangle and nearest depth tested at the
+/// level where the rectangle spans at most 2×2 cells (what `test_to_level` answers there is
+/// what a full descent to that level proves).
+fn cpu_hzb_visible(n: u32, instances: u32) -> Vec<bool> {
+    use renderer::raster::zpyramid::{Occlusion, ZPyramid};
+    use renderer::raster::PixelRect;
+    let camera = hzb_camera();
+    let vp = camera.projection_vulkan(1.0) * camera.view();
+    let mut walls = Rasterizer::new(n, n, DepthFormat::Float32).unwrap();
+    walls.cull = CullMode::Back;
+    for (lo, hi) in hzb_occluders() {
+        let m = renderer::mesh::Mesh::cube(lo, hi - lo);
+        walls.draw_indexed(&clip_vertices(&m, vp), &m.indices, |_| Vec4::ONE);
+    }
+    let pyramid = ZPyramid::from_depth_buffer(walls.depth()).unwrap();
+    hzb_instances(instances)
+        .iter()
+        .map(|s| {
+            let (c, r) = (s.truncate(), s.w);
+            let (lo, hi) = (c - glam::Vec3::splat(r), c + glam::Vec3::splat(r));
+            let mut nlo = glam::Vec3::splat(1e30);
+            let mut nhi = glam::Vec3::splat(-1e30);
+            for k in 0..8 {
+                let p = glam::Vec3::new(
+                    if k & 1 == 0 { lo.x } else { hi.x },
+                    if k & 2 == 0 { lo.y } else { hi.y },
+                    if k & 4 == 0 { lo.z } else { hi.z },
+                );
+                let q = vp * p.extend(1.0);
+                if q.w <= 0.0 {
+                    return true;
+                }
+                let d = q.truncate() / q.w;
+                nlo = nlo.min(d);
+                nhi = nhi.max(d);
+            }
+            let f0 = (nlo.truncate() + 1.0) * 0.5 * n as f32;
+            let f1 = (nhi.truncate() + 1.0) * 0.5 * n as f32;
+            let rect = PixelRect::new(
+                f0.x.floor().max(-1.0) as i32,
+                f0.y.floor().max(-1.0) as i32,
+                (f1.x.floor() as i32).saturating_add(1),
+                (f1.y.floor() as i32).saturating_add(1),
+            );
+            // The finest level at which the clamped rectangle spans at most 2×2 cells.
+            let (x0, y0) = (
+                rect.x0.clamp(0, n as i32 - 1),
+                rect.y0.clamp(0, n as i32 - 1),
+            );
+            let (x1, y1) = (
+                (rect.x1 - 1).clamp(0, n as i32 - 1),
+                (rect.y1 - 1).clamp(0, n as i32 - 1),
+            );
+            let mut level = 0;
+            while level + 1 < pyramid.level_count()
+                && ((x1 >> level) - (x0 >> level) > 1 || (y1 >> level) - (y0 >> level) > 1)
+            {
+                level += 1;
+            }
+            matches!(
+                pyramid.test_to_level(rect, nlo.z, level),
+                Occlusion::Visible { .. }
+            )
+        })
+        .collect()
+}
+
+/// The GPU's verdicts equal the CPU pyramid's on the same walls, and culling leaves the image
+/// as drawing every instance does.
+#[test]
+fn hzb_keeps_what_the_cpu_pyramid_keeps() {
+    let ctx = context(AllocatorKind::Gpu);
+    let (n, count) = (128u32, 4096u32);
+    let sets_count = count.to_string();
+    let run = |cull: &str, draw: &str| {
+        let mut fl = frame_loop(
+            &ctx,
+            "hzb-culling",
+            &[
+                ("instances", sets_count.as_str()),
+                ("cull", cull),
+                ("draw", draw),
+            ],
+            n,
+        );
+        fl.submit(0.0).unwrap();
+        let r = fl.finish().unwrap().pop().unwrap();
+        let results = fl.results().unwrap();
+        drop(fl);
+        tests::assert_clean(&ctx);
+        (rgba8(r.image.unwrap().into_pixels().unwrap()), results)
+    };
+    let (culled_image, culled) = run("true", "count");
+    let (all_image, all) = run("false", "count");
+    assert_eq!(all["drawn"].as_u64(), Some(u64::from(count)));
+    assert!(culled_image == all_image, "culling changed the image");
+    // The fallback path (one command per instance, instanceCount 0 or 1) draws the same.
+    let (multi_image, multi) = run("true", "multi");
+    assert!(
+        multi_image == culled_image,
+        "draw=multi differs from draw=count"
+    );
+    assert_eq!(multi["visible"], culled["visible"]);
+    let gpu: Vec<bool> = culled["visible"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_u64() == Some(1))
+        .collect();
+    if let Some(c) = culled["draw_count"].as_u64() {
+        assert_eq!(
+            c as usize,
+            gpu.iter().filter(|&&v| v).count(),
+            "indirect count"
+        );
+    }
+    let cpu = cpu_hzb_visible(n, count);
+    let differ: Vec<usize> = (0..gpu.len()).filter(|&i| gpu[i] != cpu[i]).collect();
+    let kept = cpu.iter().filter(|&&v| v).count();
+    eprintln!(
+        "hzb: GPU keeps {}, CPU keeps {kept} of {count}; {} differ",
+        gpu.iter().filter(|&&v| v).count(),
+        differ.len()
+    );
+    assert!(
+        differ.is_empty(),
+        "instances judged differently: {differ:?}"
+    );
+    assert!(
+        kept * 3 < count as usize,
+        "only {} culled",
+        count as usize - kept
+    );
 }
