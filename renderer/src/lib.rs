@@ -27,6 +27,7 @@ pub mod technique;
 pub mod techniques;
 pub mod texture;
 pub mod util;
+pub mod visibility;
 pub mod vk;
 
 pub use error::{Error, Result};

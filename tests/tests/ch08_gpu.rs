@@ -2,7 +2,9 @@
 //! reference rasterizer's coverage count; `painter` (8.5.1-8.5.2): BSP order equals the
 //! z-buffer, the painter's order cannot; `occlusion-query` (8.8): box sample counts against
 //! the reference rasterizer, and culling that never changes the image; `hzb-culling` (8.4):
-//! the instances the GPU keeps are those `raster::zpyramid` keeps.
+//! the instances the GPU keeps are those `raster::zpyramid` keeps; `portals` (8.6-8.7): rooms
+//! culled through portals or by the PVS leave the image unchanged and contain every room a
+//! brute-force ray fan sees.
 use glam::Vec4;
 use renderer::raster::clip::Vertex;
 use renderer::raster::depth::DepthFormat;
@@ -16,6 +18,7 @@ use renderer::techniques::ch08::{
     painter_order, painter_scene, PainterKey, COMPLEXITY_OBJECTS,
 };
 use renderer::techniques::ch08::{hzb_camera, hzb_instances, hzb_occluders};
+use renderer::techniques::ch08::{portal_level, portal_wedge};
 use renderer::vk::{AllocatorKind, FileFormat};
 use tests::{context, render, rgba32f, rgba8};
 
@@ -493,5 +496,65 @@ fn hzb_keeps_what_the_cpu_pyramid_keeps() {
         kept * 3 < count as usize,
         "only {} culled",
         count as usize - kept
+    );
+}
+
+/// The rooms each culling mode drew in a one-frame render at `t`, and the image.
+fn portal_frame(
+    ctx: &renderer::vk::Context,
+    cull: &str,
+    n: u32,
+    t: f32,
+) -> (image::RgbaImage, Vec<usize>) {
+    let mut fl = frame_loop(ctx, "portals", &[("cull", cull)], n);
+    fl.submit(t).unwrap();
+    let r = fl.finish().unwrap().pop().unwrap();
+    let results = fl.results().unwrap();
+    drop(fl);
+    tests::assert_clean(ctx);
+    let cells = results["frames"][0]["cells"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c.as_u64().unwrap() as usize)
+        .collect();
+    (rgba8(r.image.unwrap().into_pixels().unwrap()), cells)
+}
+
+/// At several view directions: the rooms drawn through portals contain every room a dense
+/// ray fan reaches, lie inside the eye room's PVS, and the image equals drawing all rooms.
+#[test]
+fn portal_culling_draws_what_is_seen_and_nothing_changes() {
+    let ctx = context(AllocatorKind::Gpu);
+    let n = 96u32;
+    let level = portal_level().unwrap();
+    let mut fewest = usize::MAX;
+    for t in [0.0f32, 2.0, 4.5, 7.0, 11.0, 15.0] {
+        let (all_image, all) = portal_frame(&ctx, "none", n, t);
+        assert_eq!(all.len(), level.cells().len());
+        let (portal_image, portal) = portal_frame(&ctx, "portals", n, t);
+        let (pvs_image, pvs) = portal_frame(&ctx, "pvs", n, t);
+        assert!(
+            portal_image == all_image,
+            "t={t}: portal culling changed the image"
+        );
+        assert!(
+            pvs_image == all_image,
+            "t={t}: PVS culling changed the image"
+        );
+        let rays = level.visible_by_rays(portal_wedge(t, 1.0), 20_000);
+        assert!(
+            rays.iter().all(|c| portal.contains(c)),
+            "t={t}: rays see {rays:?}, portals {portal:?}"
+        );
+        assert!(
+            portal.iter().all(|c| pvs.contains(c)),
+            "t={t}: portals {portal:?} outside the PVS {pvs:?}"
+        );
+        fewest = fewest.min(portal.len());
+    }
+    assert!(
+        fewest < level.cells().len() / 2,
+        "portals never culled much ({fewest} rooms)"
     );
 }

@@ -3,6 +3,7 @@ mod depth_complexity;
 mod hzb_culling;
 mod occlusion_query;
 mod painter;
+mod portals;
 
 pub use depth_complexity::{
     complexity_camera, complexity_mesh, complexity_model, COMPLEXITY_OBJECTS,
@@ -16,6 +17,11 @@ pub use occlusion_query::{
 };
 pub use painter::{painter_camera, painter_model, painter_order, painter_scene, PainterKey};
 
+pub use portals::{
+    portal_camera, portal_level, portal_view, portal_wedge, room_object_model, DOOR, ROOMS,
+    ROOM_HEIGHT, ROOM_SIZE,
+};
+
 use crate::technique::TechniqueInfo;
 
 /// The techniques of chapter 8, in book order.
@@ -24,4 +30,5 @@ pub(crate) const TECHNIQUES: &[TechniqueInfo] = &[
     hzb_culling::INFO,
     painter::INFO,
     occlusion_query::INFO,
+    portals::INFO,
 ];
