@@ -17,7 +17,9 @@ use renderer::techniques::ch08::{
     complexity_camera, complexity_mesh, complexity_model, painter_camera, painter_model,
     painter_order, painter_scene, PainterKey, COMPLEXITY_OBJECTS,
 };
-use renderer::techniques::ch08::{hzb_camera, hzb_instances, hzb_occluders};
+use renderer::techniques::ch08::{
+    hzb_camera, hzb_instances, hzb_occluders, hzb_selected_occluders,
+};
 use renderer::techniques::ch08::{portal_level, portal_wedge};
 use renderer::vk::{AllocatorKind, FileFormat};
 use tests::{context, render, rgba32f, rgba8};
@@ -367,14 +369,17 @@ fn chc_culls_objects_without_changing_the_image() {
 /// `ZPyramid`, and per instance the box's screen rectangle and nearest depth tested at the
 /// level where the rectangle spans at most 2×2 cells (what `test_to_level` answers there is
 /// what a full descent to that level proves).
-fn cpu_hzb_visible(n: u32, instances: u32) -> Vec<bool> {
+fn cpu_hzb_visible(n: u32, instances: u32, occluders: &[usize]) -> Vec<bool> {
     use renderer::raster::zpyramid::{Occlusion, ZPyramid};
     use renderer::raster::PixelRect;
     let camera = hzb_camera();
     let vp = camera.projection_vulkan(1.0) * camera.view();
     let mut walls = Rasterizer::new(n, n, DepthFormat::Float32).unwrap();
     walls.cull = CullMode::Back;
-    for (lo, hi) in hzb_occluders() {
+    for (i, (lo, hi)) in hzb_occluders().into_iter().enumerate() {
+        if !occluders.contains(&i) {
+            continue;
+        }
         let m = renderer::mesh::Mesh::cube(lo, hi - lo);
         walls.draw_indexed(&clip_vertices(&m, vp), &m.indices, |_| Vec4::ONE);
     }
@@ -480,7 +485,7 @@ fn hzb_keeps_what_the_cpu_pyramid_keeps() {
             "indirect count"
         );
     }
-    let cpu = cpu_hzb_visible(n, count);
+    let cpu = cpu_hzb_visible(n, count, &hzb_selected_occluders(0));
     let differ: Vec<usize> = (0..gpu.len()).filter(|&i| gpu[i] != cpu[i]).collect();
     let kept = cpu.iter().filter(|&&v| v).count();
     eprintln!(
@@ -557,4 +562,50 @@ fn portal_culling_draws_what_is_seen_and_nothing_changes() {
         fewest < level.cells().len() / 2,
         "portals never culled much ({fewest} rooms)"
     );
+}
+
+/// 8.1.4 selection: from the eye, wall 0 subtends the largest angle (about 45.5°, then wall 1
+/// 43.8°, wall 2 33.5°), so `occluders=1` renders it and the ground into the pyramid; the
+/// GPU then keeps exactly what the CPU pyramid of those keeps, a superset of what all walls
+/// keep, and the image is unchanged.
+#[test]
+fn hzb_with_selected_occluders_culls_conservatively() {
+    assert_eq!(hzb_selected_occluders(1), vec![0, 3]);
+    assert_eq!(hzb_selected_occluders(2), vec![0, 1, 3]);
+    assert_eq!(hzb_selected_occluders(0), vec![0, 1, 2, 3]);
+    let ctx = context(AllocatorKind::Gpu);
+    let (n, count) = (128u32, 4096u32);
+    let run = |sets: &[(&str, &str)]| {
+        let mut fl = frame_loop(&ctx, "hzb-culling", sets, n);
+        fl.submit(0.0).unwrap();
+        let r = fl.finish().unwrap().pop().unwrap();
+        let results = fl.results().unwrap();
+        drop(fl);
+        tests::assert_clean(&ctx);
+        let visible: Vec<bool> = results["visible"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_u64() == Some(1))
+            .collect();
+        (rgba8(r.image.unwrap().into_pixels().unwrap()), visible)
+    };
+    let (one_image, one) = run(&[("occluders", "1")]);
+    let (all_image, _) = run(&[("cull", "false")]);
+    assert!(
+        one_image == all_image,
+        "culling against one wall changed the image"
+    );
+    assert_eq!(one, cpu_hzb_visible(n, count, &[0, 3]));
+    let every = cpu_hzb_visible(n, count, &hzb_selected_occluders(0));
+    assert!(
+        every.iter().zip(&one).all(|(&e, &o)| !e || o),
+        "fewer occluders culled more"
+    );
+    let (k1, k_all) = (
+        one.iter().filter(|&&v| v).count(),
+        every.iter().filter(|&&v| v).count(),
+    );
+    eprintln!("hzb occluders=1 keeps {k1}, all walls keep {k_all}");
+    assert!(k1 > k_all, "the other walls hid nothing more");
 }

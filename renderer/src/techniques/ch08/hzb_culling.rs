@@ -15,7 +15,9 @@
 //!    keeps its own command with `instanceCount` 0 or 1, drawn by one `vkCmdDrawIndexedIndirect`
 //!    of N draws (multiDrawIndirect).
 //!
-//! `--set draw=multi` takes that second path on any device. `--set instances=` (1..=100000,
+//! `--set occluders=k` renders only the `k` walls that subtend the largest angles from the eye
+//! into the pyramid (8.1.4 occluder selection, `visibility::occluders`), the others with the
+//! instances. `--set draw=multi` takes that second path on any device. `--set instances=` (1..=100000,
 //! seeded positions); `--set cull=false` draws every instance through the same indirect path
 //! (the bench's baseline). The results give the number drawn and each instance's verdict,
 //! which the test checks against `raster::zpyramid` on the same walls.
@@ -60,6 +62,36 @@ pub fn hzb_occluders() -> Vec<(Vec3, Vec3)> {
         (Vec3::new(-14.0, 12.0, 0.0), Vec3::new(14.0, 13.0, 12.0)),
         (Vec3::new(-50.0, -5.0, -1.0), Vec3::new(50.0, 85.0, 0.0)),
     ]
+}
+
+/// The walls among [`hzb_occluders`] (the last box is the ground, always an occluder).
+pub const HZB_WALLS: usize = 3;
+
+/// Wall `i`'s footprint in the plan: the segment along its long side through its middle.
+pub fn hzb_wall_plan(i: usize) -> Option<(glam::Vec2, glam::Vec2)> {
+    let (lo, hi) = *hzb_occluders().get(i)?;
+    let c = (lo + hi) * 0.5;
+    Some(if hi.x - lo.x >= hi.y - lo.y {
+        (glam::Vec2::new(lo.x, c.y), glam::Vec2::new(hi.x, c.y))
+    } else {
+        (glam::Vec2::new(c.x, lo.y), glam::Vec2::new(c.x, hi.y))
+    })
+}
+
+/// The boxes rendered into the pyramid when `k` walls are wanted (0: all): the `k` walls
+/// subtending the largest angles from the eye (8.1.4, `visibility::occluders::select`), and
+/// the ground. Ascending indices into [`hzb_occluders`].
+pub fn hzb_selected_occluders(k: usize) -> Vec<usize> {
+    let all = hzb_occluders().len();
+    if k == 0 || k >= HZB_WALLS {
+        return (0..all).collect();
+    }
+    let eye = hzb_camera().eye;
+    let plans: Vec<_> = (0..HZB_WALLS).filter_map(hzb_wall_plan).collect();
+    let mut chosen = crate::visibility::occluders::select(glam::Vec2::new(eye.x, eye.y), &plans, k);
+    chosen.extend(HZB_WALLS..all);
+    chosen.sort_unstable();
+    chosen
 }
 
 /// Low behind the walls, looking over the field.
@@ -132,7 +164,11 @@ struct HzbCulling {
     instance_fbs: Vec<Framebuffer>,
     walls_pipeline: Pipeline,
     walls_sets: crate::vk::pipeline::DescriptorSets,
+    /// The walls pipeline of the instance pass (walls that are not occluders).
+    late_walls: (Pipeline, crate::vk::pipeline::DescriptorSets),
     walls: Vec<Mesh3>,
+    /// Whether each wall goes into the pyramid (else it is drawn with the instances).
+    occluding: Vec<bool>,
     reduce: Pipeline,
     reduce_sets: crate::vk::pipeline::DescriptorSets,
     cull: Pipeline,
@@ -289,24 +325,34 @@ fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
         material([0.62, 0.6, 0.58], "walls")?,
         material([0.85, 0.35, 0.2], "instances")?,
     ];
-    let walls_pipeline = Pipeline::graphics(
-        ctx,
-        &GraphicsPipelineDesc::new(
-            &format!("{name}.walls"),
-            &["common/mesh.vert", "common/lit.frag"],
-        )
-        .vertex(VertexLayout::mesh())
-        .cull(vk::CullModeFlags::BACK)
-        .depth(),
-        occluder_pass.raw,
-        0,
-    )?;
-    let walls_sets = walls_pipeline
-        .layout
-        .allocate_sets(0, 1, &format!("{name}.walls.set0"))?;
-    walls_pipeline
-        .layout
-        .write_buffer(walls_sets.first()?, 0, 0, &materials[0])?;
+    // One walls pipeline per render pass: the two passes' external dependencies differ, which
+    // makes them incompatible for a pipeline.
+    let walls_for =
+        |rp: &RenderPass, label: &str| -> Result<(Pipeline, crate::vk::pipeline::DescriptorSets)> {
+            let p = Pipeline::graphics(
+                ctx,
+                &GraphicsPipelineDesc::new(
+                    &format!("{name}.{label}"),
+                    &["common/mesh.vert", "common/lit.frag"],
+                )
+                .vertex(VertexLayout::mesh())
+                .cull(vk::CullModeFlags::BACK)
+                .depth(),
+                rp.raw,
+                0,
+            )?;
+            let sets = p
+                .layout
+                .allocate_sets(0, 1, &format!("{name}.{label}.set0"))?;
+            p.layout.write_buffer(sets.first()?, 0, 0, &materials[0])?;
+            Ok((p, sets))
+        };
+    let (walls_pipeline, walls_sets) = walls_for(&occluder_pass, "walls")?;
+    let late_walls = walls_for(&instance_pass, "late-walls")?;
+    let chosen = hzb_selected_occluders(setup.params.int("occluders").max(0) as usize);
+    let occluding: Vec<bool> = (0..hzb_occluders().len())
+        .map(|i| chosen.contains(&i))
+        .collect();
     let walls = hzb_occluders()
         .iter()
         .enumerate()
@@ -445,7 +491,9 @@ fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
         instance_fbs,
         walls_pipeline,
         walls_sets,
+        late_walls,
         walls,
+        occluding,
         reduce,
         reduce_sets,
         cull,
@@ -474,6 +522,19 @@ fn bind_mesh(d: &ash::Device, cmd: vk::CommandBuffer, m: &Mesh3) {
     unsafe {
         d.cmd_bind_vertex_buffers(cmd, 0, &[m.vertices.raw()], &[0]);
         d.cmd_bind_index_buffer(cmd, m.indices.raw(), 0, vk::IndexType::UINT32);
+    }
+}
+
+impl HzbCulling {
+    /// Draws the walls that are (`occluding`) or are not occluders; pipeline bound.
+    fn draw_walls(&self, d: &ash::Device, cmd: vk::CommandBuffer, occluding: bool) {
+        for (w, &o) in self.walls.iter().zip(&self.occluding) {
+            if o == occluding {
+                bind_mesh(d, cmd, w);
+                // SAFETY: inside a render pass of the walls pipeline's compatible passes.
+                unsafe { d.cmd_draw_indexed(cmd, w.count, 1, 0, 0, 0) };
+            }
+        }
     }
 }
 
@@ -511,11 +572,7 @@ impl Technique for HzbCulling {
             cmd,
             &crate::techniques::kit::Transform { mvp: vp, mv: view },
         )?;
-        for w in &self.walls {
-            bind_mesh(d, cmd, w);
-            // SAFETY: inside the render pass.
-            unsafe { d.cmd_draw_indexed(cmd, w.count, 1, 0, 0, 0) };
-        }
+        self.draw_walls(d, cmd, true);
         self.occluder_pass.end(cmd);
         frame.end_pass();
 
@@ -609,6 +666,16 @@ impl Technique for HzbCulling {
                 d.cmd_draw_indexed_indirect(cmd, self.commands.raw(), 0, self.n, 20);
             }
         }
+        // The walls that were not occluders, with the instances.
+        if self.occluding.iter().any(|o| !o) {
+            let (p, sets) = &self.late_walls;
+            p.bind(cmd, &sets.sets);
+            p.push(
+                cmd,
+                &crate::techniques::kit::Transform { mvp: vp, mv: view },
+            )?;
+            self.draw_walls(d, cmd, false);
+        }
         self.instance_pass.end(cmd);
         frame.end_pass();
         Ok(())
@@ -652,6 +719,12 @@ pub(crate) const INFO: TechniqueInfo = TechniqueInfo {
             },
             default: "4096",
             help: "spheres scattered behind the walls (seeded)",
+        },
+        ParamSpec {
+            name: "occluders",
+            kind: ParamKind::Int { min: 0, max: 3 },
+            default: "0",
+            help: "walls rendered into the pyramid, chosen by subtended angle (8.1.4); 0: all; the others are drawn after the cull",
         },
         ParamSpec {
             name: "draw",

@@ -9,7 +9,8 @@ pub use depth_complexity::{
     complexity_camera, complexity_mesh, complexity_model, COMPLEXITY_OBJECTS,
 };
 pub use hzb_culling::{
-    hzb_camera, hzb_instances, hzb_level_sizes, hzb_mesh, hzb_occluders, MAX_HZB_INSTANCES,
+    hzb_camera, hzb_instances, hzb_level_sizes, hzb_mesh, hzb_occluders, hzb_selected_occluders,
+    hzb_wall_plan, HZB_WALLS, MAX_HZB_INSTANCES,
 };
 pub use occlusion_query::{
     box_matrix, query_camera, query_object_mesh, query_object_model, query_occluders, world_box,
