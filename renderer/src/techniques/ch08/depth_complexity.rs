@@ -11,15 +11,15 @@
 //!
 //! The test draws the same tori with the same matrices through the CPU reference rasterizer
 //! (`raster::reference`, Vulkan's coverage rules) and compares its per-pixel coverage.
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::mesh::Mesh;
 use crate::scene::Camera;
 use crate::technique::{Frame, Msaa, ParamKind, ParamSpec, Setup, Technique, TechniqueInfo};
-use crate::techniques::kit::index_buffers;
+use crate::techniques::kit::{index_buffers, OutputPass};
 use crate::vk::sync::Access;
 use crate::vk::{
     Attachment, Blend, Buffer, Framebuffer, GraphicsPipelineDesc, Image, ImageDesc, Pass, Pipeline,
-    RenderPass, RenderPassDesc, Sampler, SamplerDesc, VertexLayout,
+    RenderPass, RenderPassDesc, VertexLayout,
 };
 use ash::vk;
 use glam::{Mat4, Vec3};
@@ -63,13 +63,9 @@ struct DepthComplexity {
     vertices: Buffer,
     indices: Buffer,
     index_count: u32,
-    heat_pass: RenderPass,
-    heat_fbs: Vec<Framebuffer>,
-    heat: Pipeline,
-    heat_sets: crate::vk::pipeline::DescriptorSets,
+    heat: OutputPass,
     raw: i32,
     aspect: f32,
-    _sampler: Sampler,
 }
 
 fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
@@ -116,51 +112,7 @@ fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
     let mesh = complexity_mesh();
     let (vertices, indices, index_count) =
         index_buffers(ctx, mesh.vertex_bytes(), &mesh.indices, name)?;
-    let heat_pass = RenderPass::new(
-        ctx,
-        RenderPassDesc::single(
-            &format!("{name}.heat"),
-            vec![setup
-                .output_attachment([0.0, 0.0, 0.0, 1.0])
-                .load(vk::AttachmentLoadOp::DONT_CARE)],
-        ),
-    )?;
-    let heat_fbs = setup
-        .outputs
-        .iter()
-        .enumerate()
-        .map(|(i, out)| {
-            heat_pass.framebuffer(&[out.view()], setup.extent, &format!("{name}.heat.fb{i}"))
-        })
-        .collect::<Result<Vec<_>>>()?;
-    let heat = Pipeline::graphics(
-        ctx,
-        &GraphicsPipelineDesc::new(
-            &format!("{name}.heat"),
-            &["common/fullscreen.vert", "ch08/heat.frag"],
-        ),
-        heat_pass.raw,
-        0,
-    )?;
-    let sampler = Sampler::new(
-        ctx,
-        SamplerDesc::default()
-            .filter(vk::Filter::NEAREST)
-            .mipmap(vk::SamplerMipmapMode::NEAREST)
-            .address(vk::SamplerAddressMode::CLAMP_TO_EDGE),
-        &format!("{name}.sampler"),
-    )?;
-    let heat_sets = heat
-        .layout
-        .allocate_sets(0, 1, &format!("{name}.heat.set0"))?;
-    heat.layout.write_image(
-        heat_sets.first()?,
-        0,
-        0,
-        counts.view(),
-        Some(&sampler),
-        vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
-    )?;
+    let heat = OutputPass::new(setup, &format!("{name}.heat"), "ch08/heat.frag", &[&counts])?;
     Ok(Box::new(DepthComplexity {
         counts,
         count_pass,
@@ -169,13 +121,9 @@ fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
         vertices,
         indices,
         index_count,
-        heat_pass,
-        heat_fbs,
         heat,
-        heat_sets,
         raw: i32::from(setup.params.text("show") == "count"),
         aspect: setup.aspect(),
-        _sampler: sampler,
     }))
 }
 
@@ -201,25 +149,8 @@ impl Technique for DepthComplexity {
         self.count_pass.end(frame.cmd);
         frame.end_pass();
 
-        let fb = self.heat_fbs.get(frame.slot).ok_or_else(|| {
-            Error::Parameter(format!(
-                "depth-complexity: no framebuffer for slot {}",
-                frame.slot
-            ))
-        })?;
-        let output = frame.output;
-        frame.begin(
-            Pass::new("heat")
-                .image(&self.counts, Access::FragmentShaderRead)
-                .render_pass(&self.heat_pass, &[output]),
-        )?;
-        self.heat_pass.begin(frame.cmd, fb);
-        self.heat.bind(frame.cmd, &self.heat_sets.sets);
-        self.heat.push(frame.cmd, &self.raw)?;
-        // SAFETY: inside the render pass; one full-screen triangle.
-        unsafe { d.cmd_draw(frame.cmd, 3, 1, 0, 0) };
-        self.heat_pass.end(frame.cmd);
-        frame.end_pass();
+        self.heat
+            .record(frame, "heat", &[&self.counts], Some(&self.raw))?;
         Ok(())
     }
 }

@@ -25,7 +25,7 @@ use crate::error::{Error, Result};
 use crate::mesh::Mesh;
 use crate::scene::Camera;
 use crate::technique::{Frame, Msaa, ParamKind, ParamSpec, Setup, Technique, TechniqueInfo};
-use crate::techniques::kit::{index_buffers, lit_material, DEPTH_FORMAT};
+use crate::techniques::kit::{lit_material, uniform_buffer, MeshBuffers, DEPTH_FORMAT};
 use crate::util::SplitMix64;
 use crate::vk::{
     Access, Attachment, Buffer, BufferDesc, Framebuffer, GraphicsPipelineDesc, Image, ImageDesc,
@@ -149,11 +149,7 @@ struct DrawPush {
     view: [f32; 16],
 }
 
-struct Mesh3 {
-    vertices: Buffer,
-    indices: Buffer,
-    count: u32,
-}
+type Mesh3 = MeshBuffers;
 
 struct HzbCulling {
     depth: Image,
@@ -192,12 +188,7 @@ struct HzbCulling {
 }
 
 fn mesh3(setup: &Setup, m: &Mesh, name: &str) -> Result<Mesh3> {
-    let (vertices, indices, count) = index_buffers(setup.ctx, m.vertex_bytes(), &m.indices, name)?;
-    Ok(Mesh3 {
-        vertices,
-        indices,
-        count,
-    })
+    MeshBuffers::new(setup.ctx, m, name)
 }
 
 fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
@@ -304,7 +295,7 @@ fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
 
     let camera = hzb_camera();
     let light = Vec3::new(20.0, -40.0, 50.0);
-    let material = |front: [f32; 3], label: &str| -> Result<Buffer> {
+    let material = |front: [f32; 3], label: &str| {
         let m = lit_material(
             &camera,
             light,
@@ -312,14 +303,7 @@ fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
             front,
             [0.3, 0.3, 0.3],
         );
-        let b = Buffer::new(
-            ctx,
-            BufferDesc::new(64, vk::BufferUsageFlags::UNIFORM_BUFFER)
-                .location(MemoryLocation::CpuToGpu),
-            &format!("{name}.{label}.material"),
-        )?;
-        b.write(0, bytemuck::cast_slice(&m))?;
-        Ok(b)
+        uniform_buffer(ctx, &m, &format!("{name}.{label}.material"))
     };
     let materials = [
         material([0.62, 0.6, 0.58], "walls")?,
@@ -517,20 +501,12 @@ fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
     }))
 }
 
-fn bind_mesh(d: &ash::Device, cmd: vk::CommandBuffer, m: &Mesh3) {
-    // SAFETY: inside a render pass with a bound pipeline; the buffers outlive the frame.
-    unsafe {
-        d.cmd_bind_vertex_buffers(cmd, 0, &[m.vertices.raw()], &[0]);
-        d.cmd_bind_index_buffer(cmd, m.indices.raw(), 0, vk::IndexType::UINT32);
-    }
-}
-
 impl HzbCulling {
     /// Draws the walls that are (`occluding`) or are not occluders; pipeline bound.
     fn draw_walls(&self, d: &ash::Device, cmd: vk::CommandBuffer, occluding: bool) {
         for (w, &o) in self.walls.iter().zip(&self.occluding) {
             if o == occluding {
-                bind_mesh(d, cmd, w);
+                w.bind(d, cmd);
                 // SAFETY: inside a render pass of the walls pipeline's compatible passes.
                 unsafe { d.cmd_draw_indexed(cmd, w.count, 1, 0, 0, 0) };
             }
@@ -648,7 +624,7 @@ impl Technique for HzbCulling {
                 view: view.to_cols_array(),
             },
         )?;
-        bind_mesh(d, cmd, &self.sphere);
+        self.sphere.bind(d, cmd);
         // SAFETY: inside the render pass; the command and count buffers were written by the
         // cull dispatch, made visible to indirect reads by this pass's barrier.
         unsafe {

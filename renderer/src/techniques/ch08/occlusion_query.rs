@@ -26,11 +26,12 @@ use crate::scene::Camera;
 use crate::spatial::Aabb;
 use crate::technique::{Frame, Msaa, ParamKind, ParamSpec, Setup, Technique, TechniqueInfo};
 use crate::techniques::kit::{
-    depth_attachment, depth_image, index_buffers, lit_material, ColorTarget, Transform,
+    depth_attachment, depth_image, lit_material, uniform_buffer, ColorTarget, MeshBuffers,
+    Transform,
 };
 use crate::vk::{
-    Access, Blend, Buffer, BufferDesc, Framebuffer, GraphicsPipelineDesc, Image, MemoryLocation,
-    OcclusionQueries, Pass, Pipeline, RenderPass, RenderPassDesc, VertexLayout,
+    Access, Blend, Buffer, Framebuffer, GraphicsPipelineDesc, Image, OcclusionQueries, Pass,
+    Pipeline, RenderPass, RenderPassDesc, VertexLayout,
 };
 use ash::vk;
 use glam::{Mat4, Vec3};
@@ -102,20 +103,10 @@ enum Queried {
     Object,
 }
 
-struct Drawn {
-    vertices: Buffer,
-    indices: Buffer,
-    count: u32,
-}
+type Drawn = MeshBuffers;
 
 fn drawn(setup: &Setup, mesh: &Mesh, name: &str) -> Result<Drawn> {
-    let (vertices, indices, count) =
-        index_buffers(setup.ctx, mesh.vertex_bytes(), &mesh.indices, name)?;
-    Ok(Drawn {
-        vertices,
-        indices,
-        count,
-    })
+    MeshBuffers::new(setup.ctx, mesh, name)
 }
 
 struct SlotState {
@@ -199,7 +190,7 @@ fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
     )?;
     let camera = query_camera();
     let light = Vec3::new(10.0, -30.0, 40.0);
-    let material = |front: [f32; 3], label: &str| -> Result<Buffer> {
+    let material = |front: [f32; 3], label: &str| {
         let m = lit_material(
             &camera,
             light,
@@ -207,14 +198,7 @@ fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
             front,
             [0.3, 0.3, 0.3],
         );
-        let b = Buffer::new(
-            ctx,
-            BufferDesc::new(64, vk::BufferUsageFlags::UNIFORM_BUFFER)
-                .location(MemoryLocation::CpuToGpu),
-            &format!("{name}.{label}.material"),
-        )?;
-        b.write(0, bytemuck::cast_slice(&m))?;
-        Ok(b)
+        uniform_buffer(ctx, &m, &format!("{name}.{label}.material"))
     };
     let materials = [
         material([0.9, 0.55, 0.15], "object")?,
@@ -292,19 +276,6 @@ fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
     }))
 }
 
-fn bind(d: &ash::Device, cmd: vk::CommandBuffer, m: &Drawn) {
-    // SAFETY: inside the render pass with a bound pipeline; buffers outlive the technique's use.
-    unsafe {
-        d.cmd_bind_vertex_buffers(cmd, 0, &[m.vertices.raw()], &[0]);
-        d.cmd_bind_index_buffer(cmd, m.indices.raw(), 0, vk::IndexType::UINT32);
-    }
-}
-
-fn draw(d: &ash::Device, cmd: vk::CommandBuffer, m: &Drawn) {
-    // SAFETY: as in `bind`, with `m`'s buffers bound.
-    unsafe { d.cmd_draw_indexed(cmd, m.count, 1, 0, 0, 0) };
-}
-
 impl OcclusionQuery {
     /// Folds the slot's last results into the newest visibility.
     fn take_results(&mut self, slot: usize) -> Result<()> {
@@ -371,8 +342,8 @@ impl Technique for OcclusionQuery {
         self.lit.bind(cmd, &[self.occluder_set]);
         for o in &self.occluders {
             push(&self.lit, Mat4::IDENTITY)?;
-            bind(d, cmd, o);
-            draw(d, cmd, o);
+            o.bind(d, cmd);
+            o.draw(d, cmd);
         }
         let (mut drawn_count, mut box_queries) = (0u32, 0u32);
         let mut queried = vec![Queried::Nothing; n];
@@ -381,11 +352,11 @@ impl Technique for OcclusionQuery {
         let draw_object = |i: usize, query: bool| -> Result<()> {
             self.lit.bind(cmd, &[self.object_set]);
             push(&self.lit, models[i])?;
-            bind(d, cmd, &self.object);
+            self.object.bind(d, cmd);
             if query {
                 queries.begin(cmd, i as u32, precise)?;
             }
-            draw(d, cmd, &self.object);
+            self.object.draw(d, cmd);
             if query {
                 queries.end(cmd, i as u32);
             }
@@ -394,9 +365,9 @@ impl Technique for OcclusionQuery {
         let probe_box = |i: usize| -> Result<()> {
             self.probe.bind(cmd, &[]);
             self.probe.push(cmd, &(vp * box_matrix(&boxes[i])))?;
-            bind(d, cmd, &self.unit_box);
+            self.unit_box.bind(d, cmd);
             queries.begin(cmd, i as u32, precise)?;
-            draw(d, cmd, &self.unit_box);
+            self.unit_box.draw(d, cmd);
             queries.end(cmd, i as u32);
             Ok(())
         };

@@ -14,13 +14,14 @@ use crate::mesh::{Mesh, Vertex};
 use crate::scene::Camera;
 use crate::technique::{Frame, Msaa, ParamKind, ParamSpec, Setup, Technique, TechniqueInfo};
 use crate::techniques::kit::{
-    depth_attachment, depth_image, index_buffers, lit_material, ColorTarget, Transform,
+    depth_attachment, depth_image, index_buffers, lit_material, uniform_buffer, ColorTarget,
+    Transform,
 };
 use crate::visibility::portals::{grid_level, Level, LevelError, Wedge};
 use crate::visibility::pvs::pvs;
 use crate::vk::{
-    Buffer, BufferDesc, Framebuffer, GraphicsPipelineDesc, Image, MemoryLocation, Pass, Pipeline,
-    RenderPass, RenderPassDesc, VertexLayout,
+    Buffer, Framebuffer, GraphicsPipelineDesc, Image, Pass, Pipeline, RenderPass, RenderPassDesc,
+    VertexLayout,
 };
 use ash::vk;
 use glam::{Mat4, Vec2, Vec3};
@@ -228,23 +229,16 @@ fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
     )?;
     // The light is carried in eye space by lit.frag: a head light just above the eye.
     let camera = portal_camera(0.0);
-    let material = |front: [f32; 3], label: &str| -> Result<Buffer> {
+    let material = |front: [f32; 3], label: &str| {
         let mut m = lit_material(
             &camera,
             Vec3::ZERO,
             [0.25, 0.75, 0.2, 20.0],
             front,
-            [0.2, 0.2, 0.2],
+            [0.2; 3],
         );
         m[..4].copy_from_slice(&[0.0, 0.5, 0.0, 1.0]);
-        let b = Buffer::new(
-            ctx,
-            BufferDesc::new(64, vk::BufferUsageFlags::UNIFORM_BUFFER)
-                .location(MemoryLocation::CpuToGpu),
-            &format!("{name}.{label}.material"),
-        )?;
-        b.write(0, bytemuck::cast_slice(&m))?;
-        Ok(b)
+        uniform_buffer(ctx, &m, &format!("{name}.{label}.material"))
     };
     let materials = [
         material([0.7, 0.68, 0.6], "rooms")?,

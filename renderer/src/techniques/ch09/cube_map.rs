@@ -19,7 +19,7 @@ use crate::mesh::Mesh;
 use crate::scene::Camera;
 use crate::technique::{Frame, Msaa, ParamKind, ParamSpec, Setup, Technique, TechniqueInfo};
 use crate::techniques::kit::{
-    book_knot, depth_attachment, depth_image, index_buffers, knot_camera, model_at, ColorTarget,
+    book_knot, depth_attachment, depth_image, knot_camera, model_at, ColorTarget, MeshBuffers,
     Transform,
 };
 use crate::texture::Texture;
@@ -46,20 +46,10 @@ pub fn skybox_matrix(camera: &Camera, aspect: f32) -> Mat4 {
     camera.projection_vulkan(aspect) * rotation
 }
 
-struct Mesh3 {
-    vertices: Buffer,
-    indices: Buffer,
-    count: u32,
-}
+type Mesh3 = MeshBuffers;
 
 fn mesh3(setup: &Setup, mesh: &Mesh, name: &str) -> Result<Mesh3> {
-    let (vertices, indices, count) =
-        index_buffers(setup.ctx, mesh.vertex_bytes(), &mesh.indices, name)?;
-    Ok(Mesh3 {
-        vertices,
-        indices,
-        count,
-    })
+    MeshBuffers::new(setup.ctx, mesh, name)
 }
 
 struct CubeMap {
@@ -206,16 +196,6 @@ fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
     }))
 }
 
-fn draw(d: &ash::Device, cmd: vk::CommandBuffer, m: &Mesh3) {
-    // SAFETY: inside the render pass with a bound pipeline; the buffers live as long as the
-    // technique.
-    unsafe {
-        d.cmd_bind_vertex_buffers(cmd, 0, &[m.vertices.raw()], &[0]);
-        d.cmd_bind_index_buffer(cmd, m.indices.raw(), 0, vk::IndexType::UINT32);
-        d.cmd_draw_indexed(cmd, m.count, 1, 0, 0, 0);
-    }
-}
-
 impl Technique for CubeMap {
     fn record(&mut self, frame: &mut Frame) -> Result<()> {
         let fb = self.framebuffers.get(frame.slot).ok_or_else(|| {
@@ -233,13 +213,15 @@ impl Technique for CubeMap {
                 mv: Mat4::IDENTITY,
             },
         )?;
-        draw(d, frame.cmd, &self.box_mesh);
+        self.box_mesh.bind(d, frame.cmd);
+        self.box_mesh.draw(d, frame.cmd);
         if let Some((pipeline, sets, mesh)) = &self.mirror {
             let model = model_at(frame.time);
             let mvp = self.camera.projection_vulkan(self.aspect) * self.camera.view() * model;
             pipeline.bind(frame.cmd, &sets.sets);
             pipeline.push(frame.cmd, &Transform { mvp, mv: model })?;
-            draw(d, frame.cmd, mesh);
+            mesh.bind(d, frame.cmd);
+            mesh.draw(d, frame.cmd);
         }
         self.render_pass.end(frame.cmd);
         frame.end_pass();

@@ -18,8 +18,8 @@ use crate::mesh::Mesh;
 use crate::scene::Camera;
 use crate::technique::{Frame, Msaa, ParamKind, ParamSpec, Setup, Technique, TechniqueInfo};
 use crate::techniques::kit::{
-    book_knot, index_buffers, texture_or_file, Geometry, MeshScene, SceneOptions, Transform,
-    DEPTH_FORMAT, TEXTURE_PARAM,
+    book_knot, index_buffers, texture_or_file, Geometry, MeshScene, OutputPass, SceneOptions,
+    Transform, DEPTH_FORMAT, TEXTURE_PARAM,
 };
 use crate::texture::Texture;
 use crate::vk::sync::Access;
@@ -101,11 +101,7 @@ enum Show {
 /// `show=texture`: the target drawn over the output.
 struct TargetShow {
     target: Image,
-    render_pass: RenderPass,
-    framebuffers: Vec<Framebuffer>,
-    pipeline: Pipeline,
-    sets: crate::vk::pipeline::DescriptorSets,
-    _sampler: Sampler,
+    pass: OutputPass,
 }
 
 struct RenderToTexture {
@@ -203,58 +199,13 @@ fn knot_pass(setup: &Setup, target: &Image) -> Result<KnotPass> {
 }
 
 fn show_texture(setup: &Setup, target: Image) -> Result<Show> {
-    let name = "render-to-texture.show";
-    let ctx = setup.ctx;
-    let render_pass = RenderPass::new(
-        ctx,
-        RenderPassDesc::single(
-            name,
-            vec![setup
-                .output_attachment([0.0, 0.0, 0.0, 1.0])
-                .load(vk::AttachmentLoadOp::DONT_CARE)],
-        ),
+    let pass = OutputPass::new(
+        setup,
+        "render-to-texture.show",
+        "ch09/show-texture.frag",
+        &[&target],
     )?;
-    let framebuffers = setup
-        .outputs
-        .iter()
-        .enumerate()
-        .map(|(i, out)| {
-            render_pass.framebuffer(&[out.view()], setup.extent, &format!("{name}.fb{i}"))
-        })
-        .collect::<Result<Vec<_>>>()?;
-    let pipeline = Pipeline::graphics(
-        ctx,
-        &GraphicsPipelineDesc::new(name, &["common/fullscreen.vert", "ch09/show-texture.frag"]),
-        render_pass.raw,
-        0,
-    )?;
-    let sampler = Sampler::new(
-        ctx,
-        SamplerDesc::default()
-            .filter(vk::Filter::NEAREST)
-            .mipmap(vk::SamplerMipmapMode::NEAREST)
-            .address(vk::SamplerAddressMode::CLAMP_TO_EDGE),
-        &format!("{name}.sampler"),
-    )?;
-    let sets = pipeline
-        .layout
-        .allocate_sets(0, 1, &format!("{name}.set0"))?;
-    pipeline.layout.write_image(
-        sets.first()?,
-        0,
-        0,
-        target.view(),
-        Some(&sampler),
-        vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
-    )?;
-    Ok(Show::Texture(Box::new(TargetShow {
-        target,
-        render_pass,
-        framebuffers,
-        pipeline,
-        sets,
-        _sampler: sampler,
-    })))
+    Ok(Show::Texture(Box::new(TargetShow { target, pass })))
 }
 
 fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
@@ -343,35 +294,8 @@ impl Technique for RenderToTexture {
         match &mut self.show {
             Show::Cube(scene) => scene.record(frame),
             Show::Texture(s) => {
-                let TargetShow {
-                    target,
-                    render_pass,
-                    framebuffers,
-                    pipeline,
-                    sets,
-                    ..
-                } = &**s;
-                let fb = framebuffers.get(frame.slot).ok_or_else(|| {
-                    Error::Parameter(format!(
-                        "render-to-texture: no framebuffer for slot {}",
-                        frame.slot
-                    ))
-                })?;
-                let output = frame.output;
-                frame.begin(
-                    Pass::new("show")
-                        .image(target, Access::FragmentShaderRead)
-                        .render_pass(render_pass, &[output]),
-                )?;
-                render_pass.begin(frame.cmd, fb);
-                pipeline.bind(frame.cmd, &sets.sets);
                 let size = [self.extent.width as f32, self.extent.height as f32];
-                pipeline.push(frame.cmd, &size)?;
-                // SAFETY: inside the render pass; one full-screen triangle, no vertex buffer.
-                unsafe { frame.ctx.device().cmd_draw(frame.cmd, 3, 1, 0, 0) };
-                render_pass.end(frame.cmd);
-                frame.end_pass();
-                Ok(())
+                s.pass.record(frame, "show", &[&s.target], Some(&size))
             }
         }
     }

@@ -7,11 +7,13 @@
 //! next frame) is a barrier the tracker derives from what each pass declares.
 use crate::error::{Error, Result};
 use crate::technique::{Frame, Msaa, Setup, Technique, TechniqueInfo};
-use crate::techniques::kit::{book_torus, knot_camera, model_at, Transform, DEPTH_FORMAT};
+use crate::techniques::kit::{
+    book_torus, knot_camera, model_at, OutputPass, Transform, DEPTH_FORMAT,
+};
 use crate::vk::sync::Access;
 use crate::vk::{
     Attachment, Buffer, Framebuffer, GraphicsPipelineDesc, Image, ImageDesc, Pass, Pipeline,
-    RenderPass, RenderPassDesc, Sampler, SamplerDesc, VertexLayout,
+    RenderPass, RenderPassDesc, VertexLayout,
 };
 use ash::vk;
 use glam::Vec3;
@@ -36,11 +38,7 @@ struct Mrt {
     vertices: Buffer,
     indices: Buffer,
     index_count: u32,
-    show_pass: RenderPass,
-    show_fbs: Vec<Framebuffer>,
-    show: Pipeline,
-    show_sets: crate::vk::pipeline::DescriptorSets,
-    _sampler: Sampler,
+    show: OutputPass,
     aspect: f32,
 }
 
@@ -113,53 +111,12 @@ fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
     )?;
     let mesh = book_torus();
     let (vertices, indices, index_count) = super::mesh_buffers(ctx, &mesh, name)?;
-    let show_pass = RenderPass::new(
-        ctx,
-        RenderPassDesc::single(
-            &format!("{name}.show"),
-            vec![setup
-                .output_attachment([0.0, 0.0, 0.0, 1.0])
-                .load(vk::AttachmentLoadOp::DONT_CARE)],
-        ),
+    let show = OutputPass::new(
+        setup,
+        &format!("{name}.show"),
+        "ch14/mrt-show.frag",
+        &[&targets[0], &targets[1]],
     )?;
-    let show_fbs = setup
-        .outputs
-        .iter()
-        .enumerate()
-        .map(|(i, out)| {
-            show_pass.framebuffer(&[out.view()], setup.extent, &format!("{name}.show.fb{i}"))
-        })
-        .collect::<Result<Vec<_>>>()?;
-    let show = Pipeline::graphics(
-        ctx,
-        &GraphicsPipelineDesc::new(
-            &format!("{name}.show"),
-            &["common/fullscreen.vert", "ch14/mrt-show.frag"],
-        ),
-        show_pass.raw,
-        0,
-    )?;
-    let sampler = Sampler::new(
-        ctx,
-        SamplerDesc::default()
-            .filter(vk::Filter::NEAREST)
-            .mipmap(vk::SamplerMipmapMode::NEAREST)
-            .address(vk::SamplerAddressMode::CLAMP_TO_EDGE),
-        &format!("{name}.sampler"),
-    )?;
-    let show_sets = show
-        .layout
-        .allocate_sets(0, 1, &format!("{name}.show.set0"))?;
-    for (i, t) in targets.iter().enumerate() {
-        show.layout.write_image(
-            show_sets.first()?,
-            0,
-            i as u32,
-            t.view(),
-            Some(&sampler),
-            vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
-        )?;
-    }
     Ok(Box::new(Mrt {
         targets,
         depth,
@@ -169,11 +126,7 @@ fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
         vertices,
         indices,
         index_count,
-        show_pass,
-        show_fbs,
         show,
-        show_sets,
-        _sampler: sampler,
         aspect: w as f32 / h as f32,
     }))
 }
@@ -204,22 +157,8 @@ impl Technique for Mrt {
         self.scene_pass.end(frame.cmd);
         frame.end_pass();
 
-        let fb = self.show_fbs.get(frame.slot).ok_or_else(|| {
-            Error::Parameter(format!("mrt: no framebuffer for slot {}", frame.slot))
-        })?;
-        let output = frame.output;
-        frame.begin(
-            Pass::new("show")
-                .image(shaded, Access::FragmentShaderRead)
-                .image(normal, Access::FragmentShaderRead)
-                .render_pass(&self.show_pass, &[output]),
-        )?;
-        self.show_pass.begin(frame.cmd, fb);
-        self.show.bind(frame.cmd, &self.show_sets.sets);
-        // SAFETY: inside the render pass; one full-screen triangle, no vertex buffer.
-        unsafe { d.cmd_draw(frame.cmd, 3, 1, 0, 0) };
-        self.show_pass.end(frame.cmd);
-        frame.end_pass();
+        self.show
+            .record(frame, "show", &[shaded, normal], None::<&u32>)?;
         Ok(())
     }
 }

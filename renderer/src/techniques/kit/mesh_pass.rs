@@ -76,6 +76,55 @@ pub fn index_buffers(
     Ok((vertex_buffer, index_buffer, count))
 }
 
+/// A mesh's vertex and index buffers and its index count, ready to bind and draw.
+pub struct MeshBuffers {
+    pub vertices: Buffer,
+    pub indices: Buffer,
+    pub count: u32,
+}
+
+impl MeshBuffers {
+    pub fn new(ctx: &crate::vk::Context, mesh: &Mesh, name: &str) -> Result<MeshBuffers> {
+        let (vertices, indices, count) =
+            index_buffers(ctx, mesh.vertex_bytes(), &mesh.indices, name)?;
+        Ok(MeshBuffers {
+            vertices,
+            indices,
+            count,
+        })
+    }
+
+    /// Binds both buffers (binding 0, 32-bit indices).
+    pub fn bind(&self, d: &ash::Device, cmd: vk::CommandBuffer) {
+        // SAFETY: cmd is recording; the buffers outlive the command buffer's use of them.
+        unsafe {
+            d.cmd_bind_vertex_buffers(cmd, 0, &[self.vertices.raw()], &[0]);
+            d.cmd_bind_index_buffer(cmd, self.indices.raw(), 0, vk::IndexType::UINT32);
+        }
+    }
+
+    /// One indexed draw of the whole mesh (bound by [`Self::bind`], inside a render pass).
+    pub fn draw(&self, d: &ash::Device, cmd: vk::CommandBuffer) {
+        // SAFETY: inside a render pass with a graphics pipeline and these buffers bound.
+        unsafe { d.cmd_draw_indexed(cmd, self.count, 1, 0, 0, 0) };
+    }
+}
+
+/// A host-visible uniform buffer holding `values` (a material block).
+pub fn uniform_buffer(ctx: &crate::vk::Context, values: &[f32], name: &str) -> Result<Buffer> {
+    let b = Buffer::new(
+        ctx,
+        crate::vk::BufferDesc::new(
+            (values.len() * 4).max(16) as u64,
+            vk::BufferUsageFlags::UNIFORM_BUFFER,
+        )
+        .location(crate::vk::MemoryLocation::CpuToGpu),
+        name,
+    )?;
+    b.write(0, bytemuck::cast_slice(values))?;
+    Ok(b)
+}
+
 /// What the vertex stage draws: the book's mesh by default, or other vertex data and shader.
 pub struct Geometry<'a> {
     pub label: &'a str,

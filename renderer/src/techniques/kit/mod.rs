@@ -3,6 +3,7 @@
 //! know nothing of chapters; a chapter uses the kit and never another chapter.
 pub mod environment;
 pub mod fixtures;
+pub mod fullscreen;
 pub mod mesh_pass;
 pub mod targets;
 
@@ -10,7 +11,9 @@ pub use fixtures::{
     book_knot, book_torus, knot_camera, mesh_or_obj, model_at, texture_or_file, torus_camera,
     FRAME_PARAM, MESH_PARAM, MESH_PARAMS, MESH_TEXTURE_PARAMS, TEXTURE_PARAM, UP_PARAM,
 };
+pub use fullscreen::{nearest_sampler, OutputPass};
 pub use mesh_pass::{
-    index_buffers, lit_material, Geometry, LineVertex, MeshScene, SceneOptions, Transform,
+    index_buffers, lit_material, uniform_buffer, Geometry, LineVertex, MeshBuffers, MeshScene,
+    SceneOptions, Transform,
 };
 pub use targets::{depth_attachment, depth_image, ColorTarget, DEPTH_FORMAT};

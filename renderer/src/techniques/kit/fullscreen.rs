@@ -1,0 +1,118 @@
+//! A full-screen pass over the output: one render pass writing only the output (not loaded:
+//! every pixel is written), a framebuffer per frame slot, a pipeline of common/fullscreen.vert
+//! (one triangle, no vertex buffer) and a fragment shader whose set 0 binding `k` samples the
+//! `k`-th input image texel for texel (nearest, clamped). The pass declares each input as a
+//! fragment-shader read, so the seam after the pass that rendered it is a derived barrier.
+use crate::error::{Error, Result};
+use crate::technique::{Frame, Setup};
+use crate::vk::pipeline::DescriptorSets;
+use crate::vk::{
+    Access, Framebuffer, GraphicsPipelineDesc, Image, Pass, Pipeline, RenderPass, RenderPassDesc,
+    Sampler, SamplerDesc,
+};
+use ash::vk;
+
+/// The nearest, clamped sampler of texel-for-texel reads.
+pub fn nearest_sampler(ctx: &crate::vk::Context, name: &str) -> Result<Sampler> {
+    Sampler::new(
+        ctx,
+        SamplerDesc::default()
+            .filter(vk::Filter::NEAREST)
+            .mipmap(vk::SamplerMipmapMode::NEAREST)
+            .address(vk::SamplerAddressMode::CLAMP_TO_EDGE),
+        &format!("{name}.sampler"),
+    )
+}
+
+pub struct OutputPass {
+    name: String,
+    render_pass: RenderPass,
+    framebuffers: Vec<Framebuffer>,
+    pipeline: Pipeline,
+    sets: DescriptorSets,
+    _sampler: Sampler,
+}
+
+impl OutputPass {
+    pub fn new(setup: &Setup, name: &str, frag: &str, inputs: &[&Image]) -> Result<OutputPass> {
+        let ctx = setup.ctx;
+        let render_pass = RenderPass::new(
+            ctx,
+            RenderPassDesc::single(
+                name,
+                vec![setup
+                    .output_attachment([0.0, 0.0, 0.0, 1.0])
+                    .load(vk::AttachmentLoadOp::DONT_CARE)],
+            ),
+        )?;
+        let framebuffers = setup
+            .outputs
+            .iter()
+            .enumerate()
+            .map(|(i, out)| {
+                render_pass.framebuffer(&[out.view()], setup.extent, &format!("{name}.fb{i}"))
+            })
+            .collect::<Result<Vec<_>>>()?;
+        let pipeline = Pipeline::graphics(
+            ctx,
+            &GraphicsPipelineDesc::new(name, &["common/fullscreen.vert", frag]),
+            render_pass.raw,
+            0,
+        )?;
+        let sampler = nearest_sampler(ctx, name)?;
+        let sets = pipeline
+            .layout
+            .allocate_sets(0, 1, &format!("{name}.set0"))?;
+        for (k, image) in inputs.iter().enumerate() {
+            pipeline.layout.write_image(
+                sets.first()?,
+                0,
+                k as u32,
+                image.view(),
+                Some(&sampler),
+                vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
+            )?;
+        }
+        Ok(OutputPass {
+            name: name.to_string(),
+            render_pass,
+            framebuffers,
+            pipeline,
+            sets,
+            _sampler: sampler,
+        })
+    }
+
+    /// Records the pass `pass` reading `inputs` (the images given to `new`), with `push` as
+    /// the fragment shader's push constants if any.
+    pub fn record<T: bytemuck::Pod>(
+        &self,
+        frame: &mut Frame,
+        pass: &str,
+        inputs: &[&Image],
+        push: Option<&T>,
+    ) -> Result<()> {
+        let fb = self.framebuffers.get(frame.slot).ok_or_else(|| {
+            Error::Parameter(format!(
+                "{}: no framebuffer for slot {}",
+                self.name, frame.slot
+            ))
+        })?;
+        let output = frame.output;
+        let mut p = Pass::new(pass);
+        for &image in inputs {
+            p = p.image(image, Access::FragmentShaderRead);
+        }
+        frame.begin(p.render_pass(&self.render_pass, &[output]))?;
+        self.render_pass.begin(frame.cmd, fb);
+        self.pipeline.bind(frame.cmd, &self.sets.sets);
+        if let Some(v) = push {
+            self.pipeline.push(frame.cmd, v)?;
+        }
+        // SAFETY: inside the render pass; one full-screen triangle, no vertex buffer.
+        unsafe { frame.ctx.device().cmd_draw(frame.cmd, 3, 1, 0, 0) };
+        self.render_pass.end(frame.cmd);
+        frame.end_pass();
+        Ok(())
+    }
+}
