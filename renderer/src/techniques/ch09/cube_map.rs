@@ -14,18 +14,15 @@
 //! the inside alone.
 //!
 //! [`environment_cube`]: crate::texture::procedural::environment_cube
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::mesh::Mesh;
 use crate::scene::Camera;
 use crate::technique::{Frame, Msaa, ParamKind, ParamSpec, Setup, Technique, TechniqueInfo};
-use crate::techniques::kit::{
-    book_knot, depth_attachment, depth_image, knot_camera, model_at, ColorTarget, MeshBuffers,
-    Transform,
-};
+use crate::techniques::kit::{book_knot, knot_camera, model_at, DepthPass, MeshBuffers, Transform};
 use crate::texture::Texture;
 use crate::vk::{
-    Buffer, BufferDesc, Framebuffer, GraphicsPipelineDesc, Image, ImageDesc, MemoryLocation, Pass,
-    Pipeline, RenderPass, RenderPassDesc, Sampler, SamplerDesc, VertexLayout,
+    Buffer, BufferDesc, GraphicsPipelineDesc, Image, ImageDesc, MemoryLocation, Pipeline, Sampler,
+    SamplerDesc, VertexLayout,
 };
 use ash::vk;
 use glam::{Mat3, Mat4, Vec3};
@@ -53,11 +50,7 @@ fn mesh3(setup: &Setup, mesh: &Mesh, name: &str) -> Result<Mesh3> {
 }
 
 struct CubeMap {
-    render_pass: RenderPass,
-    framebuffers: Vec<Framebuffer>,
-    color: ColorTarget,
-    depth: Image,
-    depth_output: bool,
+    pass: DepthPass,
     sky: Pipeline,
     sky_sets: crate::vk::pipeline::DescriptorSets,
     box_mesh: Mesh3,
@@ -71,16 +64,7 @@ struct CubeMap {
 fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
     let name = "cube-map";
     let ctx = setup.ctx;
-    let color = ColorTarget::new(setup, name)?;
-    let render_pass = RenderPass::new(
-        ctx,
-        RenderPassDesc::single(
-            name,
-            color.attachments(setup, [0.0, 0.0, 0.0, 1.0], Some(depth_attachment(setup))),
-        ),
-    )?;
-    let depth = depth_image(setup, name)?;
-    let framebuffers = color.framebuffers(setup, &render_pass, Some(&depth), name)?;
+    let pass = DepthPass::new(setup, name, [0.0, 0.0, 0.0, 1.0])?;
     let texels = crate::texture::procedural::environment_cube(CUBE_FACE);
     let environment = Texture::from_texels(
         ctx,
@@ -111,7 +95,7 @@ fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
         .samples(setup.samples)
         .vertex(VertexLayout::mesh())
         .cull(vk::CullModeFlags::NONE),
-        render_pass.raw,
+        pass.render_pass.raw,
         0,
     )?;
     let sky_sets = sky
@@ -158,7 +142,7 @@ fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
             .vertex(VertexLayout::mesh())
             .cull(vk::CullModeFlags::BACK)
             .depth(),
-            render_pass.raw,
+            pass.render_pass.raw,
             0,
         )?;
         let sets = pipeline
@@ -180,11 +164,7 @@ fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
         ))
     };
     Ok(Box::new(CubeMap {
-        render_pass,
-        framebuffers,
-        color,
-        depth,
-        depth_output: setup.depth_output,
+        pass,
         sky,
         sky_sets,
         box_mesh,
@@ -198,12 +178,7 @@ fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
 
 impl Technique for CubeMap {
     fn record(&mut self, frame: &mut Frame) -> Result<()> {
-        let fb = self.framebuffers.get(frame.slot).ok_or_else(|| {
-            Error::Parameter(format!("cube-map: no framebuffer for slot {}", frame.slot))
-        })?;
-        let images = self.color.images(frame.output, Some(&self.depth));
-        frame.begin(Pass::new("shade").render_pass(&self.render_pass, &images))?;
-        self.render_pass.begin(frame.cmd, fb);
+        self.pass.begin(frame, "shade")?;
         let d = frame.ctx.device();
         self.sky.bind(frame.cmd, &self.sky_sets.sets);
         self.sky.push(
@@ -223,12 +198,11 @@ impl Technique for CubeMap {
             mesh.bind(d, frame.cmd);
             mesh.draw(d, frame.cmd);
         }
-        self.render_pass.end(frame.cmd);
-        frame.end_pass();
+        self.pass.end(frame);
         Ok(())
     }
     fn depth(&self) -> Option<&Image> {
-        self.depth_output.then_some(&self.depth)
+        self.pass.depth()
     }
 }
 

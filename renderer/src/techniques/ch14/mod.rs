@@ -36,12 +36,11 @@ pub use uniform_blocks::{UNIFORM_BLOCK_PROGRAMS, UNIFORM_BLOCK_READERS};
 
 use crate::error::{Error, Result};
 use crate::mesh::Mesh;
-use crate::technique::{Frame, Setup, TechniqueInfo};
-use crate::techniques::kit::{depth_attachment, depth_image, ColorTarget};
+use crate::technique::TechniqueInfo;
 use crate::vk::sync::{global_barrier, Access};
 use crate::vk::{
-    Buffer, BufferDesc, Context, Framebuffer, GraphicsPipelineDesc, Image, MemoryLocation, Pass,
-    Pipeline, RenderPass, RenderPassDesc,
+    Buffer, BufferDesc, Context, GraphicsPipelineDesc, MemoryLocation, Pipeline, RenderPass,
+    RenderPassDesc,
 };
 use ash::vk;
 
@@ -62,81 +61,7 @@ pub(crate) const TECHNIQUES: &[TechniqueInfo] = &[
     pn_triangles::PN_INFO,
 ];
 
-/// One render pass writing the output and a depth buffer (cleared each frame), with a
-/// framebuffer per output slot: the frame every chapter-14 technique draws into.
-pub(super) struct DepthPass {
-    name: &'static str,
-    pub render_pass: RenderPass,
-    framebuffers: Vec<Framebuffer>,
-    color: ColorTarget,
-    depth: Image,
-    depth_output: bool,
-}
-
-impl DepthPass {
-    pub(super) fn new(setup: &Setup, name: &'static str, clear: [f32; 4]) -> Result<DepthPass> {
-        let color = ColorTarget::new(setup, name)?;
-        let render_pass = RenderPass::new(
-            setup.ctx,
-            RenderPassDesc::single(
-                name,
-                color.attachments(setup, clear, Some(depth_attachment(setup))),
-            ),
-        )?;
-        let depth = depth_image(setup, name)?;
-        let framebuffers = color.framebuffers(setup, &render_pass, Some(&depth), name)?;
-        Ok(DepthPass {
-            name,
-            render_pass,
-            framebuffers,
-            color,
-            depth,
-            depth_output: setup.depth_output,
-        })
-    }
-
-    /// Opens the timed pass `pass` (its barriers derived from the attachments) and begins the
-    /// render pass on this slot's framebuffer.
-    pub(super) fn begin(&self, frame: &mut Frame, pass: &str) -> Result<()> {
-        let fb = self.framebuffers.get(frame.slot).ok_or_else(|| {
-            Error::Parameter(format!(
-                "{}: no framebuffer for slot {}",
-                self.name, frame.slot
-            ))
-        })?;
-        let output = frame.output;
-        let images = self.color.images(output, Some(&self.depth));
-        frame.begin(Pass::new(pass).render_pass(&self.render_pass, &images))?;
-        self.render_pass.begin(frame.cmd, fb);
-        Ok(())
-    }
-
-    /// [`DepthPass::begin`] for a pass that declares buffers too (vertex input, transform
-    /// feedback): the render pass is added to `pass`.
-    pub(super) fn begin_declared(&self, frame: &mut Frame, pass: Pass) -> Result<()> {
-        let fb = self.framebuffers.get(frame.slot).ok_or_else(|| {
-            Error::Parameter(format!(
-                "{}: no framebuffer for slot {}",
-                self.name, frame.slot
-            ))
-        })?;
-        let output = frame.output;
-        let images = self.color.images(output, Some(&self.depth));
-        frame.begin(pass.render_pass(&self.render_pass, &images))?;
-        self.render_pass.begin(frame.cmd, fb);
-        Ok(())
-    }
-
-    pub(super) fn end(&self, frame: &mut Frame) {
-        self.render_pass.end(frame.cmd);
-        frame.end_pass();
-    }
-
-    /// The depth buffer, when the frame loop reads it back.
-    pub(super) fn depth(&self) -> Option<&Image> {
-        self.depth_output.then_some(&self.depth)
-    }
-}
+pub(super) use crate::techniques::kit::DepthPass;
 
 /// A mesh's vertex and index buffers and its index count (the kit's, from a [`Mesh`]).
 pub(super) fn mesh_buffers(

@@ -16,4 +16,4 @@ pub use mesh_pass::{
     index_buffers, lit_material, uniform_buffer, Geometry, LineVertex, MeshBuffers, MeshScene,
     SceneOptions, Transform,
 };
-pub use targets::{depth_attachment, depth_image, ColorTarget, DEPTH_FORMAT};
+pub use targets::{depth_attachment, depth_image, ColorTarget, DepthPass, DEPTH_FORMAT};

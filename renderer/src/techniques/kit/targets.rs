@@ -1,9 +1,11 @@
 //! Per-slot render targets: the color target of a pass that writes the output (the slot's
 //! output image, or with `--msaa` a multisampled image the render pass resolves into it), the
 //! depth attachment and image of such a pass, and one framebuffer per frame slot.
-use crate::error::Result;
-use crate::technique::Setup;
-use crate::vk::{Access, Attachment, Framebuffer, Image, ImageDesc, RenderPass};
+use crate::error::{Error, Result};
+use crate::technique::{Frame, Setup};
+use crate::vk::{
+    Access, Attachment, Framebuffer, Image, ImageDesc, Pass, RenderPass, RenderPassDesc,
+};
 use ash::vk;
 
 pub const DEPTH_FORMAT: vk::Format = vk::Format::D32_SFLOAT;
@@ -132,5 +134,81 @@ impl ColorTarget {
                 render_pass.framebuffer(&views, setup.extent, &format!("{name}.fb{i}"))
             })
             .collect()
+    }
+}
+
+/// One render pass writing the output and a depth buffer (cleared each frame), with a
+/// framebuffer per output slot: the frame every chapter-14 technique draws into.
+pub struct DepthPass {
+    name: &'static str,
+    pub render_pass: RenderPass,
+    framebuffers: Vec<Framebuffer>,
+    color: ColorTarget,
+    depth: Image,
+    depth_output: bool,
+}
+
+impl DepthPass {
+    pub fn new(setup: &Setup, name: &'static str, clear: [f32; 4]) -> Result<DepthPass> {
+        let color = ColorTarget::new(setup, name)?;
+        let render_pass = RenderPass::new(
+            setup.ctx,
+            RenderPassDesc::single(
+                name,
+                color.attachments(setup, clear, Some(depth_attachment(setup))),
+            ),
+        )?;
+        let depth = depth_image(setup, name)?;
+        let framebuffers = color.framebuffers(setup, &render_pass, Some(&depth), name)?;
+        Ok(DepthPass {
+            name,
+            render_pass,
+            framebuffers,
+            color,
+            depth,
+            depth_output: setup.depth_output,
+        })
+    }
+
+    /// Opens the timed pass `pass` (its barriers derived from the attachments) and begins the
+    /// render pass on this slot's framebuffer.
+    pub fn begin(&self, frame: &mut Frame, pass: &str) -> Result<()> {
+        let fb = self.framebuffers.get(frame.slot).ok_or_else(|| {
+            Error::Parameter(format!(
+                "{}: no framebuffer for slot {}",
+                self.name, frame.slot
+            ))
+        })?;
+        let output = frame.output;
+        let images = self.color.images(output, Some(&self.depth));
+        frame.begin(Pass::new(pass).render_pass(&self.render_pass, &images))?;
+        self.render_pass.begin(frame.cmd, fb);
+        Ok(())
+    }
+
+    /// [`DepthPass::begin`] for a pass that declares buffers too (vertex input, transform
+    /// feedback): the render pass is added to `pass`.
+    pub fn begin_declared(&self, frame: &mut Frame, pass: Pass) -> Result<()> {
+        let fb = self.framebuffers.get(frame.slot).ok_or_else(|| {
+            Error::Parameter(format!(
+                "{}: no framebuffer for slot {}",
+                self.name, frame.slot
+            ))
+        })?;
+        let output = frame.output;
+        let images = self.color.images(output, Some(&self.depth));
+        frame.begin(pass.render_pass(&self.render_pass, &images))?;
+        self.render_pass.begin(frame.cmd, fb);
+        Ok(())
+    }
+
+    pub fn end(&self, frame: &mut Frame) {
+        self.render_pass.end(frame.cmd);
+        frame.end_pass();
+    }
+
+    /// The depth buffer, when the frame loop reads it back.
+    pub fn depth(&self) -> Option<&Image> {
+        self.depth_output.then_some(&self.depth)
     }
 }
