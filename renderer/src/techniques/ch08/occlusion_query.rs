@@ -25,13 +25,10 @@ use crate::mesh::Mesh;
 use crate::scene::Camera;
 use crate::spatial::Aabb;
 use crate::technique::{Frame, Msaa, ParamKind, ParamSpec, Setup, Technique, TechniqueInfo};
-use crate::techniques::kit::{
-    depth_attachment, depth_image, lit_material, uniform_buffer, ColorTarget, MeshBuffers,
-    Transform,
-};
+use crate::techniques::kit::{lit_material, uniform_buffer, DepthPass, MeshBuffers, Transform};
 use crate::vk::{
-    Access, Blend, Buffer, Framebuffer, GraphicsPipelineDesc, Image, OcclusionQueries, Pass,
-    Pipeline, RenderPass, RenderPassDesc, VertexLayout,
+    Access, Blend, Buffer, GraphicsPipelineDesc, Image, OcclusionQueries, Pass, Pipeline,
+    VertexLayout,
 };
 use ash::vk;
 use glam::{Mat4, Vec3};
@@ -117,11 +114,7 @@ struct SlotState {
 }
 
 struct OcclusionQuery {
-    render_pass: RenderPass,
-    framebuffers: Vec<Framebuffer>,
-    color: ColorTarget,
-    depth: Image,
-    depth_output: bool,
+    pass: DepthPass,
     lit: Pipeline,
     object_set: vk::DescriptorSet,
     occluder_set: vk::DescriptorSet,
@@ -152,16 +145,7 @@ fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
             ctx.device_name()
         )));
     }
-    let color = ColorTarget::new(setup, name)?;
-    let render_pass = RenderPass::new(
-        ctx,
-        RenderPassDesc::single(
-            name,
-            color.attachments(setup, [0.55, 0.65, 0.8, 1.0], Some(depth_attachment(setup))),
-        ),
-    )?;
-    let depth = depth_image(setup, name)?;
-    let framebuffers = color.framebuffers(setup, &render_pass, Some(&depth), name)?;
+    let pass = DepthPass::new(setup, name, [0.55, 0.65, 0.8, 1.0])?;
     let lit = Pipeline::graphics(
         ctx,
         &GraphicsPipelineDesc::new(name, &["common/mesh.vert", "common/lit.frag"])
@@ -169,7 +153,7 @@ fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
             .vertex(VertexLayout::mesh())
             .cull(vk::CullModeFlags::BACK)
             .depth(),
-        render_pass.raw,
+        pass.render_pass.raw,
         0,
     )?;
     // Bounding-box probes: both faces rasterized (from outside one of them is nearer), tested
@@ -185,7 +169,7 @@ fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
         .cull(vk::CullModeFlags::NONE)
         .blend(vec![Blend::NoColor])
         .depth_test_only(vk::CompareOp::LESS),
-        render_pass.raw,
+        pass.render_pass.raw,
         0,
     )?;
     let camera = query_camera();
@@ -251,11 +235,7 @@ fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
         })
         .collect::<Result<Vec<_>>>()?;
     Ok(Box::new(OcclusionQuery {
-        render_pass,
-        framebuffers,
-        color,
-        depth,
-        depth_output: setup.depth_output,
+        pass,
         lit,
         object_set,
         occluder_set,
@@ -302,9 +282,6 @@ impl Technique for OcclusionQuery {
             )));
         }
         self.take_results(slot)?;
-        let fb = self.framebuffers.get(slot).ok_or_else(|| {
-            Error::Parameter(format!("occlusion-query: no framebuffer for slot {slot}"))
-        })?;
         let d = frame.ctx.device();
         let cmd = frame.cmd;
         let camera = query_camera();
@@ -326,9 +303,7 @@ impl Technique for OcclusionQuery {
         if self.cull != Cull::None {
             self.slots[slot].queries.reset(cmd);
         }
-        let images = self.color.images(frame.output, Some(&self.depth));
-        frame.begin(Pass::new("shade").render_pass(&self.render_pass, &images))?;
-        self.render_pass.begin(cmd, fb);
+        self.pass.begin(frame, "shade")?;
         let push = |p: &Pipeline, model: Mat4| {
             p.push(
                 cmd,
@@ -405,8 +380,7 @@ impl Technique for OcclusionQuery {
                 }
             }
         }
-        self.render_pass.end(cmd);
-        frame.end_pass();
+        self.pass.end(frame);
         if self.cull != Cull::None {
             let q = &self.slots[slot].queries;
             frame.begin(Pass::new("query-results").buffer(q.buffer(), Access::TransferWrite))?;
@@ -425,7 +399,7 @@ impl Technique for OcclusionQuery {
     }
 
     fn depth(&self) -> Option<&Image> {
-        self.depth_output.then_some(&self.depth)
+        self.pass.depth()
     }
 
     fn draws_per_frame(&self) -> Option<u64> {

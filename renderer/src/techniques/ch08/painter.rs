@@ -18,10 +18,9 @@ use crate::error::{Error, Result};
 use crate::scene::Camera;
 use crate::spatial::bsp::{BspTree, Polygon};
 use crate::technique::{Frame, Msaa, ParamKind, ParamSpec, Setup, Technique, TechniqueInfo};
-use crate::techniques::kit::{depth_attachment, depth_image, ColorTarget, LineVertex, Transform};
+use crate::techniques::kit::{DepthPass, LineVertex, Transform};
 use crate::vk::{
-    Buffer, BufferDesc, Framebuffer, GraphicsPipelineDesc, Image, MemoryLocation, Pass, Pipeline,
-    RenderPass, RenderPassDesc, VertexLayout,
+    Buffer, BufferDesc, GraphicsPipelineDesc, Image, MemoryLocation, Pipeline, VertexLayout,
 };
 use ash::vk;
 use glam::{Mat4, Vec3};
@@ -124,11 +123,7 @@ enum View {
 }
 
 struct Painter {
-    render_pass: RenderPass,
-    framebuffers: Vec<Framebuffer>,
-    color: ColorTarget,
-    depth: Image,
-    depth_output: bool,
+    pass: DepthPass,
     flat: Pipeline,
     depth_tested: Pipeline,
     polygons: Vec<Polygon>,
@@ -160,20 +155,7 @@ fn triangles(p: &Polygon) -> usize {
 fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
     let name = "painter";
     let ctx = setup.ctx;
-    let color = ColorTarget::new(setup, name)?;
-    let render_pass = RenderPass::new(
-        ctx,
-        RenderPassDesc::single(
-            name,
-            color.attachments(
-                setup,
-                [0.05, 0.05, 0.08, 1.0],
-                Some(depth_attachment(setup)),
-            ),
-        ),
-    )?;
-    let depth = depth_image(setup, name)?;
-    let framebuffers = color.framebuffers(setup, &render_pass, Some(&depth), name)?;
+    let pass = DepthPass::new(setup, name, [0.05, 0.05, 0.08, 1.0])?;
     let layout = || VertexLayout {
         stride: std::mem::size_of::<LineVertex>() as u32,
         attributes: vec![
@@ -189,7 +171,7 @@ fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
             .samples(setup.samples)
             .vertex(layout())
             .cull(vk::CullModeFlags::NONE),
-        render_pass.raw,
+        pass.render_pass.raw,
         0,
     )?;
     let depth_tested = Pipeline::graphics(
@@ -199,7 +181,7 @@ fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
             .vertex(layout())
             .cull(vk::CullModeFlags::NONE)
             .depth(),
-        render_pass.raw,
+        pass.render_pass.raw,
         0,
     )?;
     let scene = painter_scene();
@@ -235,11 +217,7 @@ fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
         PainterKey::Center
     };
     Ok(Box::new(Painter {
-        render_pass,
-        framebuffers,
-        color,
-        depth,
-        depth_output: setup.depth_output,
+        pass,
         flat,
         depth_tested,
         polygons,
@@ -314,12 +292,7 @@ impl Technique for Painter {
             Error::Parameter(format!("painter: no vertex buffer for slot {}", frame.slot))
         })?;
         vb.write(0, bytemuck::cast_slice(&data))?;
-        let fb = self.framebuffers.get(frame.slot).ok_or_else(|| {
-            Error::Parameter(format!("painter: no framebuffer for slot {}", frame.slot))
-        })?;
-        let images = self.color.images(frame.output, Some(&self.depth));
-        frame.begin(Pass::new("shade").render_pass(&self.render_pass, &images))?;
-        self.render_pass.begin(frame.cmd, fb);
+        self.pass.begin(frame, "shade")?;
         let d = frame.ctx.device();
         // SAFETY: inside the render pass; the buffer lives as long as self.
         unsafe { d.cmd_bind_vertex_buffers(frame.cmd, 0, &[vb.raw()], &[0]) };
@@ -354,12 +327,11 @@ impl Technique for Painter {
                 d.cmd_draw(frame.cmd, count, 1, first, 0);
             }
         }
-        self.render_pass.end(frame.cmd);
-        frame.end_pass();
+        self.pass.end(frame);
         Ok(())
     }
     fn depth(&self) -> Option<&Image> {
-        self.depth_output.then_some(&self.depth)
+        self.pass.depth()
     }
 }
 

@@ -13,16 +13,10 @@ use crate::error::{Error, Result};
 use crate::mesh::{Mesh, Vertex};
 use crate::scene::Camera;
 use crate::technique::{Frame, Msaa, ParamKind, ParamSpec, Setup, Technique, TechniqueInfo};
-use crate::techniques::kit::{
-    depth_attachment, depth_image, index_buffers, lit_material, uniform_buffer, ColorTarget,
-    Transform,
-};
+use crate::techniques::kit::{index_buffers, lit_material, uniform_buffer, DepthPass, Transform};
 use crate::visibility::portals::{grid_level, Level, LevelError, Wedge};
 use crate::visibility::pvs::pvs;
-use crate::vk::{
-    Buffer, Framebuffer, GraphicsPipelineDesc, Image, Pass, Pipeline, RenderPass, RenderPassDesc,
-    VertexLayout,
-};
+use crate::vk::{Buffer, GraphicsPipelineDesc, Image, Pipeline, VertexLayout};
 use ash::vk;
 use glam::{Mat4, Vec2, Vec3};
 
@@ -154,11 +148,7 @@ enum Cull {
 }
 
 struct Portals {
-    render_pass: RenderPass,
-    framebuffers: Vec<Framebuffer>,
-    color: ColorTarget,
-    depth: Image,
-    depth_output: bool,
+    pass: DepthPass,
     pipeline: Pipeline,
     room_set: vk::DescriptorSet,
     object_set: vk::DescriptorSet,
@@ -178,20 +168,7 @@ struct Portals {
 fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
     let name = "portals";
     let ctx = setup.ctx;
-    let color = ColorTarget::new(setup, name)?;
-    let render_pass = RenderPass::new(
-        ctx,
-        RenderPassDesc::single(
-            name,
-            color.attachments(
-                setup,
-                [0.02, 0.02, 0.03, 1.0],
-                Some(depth_attachment(setup)),
-            ),
-        ),
-    )?;
-    let depth = depth_image(setup, name)?;
-    let framebuffers = color.framebuffers(setup, &render_pass, Some(&depth), name)?;
+    let pass = DepthPass::new(setup, name, [0.02, 0.02, 0.03, 1.0])?;
     let pipeline = Pipeline::graphics(
         ctx,
         &GraphicsPipelineDesc::new(name, &["common/mesh.vert", "common/lit.frag"])
@@ -199,7 +176,7 @@ fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
             .vertex(VertexLayout::mesh())
             .cull(vk::CullModeFlags::BACK)
             .depth(),
-        render_pass.raw,
+        pass.render_pass.raw,
         0,
     )?;
     let level = portal_level().map_err(|e| Error::Parameter(format!("{name}: {e}")))?;
@@ -272,11 +249,7 @@ fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
         Vec::new()
     };
     Ok(Box::new(Portals {
-        render_pass,
-        framebuffers,
-        color,
-        depth,
-        depth_output: setup.depth_output,
+        pass,
         pipeline,
         room_set,
         object_set,
@@ -321,12 +294,7 @@ pub fn room_object_model(level: &Level, c: usize, time: f32) -> Mat4 {
 impl Technique for Portals {
     fn record(&mut self, frame: &mut Frame) -> Result<()> {
         let draw = self.rooms_to_draw(frame.time);
-        let fb = self.framebuffers.get(frame.slot).ok_or_else(|| {
-            Error::Parameter(format!("portals: no framebuffer for slot {}", frame.slot))
-        })?;
-        let images = self.color.images(frame.output, Some(&self.depth));
-        frame.begin(Pass::new("shade").render_pass(&self.render_pass, &images))?;
-        self.render_pass.begin(frame.cmd, fb);
+        self.pass.begin(frame, "shade")?;
         let camera = portal_camera(frame.time);
         let (view, proj) = (camera.view(), camera.projection_vulkan(self.aspect));
         let d = frame.ctx.device();
@@ -367,15 +335,14 @@ impl Technique for Portals {
             // SAFETY: as above.
             unsafe { d.cmd_draw_indexed(cmd, self.torus.2, 1, 0, 0, 0) };
         }
-        self.render_pass.end(cmd);
-        frame.end_pass();
+        self.pass.end(frame);
         if self.log.len() < FRAMES_LOGGED {
             self.log.push(draw);
         }
         Ok(())
     }
     fn depth(&self) -> Option<&Image> {
-        self.depth_output.then_some(&self.depth)
+        self.pass.depth()
     }
     fn results(&self) -> Option<serde_json::Value> {
         Some(serde_json::json!({
