@@ -232,3 +232,33 @@ pub fn render_msaa(
     assert_clean(ctx);
     px
 }
+
+/// A frame loop over `name` with `sets` at `n`×`n` (PNG colour format), reading depth back
+/// when `depth` is set.
+pub fn frame_loop_with(
+    ctx: &Context,
+    name: &str,
+    sets: &[(&str, &str)],
+    n: u32,
+    depth: bool,
+) -> renderer::frames::FrameLoop {
+    let info = find(name).unwrap_or_else(|e| panic!("{e}"));
+    let sets: Vec<(String, String)> = sets
+        .iter()
+        .map(|(k, v)| (k.to_string(), v.to_string()))
+        .collect();
+    let params = Params::new(info, &sets).unwrap_or_else(|e| panic!("{e}"));
+    renderer::frames::FrameLoop::new(
+        ctx,
+        info,
+        &params,
+        vk::Extent2D {
+            width: n,
+            height: n,
+        },
+        FileFormat::Png.color_format(),
+        Readout::Auto,
+        depth,
+    )
+    .unwrap_or_else(|e| panic!("{name}: {e}"))
+}

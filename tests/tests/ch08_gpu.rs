@@ -204,25 +204,7 @@ fn frame_loop(
     sets: &[(&str, &str)],
     n: u32,
 ) -> renderer::frames::FrameLoop {
-    let info = renderer::techniques::find(name).unwrap();
-    let sets: Vec<(String, String)> = sets
-        .iter()
-        .map(|(k, v)| (k.to_string(), v.to_string()))
-        .collect();
-    let params = renderer::technique::Params::new(info, &sets).unwrap();
-    renderer::frames::FrameLoop::new(
-        ctx,
-        info,
-        &params,
-        renderer::vk::vk::Extent2D {
-            width: n,
-            height: n,
-        },
-        FileFormat::Png.color_format(),
-        renderer::frames::Readout::Auto,
-        false,
-    )
-    .unwrap()
+    tests::frame_loop_with(ctx, name, sets, n, false)
 }
 
 /// Triangles of `mesh` under `mvp` as reference-rasterizer vertices.

@@ -350,25 +350,7 @@ fn colour_and_depth(
     n: u32,
     t: f32,
 ) -> (image::RgbaImage, Vec<f32>) {
-    let info = renderer::techniques::find(name).unwrap();
-    let sets: Vec<(String, String)> = sets
-        .iter()
-        .map(|(k, v)| (k.to_string(), v.to_string()))
-        .collect();
-    let params = renderer::technique::Params::new(info, &sets).unwrap();
-    let mut fl = renderer::frames::FrameLoop::new(
-        ctx,
-        info,
-        &params,
-        renderer::vk::vk::Extent2D {
-            width: n,
-            height: n,
-        },
-        FileFormat::Png.color_format(),
-        renderer::frames::Readout::Auto,
-        true,
-    )
-    .unwrap();
+    let mut fl = tests::frame_loop_with(ctx, name, sets, n, true);
     fl.submit(t).unwrap();
     let r = fl.finish().unwrap().pop().unwrap();
     drop(fl);
