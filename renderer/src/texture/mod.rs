@@ -163,7 +163,10 @@ impl Texture {
                 | vk::ImageUsageFlags::TRANSFER_DST
                 | vk::ImageUsageFlags::TRANSFER_SRC,
         );
-        let desc = if mipmaps { desc.full_mip_chain() } else { desc };
+        if !mipmaps {
+            return Self::from_texels(ctx, desc, img.as_raw(), name);
+        }
+        let desc = desc.full_mip_chain();
         let image = Image::new(ctx, desc, name)?;
         // Optimal-tiling images are always filled from a buffer; on unified memory this is the
         // only copy made.

@@ -223,7 +223,7 @@ impl Level {
             seen[cell] = true;
             out.visits.push((cell, w));
             for &p in self.portals_of(cell) {
-                if used[p] || p == via || !self.front_facing(p, cell, w.eye) {
+                if used[p] || !self.front_facing(p, cell, w.eye) {
                     continue;
                 }
                 let Some(next) = self.across(p, cell) else {

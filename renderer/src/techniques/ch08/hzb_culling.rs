@@ -25,11 +25,13 @@ use crate::error::{Error, Result};
 use crate::mesh::Mesh;
 use crate::scene::Camera;
 use crate::technique::{Frame, Msaa, ParamKind, ParamSpec, Setup, Technique, TechniqueInfo};
-use crate::techniques::kit::{lit_material, uniform_buffer, MeshBuffers, DEPTH_FORMAT};
+use crate::techniques::kit::{
+    lit_material, nearest_sampler, uniform_buffer, MeshBuffers, DEPTH_FORMAT,
+};
 use crate::util::SplitMix64;
 use crate::vk::{
     Access, Attachment, Buffer, BufferDesc, Framebuffer, GraphicsPipelineDesc, Image, ImageDesc,
-    MemoryLocation, Pass, Pipeline, RenderPass, RenderPassDesc, Sampler, SamplerDesc, VertexLayout,
+    MemoryLocation, Pass, Pipeline, RenderPass, RenderPassDesc, Sampler, VertexLayout,
 };
 use ash::vk;
 use glam::{Vec3, Vec4};
@@ -149,8 +151,6 @@ struct DrawPush {
     view: [f32; 16],
 }
 
-type Mesh3 = MeshBuffers;
-
 struct HzbCulling {
     depth: Image,
     atlas: Image,
@@ -162,7 +162,7 @@ struct HzbCulling {
     walls_sets: crate::vk::pipeline::DescriptorSets,
     /// The walls pipeline of the instance pass (walls that are not occluders).
     late_walls: (Pipeline, crate::vk::pipeline::DescriptorSets),
-    walls: Vec<Mesh3>,
+    walls: Vec<MeshBuffers>,
     /// Whether each wall goes into the pyramid (else it is drawn with the instances).
     occluding: Vec<bool>,
     reduce: Pipeline,
@@ -171,7 +171,7 @@ struct HzbCulling {
     cull_sets: crate::vk::pipeline::DescriptorSets,
     draw: Pipeline,
     draw_sets: crate::vk::pipeline::DescriptorSets,
-    sphere: Mesh3,
+    sphere: MeshBuffers,
     instances: Buffer,
     commands: Buffer,
     count: Buffer,
@@ -185,10 +185,6 @@ struct HzbCulling {
     assumed: bool,
     _materials: [Buffer; 2],
     _sampler: Sampler,
-}
-
-fn mesh3(setup: &Setup, m: &Mesh, name: &str) -> Result<Mesh3> {
-    MeshBuffers::new(setup.ctx, m, name)
 }
 
 fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
@@ -341,22 +337,11 @@ fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
         .iter()
         .enumerate()
         .map(|(i, (lo, hi))| {
-            mesh3(
-                setup,
-                &Mesh::cube(*lo, *hi - *lo),
-                &format!("{name}.wall{i}"),
-            )
+            MeshBuffers::new(ctx, &Mesh::cube(*lo, *hi - *lo), &format!("{name}.wall{i}"))
         })
         .collect::<Result<Vec<_>>>()?;
 
-    let sampler = Sampler::new(
-        ctx,
-        SamplerDesc::default()
-            .filter(vk::Filter::NEAREST)
-            .mipmap(vk::SamplerMipmapMode::NEAREST)
-            .address(vk::SamplerAddressMode::CLAMP_TO_EDGE),
-        &format!("{name}.sampler"),
-    )?;
+    let sampler = nearest_sampler(ctx, name)?;
     let reduce = Pipeline::compute(ctx, &format!("{name}.reduce"), "ch08/hzb-reduce.comp")?;
     let reduce_sets = reduce
         .layout
@@ -413,7 +398,7 @@ fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
         .location(MemoryLocation::GpuToCpu),
         &format!("{name}.visible"),
     )?;
-    let sphere = mesh3(setup, &hzb_mesh(), &format!("{name}.sphere"))?;
+    let sphere = MeshBuffers::new(ctx, &hzb_mesh(), &format!("{name}.sphere"))?;
     let mut block = CullBlock {
         view_proj: (camera.projection_vulkan(setup.aspect()) * camera.view()).to_cols_array(),
         info: [w as i32, h as i32, levels.len() as i32, n as i32],

@@ -100,12 +100,6 @@ enum Queried {
     Object,
 }
 
-type Drawn = MeshBuffers;
-
-fn drawn(setup: &Setup, mesh: &Mesh, name: &str) -> Result<Drawn> {
-    MeshBuffers::new(setup.ctx, mesh, name)
-}
-
 struct SlotState {
     queries: OcclusionQueries,
     /// What each query covered when the slot last ran (its results are in `queries`).
@@ -120,9 +114,9 @@ struct OcclusionQuery {
     occluder_set: vk::DescriptorSet,
     _sets: crate::vk::pipeline::DescriptorSets,
     probe: Pipeline,
-    object: Drawn,
-    unit_box: Drawn,
-    occluders: Vec<Drawn>,
+    object: MeshBuffers,
+    unit_box: MeshBuffers,
+    occluders: Vec<MeshBuffers>,
     local_box: Aabb,
     cull: Cull,
     precise: bool,
@@ -202,9 +196,9 @@ fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
     let mesh = query_object_mesh();
     let (lo, hi) = mesh.bounds();
     let local_box = Aabb::new(lo, hi);
-    let object = drawn(setup, &mesh, &format!("{name}.object"))?;
-    let unit_box = drawn(
-        setup,
+    let object = MeshBuffers::new(ctx, &mesh, &format!("{name}.object"))?;
+    let unit_box = MeshBuffers::new(
+        ctx,
         &Mesh::cube(Vec3::ZERO, Vec3::ONE),
         &format!("{name}.box"),
     )?;
@@ -212,11 +206,7 @@ fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
         .iter()
         .enumerate()
         .map(|(i, (lo, hi))| {
-            drawn(
-                setup,
-                &Mesh::cube(*lo, *hi - *lo),
-                &format!("{name}.wall{i}"),
-            )
+            MeshBuffers::new(ctx, &Mesh::cube(*lo, *hi - *lo), &format!("{name}.wall{i}"))
         })
         .collect::<Result<Vec<_>>>()?;
     let cull = match setup.params.text("cull") {

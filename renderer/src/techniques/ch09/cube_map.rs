@@ -18,11 +18,12 @@ use crate::error::Result;
 use crate::mesh::Mesh;
 use crate::scene::Camera;
 use crate::technique::{Frame, Msaa, ParamKind, ParamSpec, Setup, Technique, TechniqueInfo};
-use crate::techniques::kit::{book_knot, knot_camera, model_at, DepthPass, MeshBuffers, Transform};
+use crate::techniques::kit::{
+    book_knot, knot_camera, model_at, uniform_buffer, DepthPass, MeshBuffers, Transform,
+};
 use crate::texture::Texture;
 use crate::vk::{
-    Buffer, BufferDesc, GraphicsPipelineDesc, Image, ImageDesc, MemoryLocation, Pipeline, Sampler,
-    SamplerDesc, VertexLayout,
+    Buffer, GraphicsPipelineDesc, Image, ImageDesc, Pipeline, Sampler, SamplerDesc, VertexLayout,
 };
 use ash::vk;
 use glam::{Mat3, Mat4, Vec3};
@@ -43,18 +44,12 @@ pub fn skybox_matrix(camera: &Camera, aspect: f32) -> Mat4 {
     camera.projection_vulkan(aspect) * rotation
 }
 
-type Mesh3 = MeshBuffers;
-
-fn mesh3(setup: &Setup, mesh: &Mesh, name: &str) -> Result<Mesh3> {
-    MeshBuffers::new(setup.ctx, mesh, name)
-}
-
 struct CubeMap {
     pass: DepthPass,
     sky: Pipeline,
     sky_sets: crate::vk::pipeline::DescriptorSets,
-    box_mesh: Mesh3,
-    mirror: Option<(Pipeline, crate::vk::pipeline::DescriptorSets, Mesh3)>,
+    box_mesh: MeshBuffers,
+    mirror: Option<(Pipeline, crate::vk::pipeline::DescriptorSets, MeshBuffers)>,
     camera: Camera,
     aspect: f32,
     _eye: Buffer,
@@ -109,19 +104,17 @@ fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
         Some(&sampler),
         vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
     )?;
-    let box_mesh = mesh3(
-        setup,
+    let box_mesh = MeshBuffers::new(
+        ctx,
         &Mesh::cube(Vec3::splat(-1.0), Vec3::splat(2.0)),
         &format!("{name}.box"),
     )?;
     let camera = cube_map_camera();
-    let eye = Buffer::new(
+    let eye = uniform_buffer(
         ctx,
-        BufferDesc::new(16, vk::BufferUsageFlags::UNIFORM_BUFFER)
-            .location(MemoryLocation::CpuToGpu),
+        &camera.eye.extend(1.0).to_array(),
         &format!("{name}.eye"),
     )?;
-    eye.write(0, bytemuck::cast_slice(&camera.eye.extend(1.0).to_array()))?;
     let mirror = if setup.params.text("show") == "inside" {
         None
     } else {
@@ -160,7 +153,7 @@ fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
         Some((
             pipeline,
             sets,
-            mesh3(setup, &mesh, &format!("{name}.object"))?,
+            MeshBuffers::new(ctx, &mesh, &format!("{name}.object"))?,
         ))
     };
     Ok(Box::new(CubeMap {
