@@ -44,10 +44,10 @@ impl ParamSpec {
         }
     }
 
-    fn parse(&self, technique: &str, text: &str) -> Result<Value> {
+    fn parse(&self, what: &str, owner: &str, text: &str) -> Result<Value> {
         let bad = || {
             Error::Parameter(format!(
-                "bad value '{text}' for parameter '{}' of '{technique}': expected {}",
+                "bad value '{text}' for parameter '{}' of {what} '{owner}': expected {}",
                 self.name,
                 self.domain()
             ))
@@ -100,22 +100,32 @@ pub struct Params {
 impl Params {
     /// Validates `sets` (key, value) against the technique's specs.
     pub fn new(info: &TechniqueInfo, sets: &[(String, String)]) -> Result<Params> {
+        Params::for_specs(info.name, "technique", info.params, sets)
+    }
+
+    /// Validates `sets` against `specs`, the parameters of `what` (`"technique"` or
+    /// `"kernel"`) `name`.
+    pub fn for_specs(
+        name: &str,
+        what: &str,
+        specs: &'static [ParamSpec],
+        sets: &[(String, String)],
+    ) -> Result<Params> {
         let mut values = BTreeMap::new();
-        for s in info.params {
+        for s in specs {
             // An empty default on a number means "unset": the technique picks (e.g. the
             // lighting model's own default), see `Params::get`.
             let unset = s.default.is_empty()
                 && matches!(s.kind, ParamKind::Float { .. } | ParamKind::Int { .. });
             if !unset {
-                values.insert(s.name, s.parse(info.name, s.default)?);
+                values.insert(s.name, s.parse(what, name, s.default)?);
             }
         }
         for (k, v) in sets {
-            let spec = info.params.iter().find(|s| s.name == k).ok_or_else(|| {
-                let valid: Vec<&str> = info.params.iter().map(|s| s.name).collect();
+            let spec = specs.iter().find(|s| s.name == k).ok_or_else(|| {
+                let valid: Vec<&str> = specs.iter().map(|s| s.name).collect();
                 Error::Parameter(format!(
-                    "unknown parameter '{k}' for technique '{}'; valid: {}",
-                    info.name,
+                    "unknown parameter '{k}' for {what} '{name}'; valid: {}",
                     if valid.is_empty() {
                         "none".to_string()
                     } else {
@@ -123,9 +133,25 @@ impl Params {
                     }
                 ))
             })?;
-            values.insert(spec.name, spec.parse(info.name, v)?);
+            values.insert(spec.name, spec.parse(what, name, v)?);
         }
         Ok(Params { values })
+    }
+
+    /// Every value, `key=value` in name order (what a run used, defaults included).
+    pub fn pairs(&self) -> Vec<(String, String)> {
+        self.values
+            .iter()
+            .map(|(k, v)| {
+                let text = match v {
+                    Value::Float(f) => f.to_string(),
+                    Value::Int(i) => i.to_string(),
+                    Value::Bool(b) => b.to_string(),
+                    Value::Text(t) => t.clone(),
+                };
+                (k.to_string(), text)
+            })
+            .collect()
     }
 
     /// The value of a number parameter with an empty default, when given by `--set`.

@@ -48,10 +48,14 @@ pub struct Cli {
 
 #[derive(Subcommand)]
 pub enum Command {
-    /// The techniques, their book sections, descriptions and parameters.
+    /// The techniques, their book sections, descriptions and parameters, then the kernels of
+    /// `ashlar compute`.
     List {
         #[arg(long)]
         json: bool,
+        /// Only the kernels (with --json: an array of kernels instead of techniques).
+        #[arg(long)]
+        kernels: bool,
     },
     /// Vulkan devices, the chosen one, its driver, features and limits.
     Info {
@@ -77,9 +81,78 @@ pub enum Command {
     },
     /// GPU benchmark: per-pass GPU time (median, p95), CPU recording time, frame time, frames/s.
     Bench(BenchArgs),
+    /// Run a compute kernel outside the image path (chapter 17's GPGPU, the environment
+    /// precomputation): per-pass GPU time, GFLOP/s or GB/s, its CPU peer timed in the same
+    /// run, and the check of its results against the CPU; exit 1 if the check fails.
+    Compute(ComputeArgs),
     /// One start timed, printed as a JSON line (what `bench --cold` runs).
     #[command(hide = true)]
     FirstFrame(FirstFrameArgs),
+}
+
+#[derive(clap::Args)]
+pub struct ComputeArgs {
+    /// The kernel (`ashlar list --kernels`).
+    pub kernel: String,
+    /// key=value kernel parameter (repeatable), e.g. n=2048, variant=tiled.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub sets: Vec<String>,
+    /// Timed runs (the figures are their medians).
+    #[arg(long, default_value_t = 5, allow_negative_numbers = true)]
+    pub repeat: i64,
+    /// Untimed runs first.
+    #[arg(long, default_value_t = 1, allow_negative_numbers = true)]
+    pub warmup: i64,
+    /// Do not time the kernel's CPU peer.
+    #[arg(long)]
+    pub no_peer: bool,
+    /// The report as JSON: on standard output, or written to FILE.
+    #[arg(long, num_args = 0..=1, value_name = "FILE")]
+    pub json: Option<Option<PathBuf>>,
+}
+
+/// `compute`'s arguments, checked.
+pub struct ComputePlan {
+    pub kernel: &'static renderer::kernel::KernelInfo,
+    pub sets: Vec<(String, String)>,
+    pub opts: renderer::compute::ComputeOptions,
+    /// `Some(None)`: JSON on stdout; `Some(Some(path))`: to a file.
+    pub json: Option<Option<PathBuf>>,
+}
+
+/// Checks `compute`'s kernel, parameters, run counts and JSON path before any device work.
+pub fn compute_plan(a: &ComputeArgs) -> Result<ComputePlan, Failure> {
+    let kernel = renderer::techniques::find_kernel(&a.kernel)?;
+    let sets = sets(&a.sets)?;
+    kernel.params(&sets)?;
+    let max = i64::from(renderer::compute::MAX_RUNS);
+    if !(1..=max).contains(&a.repeat) || !(0..=max).contains(&a.warmup) {
+        return Err(Failure::Usage(format!(
+            "--repeat {} --warmup {}: expected 1 to {max} timed runs and 0 to {max} warm-up runs",
+            a.repeat, a.warmup
+        )));
+    }
+    if let Some(Some(path)) = &a.json {
+        if let Some(dir) = path.parent() {
+            if !dir.as_os_str().is_empty() && !dir.is_dir() {
+                return Err(Failure::Usage(format!(
+                    "--json {}: {} is not a directory",
+                    path.display(),
+                    dir.display()
+                )));
+            }
+        }
+    }
+    Ok(ComputePlan {
+        kernel,
+        sets,
+        opts: renderer::compute::ComputeOptions {
+            repeat: a.repeat as u32,
+            warmup: a.warmup as u32,
+            peer: !a.no_peer,
+        },
+        json: a.json.clone(),
+    })
 }
 
 #[derive(clap::Args)]
@@ -573,6 +646,7 @@ pub fn check(cli: &Cli) -> Result<(), Failure> {
         Command::Capture(args) => capture_plan(args, cli.msaa).map(drop),
         Command::Explain { name, size, sets } => explain_plan(name, size, sets).map(drop),
         Command::Bench(args) => bench_plan(args, cli.msaa).map(drop),
+        Command::Compute(args) => compute_plan(args).map(drop),
         Command::FirstFrame(a) => explain_plan(&a.name, &a.size, &a.sets).map(drop),
     }
 }

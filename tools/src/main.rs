@@ -61,7 +61,42 @@ fn kind_json(k: ParamKind) -> serde_json::Value {
     }
 }
 
-fn list(as_json: bool) -> Result<(), Failure> {
+fn list_kernels(as_json: bool) -> Result<(), Failure> {
+    let kernels = renderer::techniques::kernels();
+    if as_json {
+        let v: Vec<_> = kernels
+            .iter()
+            .map(|k| {
+                json!({
+                    "name": k.name, "section": k.section, "description": k.description,
+                    "params": k.params.iter().map(|p| json!({"name": p.name, "default": p.default, "help": p.help, "kind": kind_json(p.kind)})).collect::<Vec<_>>(),
+                    "features": k.features.iter().map(|f| f.name()).collect::<Vec<_>>(),
+                })
+            })
+            .collect();
+        out!("{}", serde_json::to_string_pretty(&v).unwrap_or_default());
+        return Ok(());
+    }
+    out!("kernels (ashlar compute <kernel> [--set key=value]...):");
+    for k in kernels {
+        out!("{:<16} §{:<12} {}", k.name, k.section, k.description);
+        for p in k.params {
+            out!(
+                "    --set {}=<{}>  default {}  — {}",
+                p.name,
+                p.domain(),
+                p.default,
+                p.help
+            );
+        }
+    }
+    Ok(())
+}
+
+fn list(as_json: bool, kernels: bool) -> Result<(), Failure> {
+    if kernels {
+        return list_kernels(as_json);
+    }
     if as_json {
         let v: Vec<_> = registry()
             .iter()
@@ -100,6 +135,36 @@ fn list(as_json: bool) -> Result<(), Failure> {
                 p.help
             );
         }
+    }
+    out!("");
+    list_kernels(false)
+}
+
+fn compute(cli: &Cli, plan: &tools::ComputePlan) -> Result<(), Failure> {
+    let ctx = context(cli)?;
+    let r = renderer::compute::run(&ctx, plan.kernel, &plan.sets, &plan.opts)?;
+    ctx.check_validation_if_enabled()?;
+    match &plan.json {
+        Some(Some(path)) => {
+            renderer::files::write_bytes_atomic(
+                path,
+                serde_json::to_string_pretty(&r.json())
+                    .unwrap_or_default()
+                    .as_bytes(),
+            )?;
+            outp!("{}", r.text());
+        }
+        Some(None) => out!(
+            "{}",
+            serde_json::to_string_pretty(&r.json()).unwrap_or_default()
+        ),
+        None => outp!("{}", r.text()),
+    }
+    if !r.check.passed {
+        return Err(Failure::Runtime(format!(
+            "kernel '{}': the check against the CPU failed: {} = {:e} > {:e} ({})",
+            r.kernel, r.check.what, r.check.error, r.check.bound, r.check.detail
+        )));
     }
     Ok(())
 }
@@ -208,7 +273,8 @@ fn run(cli: &Cli) -> Result<(), Failure> {
     // Every argument is checked before any device work.
     tools::check(cli)?;
     match &cli.command {
-        Command::List { json } => list(*json),
+        Command::List { json, kernels } => list(*json, *kernels),
+        Command::Compute(args) => compute(cli, &tools::compute_plan(args)?),
         Command::Info { json } => info(cli, *json),
         Command::Capture(args) => {
             let (techniques, opts) = tools::capture_plan(args, cli.msaa)?;

@@ -1874,3 +1874,96 @@ fn bench_suite_vkmark_prints_fps_and_the_score() {
         "--duration",
     );
 }
+
+/// `ashlar compute`: a kernel runs with its defaults overridden, prints its figures and the
+/// check, writes its JSON atomically; bad kernels, parameters and counts are one-line errors
+/// before any device work; `list` shows the kernels apart from the techniques.
+#[test]
+fn compute_runs_kernels_reports_and_rejects_bad_input() {
+    let o = ashlar(&[
+        "--validation",
+        "compute",
+        "sgemm",
+        "--set",
+        "n=32",
+        "--set",
+        "variant=tiled",
+        "--repeat",
+        "2",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        text.contains("sgemm-tiled") && text.contains("GFLOP/s"),
+        "{text}"
+    );
+    assert!(
+        text.contains("matrixmultiply") && text.contains("passed"),
+        "{text}"
+    );
+    let o = ashlar(&["compute", "scan", "--set", "n=1000", "--json", "--no-peer"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["kernel"], "scan");
+    assert_eq!(v["check"]["passed"], true);
+    assert!(v["gbps"].as_f64().unwrap() > 0.0);
+    let dir = scratch("compute");
+    let file = dir.join("reduce.json");
+    let o = ashlar(&[
+        "compute",
+        "reduce",
+        "--set",
+        "n=5000",
+        "--json",
+        file.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&std::fs::read(&file).unwrap()).unwrap();
+    assert_eq!(v["params"]["n"], "5000");
+    assert_eq!(no_files_left(&dir), vec![file]);
+    assert_error(&ashlar(&["compute", "sgem"]), 2, "did you mean sgemm");
+    assert_error(
+        &ashlar(&["compute", "sgemm", "--set", "n=17"]),
+        2,
+        "not a multiple of 16",
+    );
+    assert_error(
+        &ashlar(&["compute", "sort", "--set", "n=0"]),
+        2,
+        "kernel 'sort'",
+    );
+    assert_error(&ashlar(&["compute", "sine", "--set", "m=3"]), 2, "m");
+    assert_error(
+        &ashlar(&["compute", "sine", "--repeat", "0"]),
+        2,
+        "--repeat",
+    );
+    assert_error(
+        &ashlar(&["compute", "sine", "--json", "/no/such/dir/x.json"]),
+        2,
+        "not a directory",
+    );
+    let o = ashlar(&["list"]);
+    let text = String::from_utf8_lossy(&o.stdout);
+    let at = text
+        .find("kernels (ashlar compute")
+        .expect("a kernels section");
+    for k in [
+        "sine",
+        "saxpy",
+        "sgemm",
+        "reduce",
+        "scan",
+        "histogram",
+        "sort",
+        "environment",
+    ] {
+        assert!(
+            text[at..].lines().any(|l| l.starts_with(k)),
+            "kernel {k} listed: {text}"
+        );
+    }
+    let o = ashlar(&["list", "--kernels", "--json"]);
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v.as_array().unwrap().len(), 8);
+}

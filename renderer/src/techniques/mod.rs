@@ -13,12 +13,14 @@ pub mod ch12;
 pub mod ch13;
 pub mod ch14;
 pub mod ch16;
+pub mod ch17;
 pub mod kit;
 pub mod vkmark;
 
 pub use kit::model_at;
 
 use crate::error::{Error, Result};
+use crate::kernel::KernelInfo;
 use crate::technique::TechniqueInfo;
 use std::sync::LazyLock;
 
@@ -33,12 +35,46 @@ const CHAPTERS: &[&[TechniqueInfo]] = &[
     ch13::TECHNIQUES,
     ch14::TECHNIQUES,
     ch16::TECHNIQUES,
+    ch17::TECHNIQUES,
     // vkmark's scenes (`bench --suite vkmark`), after the book's.
     vkmark::TECHNIQUES,
 ];
 
 static ALL: LazyLock<Vec<TechniqueInfo>> =
     LazyLock::new(|| CHAPTERS.iter().flat_map(|c| c.iter().copied()).collect());
+
+/// Each chapter's kernels (`ashlar compute`), in book order.
+const KERNEL_CHAPTERS: &[&[KernelInfo]] = &[ch13::KERNELS, ch17::KERNELS];
+
+static ALL_KERNELS: LazyLock<Vec<KernelInfo>> = LazyLock::new(|| {
+    KERNEL_CHAPTERS
+        .iter()
+        .flat_map(|c| c.iter().copied())
+        .collect()
+});
+
+/// Every registered kernel, in book order.
+pub fn kernels() -> &'static [KernelInfo] {
+    &ALL_KERNELS
+}
+
+/// Looks a kernel up by name; an unknown name lists the kernels.
+pub fn find_kernel(name: &str) -> Result<&'static KernelInfo> {
+    kernels().iter().find(|k| k.name == name).ok_or_else(|| {
+        let names: Vec<&str> = kernels().iter().map(|k| k.name).collect();
+        let near = kernels()
+            .iter()
+            .filter(|k| edit_distance(name, k.name) <= 2)
+            .map(|k| k.name)
+            .next();
+        Error::Parameter(format!(
+            "unknown kernel '{name}'{}; kernels: {}",
+            near.map(|n| format!(" (did you mean {n}?)"))
+                .unwrap_or_default(),
+            names.join(", ")
+        ))
+    })
+}
 
 /// Every registered technique, in book order.
 pub fn registry() -> &'static [TechniqueInfo] {
@@ -107,6 +143,35 @@ mod tests {
             // Defaults must satisfy their own domain.
             Params::new(t, &[]).unwrap_or_else(|e| panic!("{}: {e}", t.name));
         }
+    }
+
+    #[test]
+    fn kernel_names_are_unique_and_defaults_valid() {
+        let mut seen = std::collections::HashSet::new();
+        for k in kernels() {
+            assert!(seen.insert(k.name), "duplicate {}", k.name);
+            assert!(registry().iter().all(|t| t.name != k.name), "{}", k.name);
+            k.params(&[]).unwrap_or_else(|e| panic!("{}: {e}", k.name));
+        }
+        for name in [
+            "sine",
+            "saxpy",
+            "sgemm",
+            "reduce",
+            "scan",
+            "histogram",
+            "sort",
+        ] {
+            assert!(find_kernel(name).is_ok(), "{name}");
+        }
+        let e = find_kernel("sgem")
+            .err()
+            .map(|e| e.to_string())
+            .unwrap_or_default();
+        assert!(
+            e.contains("did you mean sgemm") && e.contains("kernels: "),
+            "{e}"
+        );
     }
 
     #[test]

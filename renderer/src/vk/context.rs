@@ -61,6 +61,26 @@ pub struct Features {
     pub draw_indirect_count: bool,
 }
 
+/// What a device's subgroups can do (VkPhysicalDeviceSubgroupProperties).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Subgroup {
+    /// Invocations per subgroup.
+    pub size: u32,
+    pub stages: vk::ShaderStageFlags,
+    pub operations: vk::SubgroupFeatureFlags,
+}
+
+impl Subgroup {
+    /// Whether compute shaders may use `subgroupAdd`/`subgroupMin`/`subgroupMax` and the
+    /// subgroup basics (`gl_SubgroupID`, elect).
+    pub fn compute_arithmetic(&self) -> bool {
+        self.stages.contains(vk::ShaderStageFlags::COMPUTE)
+            && self
+                .operations
+                .contains(vk::SubgroupFeatureFlags::BASIC | vk::SubgroupFeatureFlags::ARITHMETIC)
+    }
+}
+
 /// One optional device feature, as a technique declares it needs it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Feature {
@@ -208,6 +228,7 @@ pub(crate) struct Shared {
     transform_feedback: Option<ash::ext::transform_feedback::Device>,
     transform_feedback_properties:
         Option<vk::PhysicalDeviceTransformFeedbackPropertiesEXT<'static>>,
+    subgroup: Subgroup,
     pub(crate) queue: Mutex<vk::Queue>,
     pub(crate) queue_family: u32,
     pub(crate) allocator: std::mem::ManuallyDrop<AllocatorBackend>,
@@ -816,6 +837,17 @@ impl Context {
             xp.p_next = std::ptr::null_mut();
             xp
         });
+        let subgroup = {
+            let mut sp = vk::PhysicalDeviceSubgroupProperties::default();
+            let mut p2 = vk::PhysicalDeviceProperties2::default().push_next(&mut sp);
+            // SAFETY: valid handles; core in Vulkan 1.1, which the device has (1.2 checked).
+            unsafe { instance.get_physical_device_properties2(physical, &mut p2) };
+            Subgroup {
+                size: sp.subgroup_size,
+                stages: sp.supported_stages,
+                operations: sp.supported_operations,
+            }
+        };
         let mut type_info = vk::SemaphoreTypeCreateInfo::default()
             .semaphore_type(vk::SemaphoreType::TIMELINE)
             .initial_value(0);
@@ -859,6 +891,7 @@ impl Context {
             debug_device,
             transform_feedback,
             transform_feedback_properties,
+            subgroup,
             queue: Mutex::new(queue),
             queue_family: cand.queue_family,
             allocator: std::mem::ManuallyDrop::new(allocator),
@@ -934,6 +967,10 @@ impl Context {
         &self,
     ) -> Option<vk::PhysicalDeviceTransformFeedbackPropertiesEXT<'static>> {
         self.shared.transform_feedback_properties
+    }
+    /// The device's subgroups (Vulkan 1.1 core): size, stages and operations.
+    pub fn subgroup(&self) -> Subgroup {
+        self.shared.subgroup
     }
     /// The sample counts a framebuffer with color and depth/stencil attachments supports.
     pub fn framebuffer_sample_counts(&self) -> vk::SampleCountFlags {

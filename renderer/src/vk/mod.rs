@@ -18,7 +18,9 @@ pub mod transform_feedback;
 
 pub use ash::vk;
 pub use buffer::{Buffer, BufferDesc};
-pub use context::{enumerate_devices, Context, ContextOptions, DeviceReport, Feature, Features};
+pub use context::{
+    enumerate_devices, Context, ContextOptions, DeviceReport, Feature, Features, Subgroup,
+};
 pub use image::{format_texel_size, Image, ImageDesc, Sampler, SamplerDesc};
 pub use memory::{AllocatorKind, MemoryLocation};
 pub use passes::{Pass, Seam, Tracker};

@@ -744,6 +744,18 @@ impl Pipeline {
 
     /// Builds a compute pipeline from one `.comp` shader.
     pub fn compute(ctx: &Context, name: &str, shader_name: &str) -> Result<Pipeline> {
+        Pipeline::compute_specialized(ctx, name, shader_name, &[])
+    }
+
+    /// A compute pipeline with specialization constants `(constant_id, value)`: workgroup
+    /// sizes (`layout(local_size_x_id = N)`), tile sizes and shared-array lengths fixed at
+    /// pipeline creation.
+    pub fn compute_specialized(
+        ctx: &Context,
+        name: &str,
+        shader_name: &str,
+        constants: &[(u32, u32)],
+    ) -> Result<Pipeline> {
         let spirv = shader::load(ctx, shader_name)?;
         if spirv.stage != vk::ShaderStageFlags::COMPUTE {
             return Err(Error::Pipeline(format!(
@@ -756,10 +768,13 @@ impl Pipeline {
             name,
         )?;
         let module = Module::new(ctx, &spirv)?;
+        let spec = Specialization::new(constants);
+        let spec_info = spec.info();
         let stage = vk::PipelineShaderStageCreateInfo::default()
             .stage(vk::ShaderStageFlags::COMPUTE)
             .module(module.raw)
-            .name(c"main");
+            .name(c"main")
+            .specialization_info(&spec_info);
         let info = vk::ComputePipelineCreateInfo::default()
             .stage(stage)
             .layout(layout.raw);

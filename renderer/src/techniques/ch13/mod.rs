@@ -3,6 +3,7 @@
 //! environment-lit techniques, and their common parameters.
 mod ambient_cube;
 mod brdf_grid;
+mod environment;
 mod ibl;
 mod lighting;
 mod sh_lighting;
@@ -71,10 +72,10 @@ pub(super) fn env_camera() -> Camera {
 pub(super) fn env_size(setup: &Setup, name: &str) -> Result<u32> {
     u32::try_from(setup.params.int("env-size"))
         .ok()
-        .filter(|s| s.is_power_of_two() && (16..=1024).contains(s))
+        .filter(|s| s.is_power_of_two() && (32..=1024).contains(s))
         .ok_or_else(|| {
             Error::Parameter(format!(
-                "{name}: env-size must be a power of two in 16..=1024"
+                "{name}: env-size must be a power of two in 32..=1024"
             ))
         })
 }
@@ -87,9 +88,9 @@ pub(super) const MESH_CHOICE: ParamSpec = ParamSpec {
 };
 pub(super) const ENV_SIZE: ParamSpec = ParamSpec {
     name: "env-size",
-    kind: ParamKind::Int { min: 16, max: 1024 },
+    kind: ParamKind::Int { min: 32, max: 1024 },
     default: "128",
-    help: "environment cube face size (a power of two)",
+    help: "environment cube face size (a power of two; the pre-filtered chain at half of it needs 5 mips)",
 };
 pub(super) const EXPOSURE: ParamSpec = ParamSpec {
     name: "exposure",
@@ -100,6 +101,9 @@ pub(super) const EXPOSURE: ParamSpec = ParamSpec {
     default: "1",
     help: "radiance scale before tone mapping",
 };
+
+/// The kernels of chapter 13 (`ashlar compute`).
+pub(crate) const KERNELS: &[crate::kernel::KernelInfo] = &[environment::KERNEL];
 
 /// The techniques of chapter 13, in book order.
 pub(crate) const TECHNIQUES: &[TechniqueInfo] = &[

@@ -16,11 +16,12 @@
 //! compute-write → compute-read barrier between dispatches), then one transition each to
 //! `SHADER_READ_ONLY_OPTIMAL` for the fragment shaders.
 use crate::error::{Error, Result};
+use crate::kernel::{Check, Kernel, Work};
 use crate::technique::Frame;
 use crate::vk::pipeline::DescriptorSets;
 use crate::vk::{
-    Access, Buffer, BufferDesc, Context, GpuTimer, Image, ImageDesc, MemoryLocation, Pass,
-    PassTiming, Pipeline, Sampler, SamplerDesc, Tracker,
+    Access, Buffer, BufferDesc, Context, Image, ImageDesc, MemoryLocation, Pass, PassTiming,
+    Pipeline, Sampler, SamplerDesc,
 };
 use ash::vk;
 use glam::Vec3;
@@ -85,9 +86,9 @@ impl Environment {
     /// Creates everything for an environment of `size`² faces (a power of two ≥ 16) and
     /// `bands` SH bands (1..=5); nothing is computed until [`Environment::record`] runs.
     pub fn new(ctx: &Context, size: u32, bands: u32) -> Result<Environment> {
-        if !(16..=1024).contains(&size) || !size.is_power_of_two() {
+        if !(32..=1024).contains(&size) || !size.is_power_of_two() {
             return Err(Error::Parameter(format!(
-                "environment size must be a power of two in 16..=1024, got {size}"
+                "environment size must be a power of two in 32..=1024, got {size}"
             )));
         }
         if !(1..=5).contains(&bands) {
@@ -307,44 +308,12 @@ impl Environment {
         Ok(())
     }
 
-    /// Creates the environment and computes it at once in a one-shot submission (for tests
-    /// and tools that want the maps outside a frame loop).
+    /// Creates the environment and computes it at once, through the kernel path
+    /// ([`crate::compute::KernelRunner`]: one timed submission), for tests and tools that want
+    /// the maps outside a frame loop.
     pub fn compute(ctx: &Context, size: u32, bands: u32) -> Result<Environment> {
         let mut env = Environment::new(ctx, size, bands)?;
-        // The frame machinery wants an output image; nothing writes this one.
-        let dummy = Image::new(
-            ctx,
-            ImageDesc::new_2d(
-                1,
-                1,
-                vk::Format::R8G8B8A8_UNORM,
-                vk::ImageUsageFlags::SAMPLED,
-            ),
-            "environment.no-output",
-        )?;
-        let mut timer = GpuTimer::new(ctx, "environment")?;
-        let mut tracker = Tracker::new();
-        ctx.one_shot("environment", |cmd| {
-            timer.reset(cmd);
-            let mut frame = Frame {
-                ctx,
-                cmd,
-                slot: 0,
-                time: 0.0,
-                extent: vk::Extent2D {
-                    width: 1,
-                    height: 1,
-                },
-                output: &dummy,
-                timer: &mut timer,
-                tracker: &mut tracker,
-            };
-            env.record(&mut frame)?;
-            timer.resolve(cmd);
-            Ok(())
-        })?;
-        let passes = timer.results()?;
-        env.finish(&passes)?;
+        crate::compute::KernelRunner::new(ctx, "environment")?.run(&mut env)?;
         Ok(env)
     }
 
@@ -385,6 +354,86 @@ impl Environment {
         }
         s
     }
+}
+
+/// The environment as a kernel (`ashlar compute environment`, and the set-up work of `ibl` and
+/// `sh-lighting`): its passes as [`Environment::record`] records them; after a run the SH sums
+/// and timings as [`Environment::finish`] keeps them. Its check is the projection's: see
+/// [`Environment::check_projection`].
+impl Kernel for Environment {
+    fn record(&mut self, frame: &mut Frame) -> Result<()> {
+        Environment::record(self, frame)
+    }
+    fn work(&self) -> Work {
+        Work::default()
+    }
+    fn completed(&mut self, passes: &[PassTiming]) -> Result<()> {
+        self.finish(passes)
+    }
+    fn check(&mut self) -> Result<Check> {
+        self.check_projection()
+    }
+    fn results(&self) -> serde_json::Value {
+        Environment::results(self)
+    }
+}
+
+impl Environment {
+    /// The GPU's SH coefficients against the CPU projection (`lighting::sh::project_cubemap`)
+    /// of the same sky (`lighting::env::sky`) stored as half floats — rounded to nearest or
+    /// toward zero, which Vulkan leaves to the implementation: the closer of the two, relative
+    /// to the largest coefficient (bound 1e-4: f32 sums of 6·size² terms).
+    pub fn check_projection(&self) -> Result<Check> {
+        use crate::lighting::{env, sh};
+        let size = self.size as usize;
+        let bands = self.bands as usize;
+        let project = |nearest: bool| -> Result<Vec<glam::DVec3>> {
+            let texels = env::cubemap_from_fn(size, |d| {
+                let s = env::sky(d.as_vec3());
+                let h = |v: f32| f64::from(half_round(v, nearest));
+                glam::DVec3::new(h(s.x), h(s.y), h(s.z))
+            })
+            .map_err(|e| Error::Parameter(format!("environment check: {e}")))?;
+            sh::project_cubemap(&texels, size, bands)
+                .map_err(|e| Error::Parameter(format!("environment check: {e}")))
+        };
+        let mut best = f64::INFINITY;
+        for nearest in [false, true] {
+            let cpu = project(nearest)?;
+            let scale = cpu
+                .iter()
+                .map(|c| c.abs().max_element())
+                .fold(0.0, f64::max);
+            let worst = self
+                .sh
+                .iter()
+                .zip(&cpu)
+                .map(|(g, c)| (g.as_dvec3() - *c).abs().max_element())
+                .fold(0.0, f64::max);
+            best = best.min(worst / scale.max(1e-30));
+        }
+        Ok(Check::within(
+            "max |sh_gpu − sh_cpu| / max |sh_cpu|",
+            best,
+            1e-4,
+            format!("{} coefficients, {size}² faces", self.sh.len()),
+        ))
+    }
+}
+
+/// Rounds to binary16 as an rgba16f store may (to nearest even, or toward zero: llvmpipe).
+fn half_round(x: f32, nearest: bool) -> f32 {
+    if x == 0.0 || !x.is_finite() {
+        return x;
+    }
+    let e = ((x.to_bits() >> 23) & 0xff) as i32 - 127;
+    let step = 2f32.powi(e.max(-14) - 10);
+    let q = x / step;
+    (if nearest {
+        q.round_ties_even()
+    } else {
+        q.trunc()
+    }) * step
 }
 
 /// Adds sh-project.comp's per-workgroup partial sums in increasing group order, in f64.

@@ -1,6 +1,7 @@
 //! Shared scaffolding of the techniques: the mesh pass, per-slot targets, the environment
 //! precompute of ch. 13 and the book fixtures (the torus, the knot and their cameras). Kit pieces
 //! know nothing of chapters; a chapter uses the kit and never another chapter.
+pub mod compute;
 pub mod environment;
 pub mod fixtures;
 pub mod fullscreen;

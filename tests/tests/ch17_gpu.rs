@@ -1,0 +1,256 @@
+//! Chapter 17's kernels on the device, under the validation layer: every kernel on random and
+//! adversarial inputs (all equal, sorted, reverse, N not a power of two, N = 1) against the
+//! CPU, the multi-level paths at sizes that need them, and the figures the report derives.
+use renderer::compute::{run, ComputeOptions, KernelRun};
+use renderer::techniques::find_kernel;
+use renderer::vk::{AllocatorKind, Context};
+use tests::{assert_clean, context};
+
+const ONCE: ComputeOptions = ComputeOptions {
+    repeat: 1,
+    warmup: 0,
+    peer: false,
+};
+
+fn kernel(ctx: &Context, name: &str, sets: &[(&str, String)]) -> KernelRun {
+    let info = find_kernel(name).unwrap();
+    let sets: Vec<(String, String)> = sets
+        .iter()
+        .map(|(k, v)| (k.to_string(), v.clone()))
+        .collect();
+    let r = run(ctx, info, &sets, &ONCE).unwrap_or_else(|e| panic!("{name} {sets:?}: {e}"));
+    assert_clean(ctx);
+    assert!(
+        r.check.passed,
+        "{name} {sets:?}: {} = {:e} > {:e} ({})",
+        r.check.what, r.check.error, r.check.bound, r.check.detail
+    );
+    r
+}
+
+const PATTERNS: [&str; 4] = ["random", "equal", "sorted", "reverse"];
+
+#[test]
+fn sine_is_the_books_first_kernel() {
+    let ctx = context(AllocatorKind::Gpu);
+    for n in [1u32, 1025, 5000] {
+        let r = kernel(&ctx, "sine", &[("n", n.to_string())]);
+        // 17.2 prints buf[0] = 0 and buf[1024] = sin(3.1415926) ≈ 0.
+        assert_eq!(r.results["buf[0]"].as_f64(), Some(0.0));
+        if n > 1024 {
+            assert!(r.results["buf[1024]"].as_f64().unwrap().abs() < 1e-3);
+        }
+    }
+    // A workgroup size other than the book's, through the specialization constant.
+    kernel(&ctx, "sine", &[("n", "777".into()), ("local", "64".into())]);
+}
+
+#[test]
+fn saxpy_matches_the_cpu_on_every_pattern() {
+    let ctx = context(AllocatorKind::Gpu);
+    for p in PATTERNS {
+        for n in [1u32, 1000] {
+            let r = kernel(
+                &ctx,
+                "saxpy",
+                &[
+                    ("n", n.to_string()),
+                    ("input", p.into()),
+                    ("a", "-3".into()),
+                ],
+            );
+            assert_eq!(r.work.bytes, 12.0 * f64::from(n));
+            if p == "equal" {
+                // x = y = 0.5: y = −3·0.5 + 0.5 = −1, exactly.
+                assert_eq!(r.results["y[0..4]"][0].as_f64(), Some(-1.0));
+            }
+        }
+    }
+}
+
+#[test]
+fn sgemm_variants_match_the_cpu_sgemm_and_the_books_test() {
+    let ctx = context(AllocatorKind::Gpu);
+    for variant in ["naive", "tiled", "blocked", "blocked-shared"] {
+        // 48 and 80: not multiples of the 64×64 blocks; 128: two blocks a side.
+        for n in [16u32, 48, 80, 128] {
+            let r = kernel(
+                &ctx,
+                "sgemm",
+                &[("n", n.to_string()), ("variant", variant.into())],
+            );
+            assert_eq!(r.work.flops, 2.0 * f64::from(n).powi(3));
+        }
+        // The book's host test: A = 2I, b[k] = i + j, so c[k] = 2(i + j) (exactly).
+        let r = kernel(
+            &ctx,
+            "sgemm",
+            &[
+                ("n", "64".into()),
+                ("variant", variant.into()),
+                ("input", "book".into()),
+            ],
+        );
+        assert_eq!(r.results["c[N-1][N-1]"].as_f64(), Some(2.0 * 126.0));
+        assert_eq!(r.results["c[0][0]"].as_f64(), Some(0.0));
+    }
+}
+
+#[test]
+fn reductions_match_the_cpu_in_both_trees() {
+    let ctx = context(AllocatorKind::Gpu);
+    let mut modes = vec!["tree"];
+    if ctx.subgroup().compute_arithmetic() {
+        modes.push("subgroup");
+    } else {
+        eprintln!("no subgroup arithmetic in compute: the shared-memory tree only");
+    }
+    for mode in modes {
+        for op in ["sum", "min", "max"] {
+            for p in PATTERNS {
+                // 1, a non-power of two in one workgroup, and 5000 (two levels).
+                for n in [1u32, 1000, 5000] {
+                    let r = kernel(
+                        &ctx,
+                        "reduce",
+                        &[
+                            ("n", n.to_string()),
+                            ("op", op.into()),
+                            ("mode", mode.into()),
+                            ("input", p.into()),
+                        ],
+                    );
+                    let v = r.results["value"].as_f64().unwrap();
+                    match (p, op) {
+                        // Sums of 0.5 are exact in fp32 at these sizes.
+                        ("equal", "sum") => assert_eq!(v, 0.5 * f64::from(n)),
+                        ("equal", _) => assert_eq!(v, 0.5),
+                        ("sorted" | "reverse", "min") => assert_eq!(v, -1.0),
+                        ("sorted" | "reverse", "max") if n > 1 => assert_eq!(v, 1.0),
+                        _ => {}
+                    }
+                }
+            }
+        }
+    }
+    // Three levels: 2048² > 4.2M > 2048.
+    let r = kernel(&ctx, "reduce", &[("n", "4200000".into())]);
+    assert_eq!(r.results["levels"].as_u64(), Some(3));
+}
+
+#[test]
+fn scans_match_the_cpu_at_every_level() {
+    let ctx = context(AllocatorKind::Gpu);
+    for kind in ["exclusive", "inclusive"] {
+        for p in PATTERNS {
+            for n in [1u32, 511, 512, 513, 5000] {
+                let r = kernel(
+                    &ctx,
+                    "scan",
+                    &[
+                        ("n", n.to_string()),
+                        ("kind", kind.into()),
+                        ("input", p.into()),
+                    ],
+                );
+                if p == "equal" {
+                    // Every key 512: out[n − 1] = 512·(n − 1), or 512·n inclusive.
+                    let last = 512 * u64::from(if kind == "inclusive" { n } else { n - 1 });
+                    assert_eq!(r.results["out[n-1]"].as_u64(), Some(last));
+                }
+            }
+        }
+    }
+    // Three levels (512² < 300000), inclusive.
+    let r = kernel(
+        &ctx,
+        "scan",
+        &[("n", "300000".into()), ("kind", "inclusive".into())],
+    );
+    assert_eq!(r.results["levels"].as_u64(), Some(3));
+}
+
+#[test]
+fn histograms_match_the_cpu_count() {
+    let ctx = context(AllocatorKind::Gpu);
+    for mode in ["shared", "global"] {
+        for p in PATTERNS {
+            for (n, bins) in [(1u32, 1u32), (10_000, 256), (70_001, 4096), (3000, 7)] {
+                kernel(
+                    &ctx,
+                    "histogram",
+                    &[
+                        ("n", n.to_string()),
+                        ("bins", bins.to_string()),
+                        ("mode", mode.into()),
+                        ("input", p.into()),
+                    ],
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn bitonic_sort_matches_the_cpu_sort() {
+    let ctx = context(AllocatorKind::Gpu);
+    for p in PATTERNS {
+        // 1, inside one block, one block exactly, and 3000 (padded to 4096: global steps).
+        for n in [1u32, 300, 512, 3000] {
+            let r = kernel(&ctx, "sort", &[("n", n.to_string()), ("input", p.into())]);
+            let padded = r.results["padded"].as_u64().unwrap();
+            assert!(padded >= 512 && padded.is_power_of_two() && padded >= u64::from(n));
+        }
+    }
+}
+
+#[test]
+fn the_environment_precomputation_runs_as_a_kernel_with_timed_passes() {
+    let ctx = context(AllocatorKind::Gpu);
+    let r = kernel(&ctx, "environment", &[("env-size", "32".into())]);
+    let names: Vec<&str> = r.passes.iter().map(|p| p.name.as_str()).collect();
+    for pass in [
+        "env.sky",
+        "env.irradiance",
+        "env.sh-project",
+        "env.prefilter",
+    ] {
+        assert!(names.contains(&pass), "{names:?}");
+    }
+    assert!(r.passes.iter().all(|p| p.median_ms >= 0.0));
+    assert!(r.median_ms > 0.0);
+}
+
+#[test]
+fn the_report_has_medians_peers_and_json() {
+    let ctx = context(AllocatorKind::Gpu);
+    let info = find_kernel("sgemm").unwrap();
+    let sets = vec![("n".to_string(), "64".to_string())];
+    let opts = ComputeOptions {
+        repeat: 3,
+        warmup: 1,
+        peer: true,
+    };
+    let r = run(&ctx, info, &sets, &opts).unwrap();
+    assert_clean(&ctx);
+    assert_eq!(r.runs_ms.len(), 3);
+    let peer = r.peer.as_ref().expect("sgemm has a CPU peer");
+    assert_eq!(peer.runs_ms.len(), 3);
+    assert!(peer.name.contains("matrixmultiply"));
+    let j = r.json();
+    assert_eq!(j["kernel"], "sgemm");
+    assert_eq!(j["params"]["variant"], "blocked");
+    assert_eq!(j["check"]["passed"], true);
+    // GFLOP/s is 2N³ over the median of the timed passes (readback excluded).
+    let timed: f64 = r
+        .passes
+        .iter()
+        .filter(|p| p.timed)
+        .map(|p| p.name.as_str())
+        .map(|n| if n == "sgemm-blocked" { 1.0 } else { 0.0 })
+        .sum();
+    assert_eq!(timed, 1.0, "{:?}", r.passes);
+    let g = j["gflops"].as_f64().unwrap();
+    assert!((g - 2.0 * 64f64.powi(3) / (r.median_ms * 1e6)).abs() <= 1e-9 * g.max(1.0));
+    assert!(r.text().contains("GFLOP/s") && r.text().contains("passed"));
+}
