@@ -4,7 +4,7 @@
 use renderer::compute::{run, ComputeOptions, KernelRun};
 use renderer::techniques::find_kernel;
 use renderer::vk::{AllocatorKind, Context};
-use tests::{assert_clean, context};
+use tests::{assert_clean, context, rgba8};
 
 const ONCE: ComputeOptions = ComputeOptions {
     repeat: 1,
@@ -253,4 +253,136 @@ fn the_report_has_medians_peers_and_json() {
     let g = j["gflops"].as_f64().unwrap();
     assert!((g - 2.0 * 64f64.powi(3) / (r.median_ms * 1e6)).abs() <= 1e-9 * g.max(1.0));
     assert!(r.text().contains("GFLOP/s") && r.text().contains("passed"));
+}
+
+/// 17.5 on the CPU: the book's rule restores the whole old position, so an axis tested after a
+/// reflecting one sees the old coordinate.
+#[test]
+fn the_interop_rule_is_the_books() {
+    use glam::Vec3;
+    use renderer::techniques::ch17::interop_step;
+    // Free flight: x + dt·v, v + dt·(0, −0.07, 0).
+    let (p, v) = interop_step(Vec3::ZERO, Vec3::new(0.1, 0.0, 0.0), 0.5);
+    assert_eq!(p, Vec3::new(0.05, 0.0, 0.0));
+    assert_eq!(v, Vec3::new(0.1, -0.035, 0.0));
+    // x leaves the box: the old position comes back, vx flips, everything damps by 0.7.
+    let (p, v) = interop_step(Vec3::new(0.69, 0.0, 0.0), Vec3::new(0.1, 0.0, 0.0), 0.5);
+    assert_eq!(p, Vec3::new(0.69, 0.0, 0.0));
+    assert!((v - Vec3::new(-0.07, -0.0245, 0.0)).length() < 1e-7, "{v}");
+    // x and y both leave: after x restores the old position, y is tested at the old y (inside),
+    // so only vx flips — the book's quirk.
+    let (p, v) = interop_step(Vec3::new(0.69, -0.69, 0.0), Vec3::new(0.1, -0.1, 0.0), 0.5);
+    assert_eq!(p, Vec3::new(0.69, -0.69, 0.0));
+    assert!(v.x < 0.0 && v.y < 0.0, "{v}");
+}
+
+/// 17.5: the compute pass animating the vertex buffer in place agrees with the CPU step,
+/// frame by frame, over 100 frames (12 steps a frame, 20 simulated seconds: floor, walls and
+/// damping all happen), under synchronization validation.
+#[test]
+fn interop_particles_match_the_cpu_over_100_frames() {
+    use renderer::techniques::ch17::{interop_frames, interop_initial, interop_step, INTEROP_DT};
+    let ctx = context(AllocatorKind::Gpu);
+    let n = 2048;
+    let frames = interop_frames(&ctx, n, 100, 12).unwrap();
+    assert_clean(&ctx);
+    let (mut pos, mut vel) = interop_initial(n);
+    let (mut worst, mut bounced) = (0.0f32, 0usize);
+    for (f, (gp, gv)) in frames.iter().enumerate() {
+        for _ in 0..12 {
+            for (p, v) in pos.iter_mut().zip(vel.iter_mut()) {
+                let (np, nv) = interop_step(*p, *v, INTEROP_DT);
+                bounced += usize::from(np == *p);
+                (*p, *v) = (np, nv);
+            }
+        }
+        for i in 0..n as usize {
+            worst = worst
+                .max(gp[i].distance(pos[i]))
+                .max(gv[i].distance(vel[i]));
+        }
+        assert!(worst <= 1e-6, "frame {}: worst {worst}", f + 1);
+    }
+    assert!(bounced > 1000, "only {bounced} reflections in 1200 steps");
+    assert!(
+        pos.iter().all(|p| p.abs().max_element() < 0.7),
+        "every particle inside the box"
+    );
+    eprintln!("interop: 100 frames, {bounced} reflections, worst difference {worst:e}");
+}
+
+/// The draw reads what the compute pass wrote in the same frame: after 100 frames through the
+/// frame loop, the lit pixels are where the CPU's particles project.
+#[test]
+fn the_interop_draw_shows_the_simulated_particles() {
+    use renderer::techniques::ch17::{interop_mvp, interop_simulate_cpu, interop_steps_at};
+    let ctx = context(AllocatorKind::Gpu);
+    let (size, n) = (128u32, 2048u32);
+    let mut fl = tests::frame_loop_with(
+        &ctx,
+        "particles-compute-interop",
+        &[("count", "2048")],
+        size,
+        false,
+    );
+    let times: Vec<f32> = (1..=100).map(|k| k as f32 * 0.02).collect();
+    for t in &times {
+        fl.submit(*t).unwrap();
+    }
+    let last = fl.finish().unwrap().pop().unwrap();
+    drop(fl);
+    assert_clean(&ctx);
+    let t = *times.last().unwrap();
+    let img = rgba8(last.image.unwrap().into_pixels().unwrap());
+    let (pos, _) = interop_simulate_cpu(n, interop_steps_at(t, 10.0).unwrap());
+    let mvp = interop_mvp(1.0, t);
+    let lit = |x: i64, y: i64| {
+        (0..size as i64).contains(&x)
+            && (0..size as i64).contains(&y)
+            && img.get_pixel(x as u32, y as u32)[0] > 60
+    };
+    let mut marks = vec![false; (size * size) as usize];
+    let (mut inside, mut hit) = (0, 0);
+    for p in &pos {
+        let c = mvp * p.extend(1.0);
+        let (x, y) = (
+            ((c.x / c.w + 1.0) * 0.5 * size as f32).floor() as i64,
+            ((c.y / c.w + 1.0) * 0.5 * size as f32).floor() as i64,
+        );
+        if !(0..size as i64).contains(&x) || !(0..size as i64).contains(&y) {
+            continue;
+        }
+        inside += 1;
+        marks[(y as u32 * size + x as u32) as usize] = true;
+        if (-1..=1).any(|dy| (-1..=1).any(|dx| lit(x + dx, y + dy))) {
+            hit += 1;
+        }
+    }
+    assert!(inside > n as usize / 2, "{inside} particles in view");
+    assert!(
+        hit as f64 >= 0.99 * inside as f64,
+        "{hit} of {inside} drawn"
+    );
+    let (mut lit_px, mut explained) = (0, 0);
+    for y in 0..size as i64 {
+        for x in 0..size as i64 {
+            if lit(x, y) {
+                lit_px += 1;
+                let near = (-1..=1).any(|dy| {
+                    (-1..=1).any(|dx| {
+                        let (u, v) = (x + dx, y + dy);
+                        (0..size as i64).contains(&u)
+                            && (0..size as i64).contains(&v)
+                            && marks[(v as u32 * size + u as u32) as usize]
+                    })
+                });
+                explained += usize::from(near);
+            }
+        }
+    }
+    assert!(lit_px > 100, "{lit_px} lit pixels");
+    assert!(
+        explained as f64 >= 0.99 * lit_px as f64,
+        "{explained} of {lit_px} lit pixels are near a CPU particle"
+    );
 }

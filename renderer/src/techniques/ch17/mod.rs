@@ -27,7 +27,7 @@
 //! Every kernel checks its results against an independent CPU computation
 //! ([`crate::gpgpu`]) and reports GFLOP/s or GB/s from its passes' timestamps.
 mod histogram;
-// mod particles_interop;
+mod particles_interop;
 mod reduce;
 mod saxpy;
 mod scan;
@@ -35,7 +35,10 @@ mod sgemm;
 mod sine;
 mod sort;
 
-// pub use particles_interop::{interop_initial, interop_step, INTEROP_PARTICLES};
+pub use particles_interop::{
+    interop_frames, interop_initial, interop_mvp, interop_simulate_cpu, interop_step,
+    interop_steps_at, INTEROP_DT, INTEROP_PARTICLES,
+};
 
 use crate::kernel::KernelInfo;
 use crate::technique::TechniqueInfo;
@@ -57,4 +60,4 @@ pub(crate) const KERNELS: &[KernelInfo] = &[
 ];
 
 /// The techniques of chapter 17.
-pub(crate) const TECHNIQUES: &[TechniqueInfo] = &[];
+pub(crate) const TECHNIQUES: &[TechniqueInfo] = &[particles_interop::INFO];
