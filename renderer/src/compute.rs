@@ -158,10 +158,10 @@ impl KernelRun {
         let rates = |ms: f64| {
             let mut r = vec![String::new()];
             if let Some(g) = giga_rate(self.work.flops, ms) {
-                r.push(format!("{g:.2} GFLOP/s"));
+                r.push(format!("{g:.3} GFLOP/s"));
             }
             if let Some(g) = giga_rate(self.work.bytes, ms) {
-                r.push(format!("{g:.2} GB/s"));
+                r.push(format!("{g:.3} GB/s"));
             }
             r.join("; ")
         };
