@@ -71,8 +71,14 @@ fn saxpy_matches_the_cpu_on_every_pattern() {
 #[test]
 fn sgemm_variants_match_the_cpu_sgemm_and_the_books_test() {
     let ctx = context(AllocatorKind::Gpu);
-    for variant in ["naive", "tiled", "blocked", "blocked-shared"] {
-        // 48 and 80: not multiples of the 64×64 blocks; 128: two blocks a side.
+    for variant in [
+        "naive",
+        "tiled",
+        "blocked",
+        "blocked-shared",
+        "blocked-image",
+    ] {
+        // 48 and 80: not multiples of the 64×64 (128×128) blocks; 128: two blocks a side.
         for n in [16u32, 48, 80, 128] {
             let r = kernel(
                 &ctx,

@@ -3,7 +3,10 @@
 //! book's 16×16 tiles through shared memory, (17.2)), `blocked` (each invocation an 8×8 block
 //! of C in registers, vec4 loads, the reuse between invocations left to the caches) and
 //! `blocked-shared` (4×4 an invocation, a workgroup's 64×64 block staged through shared
-//! memory, the layout a discrete GPU's shared memory favours). The result is checked
+//! memory, the layout a discrete GPU's shared memory favours) and `blocked-image` (16×16 an
+//! invocation, A and B read through the texture path as RGBA32F images: lavapipe's
+//! storage-buffer loads go a lane at a time, its image fetches are vector gathers, 6× faster
+//! here). The result is checked
 //! against the CPU SGEMM of the `matrixmultiply` crate, which is also timed after every GPU
 //! run as the peer: on lavapipe both run on the same cores, so the ratio compares llvmpipe's
 //! code generation with a hand-tuned CPU kernel.
@@ -26,8 +29,17 @@ use crate::gpgpu::{floats, Pattern};
 use crate::kernel::{Check, Kernel, KernelInfo, KernelSetup, PeerRun, Work};
 use crate::technique::{Frame, ParamKind, ParamSpec};
 use crate::techniques::kit::compute::{assume_uploaded, groups, storage, upload, HostCopy};
+use crate::techniques::kit::nearest_sampler;
+use crate::texture::Texture;
 use crate::vk::pipeline::DescriptorSets;
-use crate::vk::{Access, Buffer, Pass, Pipeline};
+use crate::vk::{vk, Access, Buffer, Image, ImageDesc, Pass, Pipeline, Sampler};
+
+/// blocked-image's block of C an invocation: (rows, vec4 columns), its specialization
+/// constants: 16×16, so an 8×8 workgroup covers 128×128 (the best of 4–32 rows and 4–32
+/// columns measured on lavapipe, where the fetches, not the spilled accumulators, cost most).
+const IMAGE_BLOCK: (u32, u32) = (16, 4);
+// A square block of 4Q columns and R rows: one workgroup count serves both axes.
+const _: () = assert!(IMAGE_BLOCK.0 == 4 * IMAGE_BLOCK.1);
 
 /// Largest N (three 64 MiB matrices).
 pub const MAX_N: i64 = 4096;
@@ -41,9 +53,9 @@ const PARAMS: &[ParamSpec] = &[
     },
     ParamSpec {
         name: "variant",
-        kind: ParamKind::Choice(&["naive", "tiled", "blocked", "blocked-shared"]),
+        kind: ParamKind::Choice(&["naive", "tiled", "blocked", "blocked-shared", "blocked-image"]),
         default: "blocked",
-        help: "naive (one element an invocation), tiled (the book's 16×16 shared tiles), blocked (8×8 an invocation in registers, vec4 loads), blocked-shared (4×4 an invocation, 64×64 staged in shared memory)",
+        help: "naive (one element an invocation), tiled (the book's 16×16 shared tiles), blocked (8×8 an invocation in registers, vec4 loads), blocked-shared (4×4 an invocation, 64×64 staged in shared memory), blocked-image (16×16 an invocation, A and B read as RGBA32F images by texelFetch)",
     },
     ParamSpec {
         name: "input",
@@ -53,11 +65,25 @@ const PARAMS: &[ParamSpec] = &[
     },
 ];
 
+/// A and B: storage buffers, or (blocked-image) sampled RGBA32F images N/4 × N.
+enum Inputs {
+    Buffers {
+        a: Buffer,
+        b: Buffer,
+    },
+    Images {
+        a: Image,
+        b: Image,
+        /// Kept alive for the descriptors.
+        #[allow(dead_code)]
+        sampler: Sampler,
+    },
+}
+
 struct Sgemm {
     pipeline: Pipeline,
     sets: DescriptorSets,
-    a: Buffer,
-    b: Buffer,
+    inputs: Inputs,
     c: Buffer,
     host: HostCopy,
     n: u32,
@@ -94,29 +120,61 @@ fn create(setup: &KernelSetup) -> Result<Box<dyn Kernel>> {
         "naive" => ("ch17/sgemm-naive.comp", 16),
         "tiled" => ("ch17/sgemm-tiled.comp", 16),
         "blocked-shared" => ("ch17/sgemm-blocked-shared.comp", 64),
+        "blocked-image" => (
+            "ch17/sgemm-blocked-image.comp",
+            u64::from(8 * IMAGE_BLOCK.0),
+        ),
         _ => ("ch17/sgemm-blocked.comp", 64),
     };
     let name = format!("sgemm-{variant}");
-    let pipeline = Pipeline::compute(ctx, &name, shader)?;
+    let pipeline = if variant == "blocked-image" {
+        let (r, q) = IMAGE_BLOCK;
+        Pipeline::compute_specialized(ctx, &name, shader, &[(0, r), (1, q)])?
+    } else {
+        Pipeline::compute(ctx, &name, shader)?
+    };
     let sets = pipeline
         .layout
         .allocate_sets(0, 1, &format!("{name}.set0"))?;
     let bytes = nn as u64 * 4;
-    let a = upload(ctx, "sgemm.a", &av)?;
-    let b = upload(ctx, "sgemm.b", &bv)?;
     let c = storage(ctx, "sgemm.c", bytes)?;
-    for (i, buf) in [&a, &b, &c].into_iter().enumerate() {
-        pipeline
-            .layout
-            .write_buffer(sets.first()?, 0, i as u32, buf)?;
-    }
+    let inputs = if variant == "blocked-image" {
+        let image = |name: &str, m: &[f32]| {
+            let desc = ImageDesc::new_2d(
+                n / 4,
+                n,
+                vk::Format::R32G32B32A32_SFLOAT,
+                vk::ImageUsageFlags::SAMPLED,
+            );
+            Texture::from_texels(ctx, desc, bytemuck::cast_slice(m), name).map(|t| t.image)
+        };
+        let (a, b) = (image("sgemm.a", &av)?, image("sgemm.b", &bv)?);
+        let sampler = nearest_sampler(ctx, "sgemm.nearest")?;
+        for (i, img) in [&a, &b].into_iter().enumerate() {
+            pipeline.layout.write_image(
+                sets.first()?,
+                0,
+                i as u32,
+                img.view(),
+                Some(&sampler),
+                vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
+            )?;
+        }
+        Inputs::Images { a, b, sampler }
+    } else {
+        let a = upload(ctx, "sgemm.a", &av)?;
+        let b = upload(ctx, "sgemm.b", &bv)?;
+        pipeline.layout.write_buffer(sets.first()?, 0, 0, &a)?;
+        pipeline.layout.write_buffer(sets.first()?, 0, 1, &b)?;
+        Inputs::Buffers { a, b }
+    };
+    pipeline.layout.write_buffer(sets.first()?, 0, 2, &c)?;
     let g = groups(ctx, "sgemm", n.into(), per_group, 0)?;
     Ok(Box::new(Sgemm {
         host: HostCopy::new(ctx, "sgemm.c", bytes)?,
         pipeline,
         sets,
-        a,
-        b,
+        inputs,
         c,
         n,
         variant,
@@ -131,14 +189,30 @@ fn create(setup: &KernelSetup) -> Result<Box<dyn Kernel>> {
 
 impl Kernel for Sgemm {
     fn record(&mut self, frame: &mut Frame) -> Result<()> {
-        assume_uploaded(frame, &[&self.a, &self.b], &mut self.uploaded);
         let name = format!("sgemm-{}", self.variant);
-        frame.begin(
-            Pass::new(&name)
-                .buffer(&self.a, Access::ComputeShaderRead)
-                .buffer(&self.b, Access::ComputeShaderRead)
-                .buffer(&self.c, Access::ComputeShaderWrite),
-        )?;
+        let pass = match &self.inputs {
+            Inputs::Buffers { a, b } => {
+                assume_uploaded(frame, &[a, b], &mut self.uploaded);
+                Pass::new(&name)
+                    .buffer(a, Access::ComputeShaderRead)
+                    .buffer(b, Access::ComputeShaderRead)
+            }
+            Inputs::Images { a, b, .. } => {
+                if !self.uploaded {
+                    // Texture::from_texels leaves them shader-readable, its barrier done.
+                    for img in [a, b] {
+                        frame
+                            .tracker()
+                            .assume_image(img, Access::FragmentShaderRead);
+                    }
+                    self.uploaded = true;
+                }
+                Pass::new(&name)
+                    .image(a, Access::ComputeShaderRead)
+                    .image(b, Access::ComputeShaderRead)
+            }
+        };
+        frame.begin(pass.buffer(&self.c, Access::ComputeShaderWrite))?;
         self.pipeline.bind(frame.cmd, &self.sets.sets);
         self.pipeline.push(frame.cmd, &self.n)?;
         // SAFETY: recording outside a render pass; the set's buffers live as long as self.
