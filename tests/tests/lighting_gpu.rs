@@ -100,23 +100,6 @@ fn every_model_on_the_gpu_equals_its_rust_twin() {
     assert!(failures.is_empty(), "{}", failures.join("; "));
 }
 
-/// Rounds to binary16, as an rgba16f image store does: Vulkan leaves the rounding of
-/// float-to-half conversions to the implementation (to nearest even, or toward zero; llvmpipe
-/// truncates), so the test accepts either.
-fn to_half(x: f32, nearest: bool) -> f32 {
-    if x == 0.0 || !x.is_finite() {
-        return x;
-    }
-    let e = ((x.to_bits() >> 23) & 0xff) as i32 - 127;
-    let step = 2f32.powi(e.max(-14) - 10);
-    let q = x / step;
-    (if nearest {
-        q.round_ties_even()
-    } else {
-        q.trunc()
-    }) * step
-}
-
 #[test]
 fn gpu_sh_projection_equals_the_cpu_projection_of_the_same_sky() {
     let ctx = context(AllocatorKind::Gpu);
@@ -128,7 +111,7 @@ fn gpu_sh_projection_equals_the_cpu_projection_of_the_same_sky() {
     let project = |nearest: bool| -> (Vec<DVec3>, Vec<DVec3>) {
         let texels: Vec<DVec3> = cubemap_from_fn(size as usize, |d| {
             let s = sky(d.as_vec3());
-            let h = |v: f32| to_half(v, nearest) as f64;
+            let h = |v: f32| renderer::gpgpu::half_round(v, nearest) as f64;
             DVec3::new(h(s.x), h(s.y), h(s.z))
         })
         .unwrap();

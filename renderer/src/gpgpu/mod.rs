@@ -30,6 +30,23 @@ pub fn gamma(k: u64) -> f64 {
     }
 }
 
+/// Rounds to binary16 as an rgba16f image store may: Vulkan leaves the rounding of
+/// float-to-half conversions to the implementation (to nearest even, or toward zero, as
+/// llvmpipe does), so checks of half-float results accept either.
+pub fn half_round(x: f32, nearest: bool) -> f32 {
+    if x == 0.0 || !x.is_finite() {
+        return x;
+    }
+    let e = ((x.to_bits() >> 23) & 0xff) as i32 - 127;
+    let step = 2f32.powi(e.max(-14) - 10);
+    let q = x / step;
+    (if nearest {
+        q.round_ties_even()
+    } else {
+        q.trunc()
+    }) * step
+}
+
 /// The input a kernel runs on: seeded random, or one of the adversarial orders.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Pattern {
@@ -163,6 +180,21 @@ mod tests {
         assert!((gamma(1) / U32 - 1.0).abs() < 1e-6);
         assert!((gamma(1024) / (1024.0 * U32) - 1.0).abs() < 1e-4);
         assert_eq!(gamma(1 << 25), f64::INFINITY);
+    }
+
+    #[test]
+    fn half_rounding_keeps_11_significant_bits() {
+        // 1 + 2⁻¹¹ is halfway between two halves: to even gives 1, truncation gives 1.
+        assert_eq!(half_round(1.0 + 2f32.powi(-11), true), 1.0);
+        assert_eq!(
+            half_round(1.0 + 3.0 * 2f32.powi(-11), true),
+            1.0 + 2f32.powi(-9)
+        );
+        assert_eq!(
+            half_round(1.0 + 3.0 * 2f32.powi(-11), false),
+            1.0 + 2f32.powi(-10)
+        );
+        assert_eq!(half_round(-0.0, true), -0.0);
     }
 
     #[test]

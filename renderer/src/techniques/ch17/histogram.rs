@@ -13,7 +13,9 @@ use crate::error::{Error, Result};
 use crate::gpgpu::{histogram_reference, keys, Pattern, PATTERNS};
 use crate::kernel::{Check, Kernel, KernelInfo, KernelSetup, Work};
 use crate::technique::{Frame, ParamKind, ParamSpec};
-use crate::techniques::kit::compute::{assume_uploaded, groups, storage, upload, HostCopy};
+use crate::techniques::kit::compute::{
+    assume_uploaded, dispatch, groups, storage, upload, HostCopy,
+};
 use crate::vk::pipeline::DescriptorSets;
 use crate::vk::{Access, Buffer, Pass, Pipeline};
 
@@ -122,15 +124,13 @@ impl Kernel for Histogram {
                 .buffer(&self.keys, Access::ComputeShaderRead)
                 .buffer(&self.hist, Access::ComputeShaderWrite),
         )?;
-        self.pipeline.bind(frame.cmd, &self.sets.sets);
-        self.pipeline.push(frame.cmd, &(self.xs.len() as u32))?;
-        // SAFETY: as above; the set's buffers live as long as self.
-        unsafe {
-            frame
-                .ctx
-                .device()
-                .cmd_dispatch(frame.cmd, self.groups, 1, 1)
-        };
+        dispatch(
+            frame,
+            &self.pipeline,
+            &self.sets.sets,
+            &(self.xs.len() as u32),
+            [self.groups, 1, 1],
+        )?;
         frame.end_pass();
         self.host.record(frame, &self.hist, bytes)
     }

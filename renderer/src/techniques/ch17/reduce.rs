@@ -19,7 +19,9 @@ use crate::error::{Error, Result};
 use crate::gpgpu::{floats, gamma, reduce_reference, Pattern, ReduceOp, PATTERNS};
 use crate::kernel::{Check, Kernel, KernelInfo, KernelSetup, Work};
 use crate::technique::{Frame, ParamKind, ParamSpec};
-use crate::techniques::kit::compute::{assume_uploaded, groups, storage, upload, HostCopy};
+use crate::techniques::kit::compute::{
+    assume_uploaded, dispatch, groups, storage, upload, HostCopy,
+};
 use crate::vk::pipeline::DescriptorSets;
 use crate::vk::{Access, Buffer, Pass, Pipeline};
 
@@ -173,15 +175,13 @@ impl Kernel for Reduce {
                     .buffer(src, Access::ComputeShaderRead)
                     .buffer(&level.out, Access::ComputeShaderWrite),
             )?;
-            self.pipeline.bind(frame.cmd, &[self.sets.sets[level.set]]);
-            self.pipeline.push(frame.cmd, &level.n)?;
-            // SAFETY: recording outside a render pass; the sets' buffers live as long as self.
-            unsafe {
-                frame
-                    .ctx
-                    .device()
-                    .cmd_dispatch(frame.cmd, level.groups, 1, 1)
-            };
+            dispatch(
+                frame,
+                &self.pipeline,
+                &[self.sets.sets[level.set]],
+                &level.n,
+                [level.groups, 1, 1],
+            )?;
             frame.end_pass();
         }
         let last = self.levels.last().map_or(&self.input, |l| &l.out);

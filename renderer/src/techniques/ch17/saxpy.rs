@@ -10,7 +10,9 @@ use crate::error::Result;
 use crate::gpgpu::{floats, Pattern, PATTERNS};
 use crate::kernel::{Check, Kernel, KernelInfo, KernelSetup, Work};
 use crate::technique::{Frame, ParamKind, ParamSpec};
-use crate::techniques::kit::compute::{assume_uploaded, groups, storage, upload, HostCopy};
+use crate::techniques::kit::compute::{
+    assume_uploaded, dispatch, groups, storage, upload, HostCopy,
+};
 use crate::vk::pipeline::DescriptorSets;
 use crate::vk::{Access, Buffer, Pass, Pipeline};
 use ash::vk;
@@ -116,15 +118,13 @@ impl Kernel for Saxpy {
                 .buffer(&self.x, Access::ComputeShaderRead)
                 .buffer(&self.y, Access::ComputeShaderWrite),
         )?;
-        self.pipeline.bind(frame.cmd, &self.sets.sets);
-        self.pipeline.push(frame.cmd, &self.push)?;
-        // SAFETY: as above; the set's buffers live as long as self.
-        unsafe {
-            frame
-                .ctx
-                .device()
-                .cmd_dispatch(frame.cmd, self.groups, 1, 1)
-        };
+        dispatch(
+            frame,
+            &self.pipeline,
+            &self.sets.sets,
+            &self.push,
+            [self.groups, 1, 1],
+        )?;
         frame.end_pass();
         self.host.record(frame, &self.y, bytes)
     }

@@ -13,7 +13,9 @@ use crate::error::Result;
 use crate::gpgpu::{keys, scan_reference, Pattern, PATTERNS};
 use crate::kernel::{Check, Kernel, KernelInfo, KernelSetup, Work};
 use crate::technique::{Frame, ParamKind, ParamSpec};
-use crate::techniques::kit::compute::{assume_uploaded, groups, storage, upload, HostCopy};
+use crate::techniques::kit::compute::{
+    assume_uploaded, dispatch, groups, storage, upload, HostCopy,
+};
 use crate::vk::pipeline::DescriptorSets;
 use crate::vk::{Access, Buffer, Pass, Pipeline};
 use ash::vk;
@@ -164,22 +166,24 @@ impl Kernel for Scan {
             )
         };
         frame.end_pass();
-        let device = frame.ctx.device().clone();
         for (i, level) in self.levels.iter().enumerate() {
             frame.begin(
                 Pass::new(&self.names[i].0)
                     .buffer(self.data(i), Access::ComputeShaderWrite)
                     .buffer(&level.sums, Access::ComputeShaderWrite),
             )?;
-            self.block.bind(frame.cmd, &[self.block_sets.sets[i]]);
             let push = BlockPush {
                 n: level.n,
                 // Upper levels scan block totals: always exclusive.
                 inclusive: u32::from(self.inclusive && i == 0),
             };
-            self.block.push(frame.cmd, &push)?;
-            // SAFETY: as above; the sets' buffers live as long as self.
-            unsafe { device.cmd_dispatch(frame.cmd, level.groups, 1, 1) };
+            dispatch(
+                frame,
+                &self.block,
+                &[self.block_sets.sets[i]],
+                &push,
+                [level.groups, 1, 1],
+            )?;
             frame.end_pass();
         }
         // The top level is one block: its data is complete. Add back downwards.
@@ -190,10 +194,13 @@ impl Kernel for Scan {
                     .buffer(self.data(i), Access::ComputeShaderWrite)
                     .buffer(&level.sums, Access::ComputeShaderRead),
             )?;
-            self.add.bind(frame.cmd, &[self.add_sets.sets[i]]);
-            self.add.push(frame.cmd, &level.n)?;
-            // SAFETY: as above.
-            unsafe { device.cmd_dispatch(frame.cmd, level.groups, 1, 1) };
+            dispatch(
+                frame,
+                &self.add,
+                &[self.add_sets.sets[i]],
+                &level.n,
+                [level.groups, 1, 1],
+            )?;
             frame.end_pass();
         }
         self.host.record(frame, &self.data, bytes)

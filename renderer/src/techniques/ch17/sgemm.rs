@@ -28,7 +28,9 @@ use crate::gpgpu::linalg::{
 use crate::gpgpu::{floats, Pattern};
 use crate::kernel::{Check, Kernel, KernelInfo, KernelSetup, PeerRun, Work};
 use crate::technique::{Frame, ParamKind, ParamSpec};
-use crate::techniques::kit::compute::{assume_uploaded, groups, storage, upload, HostCopy};
+use crate::techniques::kit::compute::{
+    assume_uploaded, dispatch, groups, storage, upload, HostCopy,
+};
 use crate::techniques::kit::nearest_sampler;
 use crate::texture::Texture;
 use crate::vk::pipeline::DescriptorSets;
@@ -213,15 +215,13 @@ impl Kernel for Sgemm {
             }
         };
         frame.begin(pass.buffer(&self.c, Access::ComputeShaderWrite))?;
-        self.pipeline.bind(frame.cmd, &self.sets.sets);
-        self.pipeline.push(frame.cmd, &self.n)?;
-        // SAFETY: recording outside a render pass; the set's buffers live as long as self.
-        unsafe {
-            frame
-                .ctx
-                .device()
-                .cmd_dispatch(frame.cmd, self.groups, self.groups, 1)
-        };
+        dispatch(
+            frame,
+            &self.pipeline,
+            &self.sets.sets,
+            &self.n,
+            [self.groups, self.groups, 1],
+        )?;
         frame.end_pass();
         self.host.record(frame, &self.c, self.c.size())
     }

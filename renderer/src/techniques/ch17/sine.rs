@@ -17,7 +17,7 @@ use crate::error::Result;
 use crate::gpgpu::{sine_reference, U32};
 use crate::kernel::{Check, Kernel, KernelInfo, KernelSetup, Work};
 use crate::technique::{Frame, ParamKind, ParamSpec};
-use crate::techniques::kit::compute::{check_local, groups, storage, HostCopy};
+use crate::techniques::kit::compute::{check_local, dispatch, groups, storage, HostCopy};
 use crate::vk::pipeline::DescriptorSets;
 use crate::vk::{Access, Buffer, Pass, Pipeline};
 
@@ -73,15 +73,13 @@ fn create(setup: &KernelSetup) -> Result<Box<dyn Kernel>> {
 impl Kernel for Sine {
     fn record(&mut self, frame: &mut Frame) -> Result<()> {
         frame.begin(Pass::new("sine").buffer(&self.out, Access::ComputeShaderWrite))?;
-        self.pipeline.bind(frame.cmd, &self.sets.sets);
-        self.pipeline.push(frame.cmd, &self.n)?;
-        // SAFETY: recording outside a render pass; the set's buffer lives as long as self.
-        unsafe {
-            frame
-                .ctx
-                .device()
-                .cmd_dispatch(frame.cmd, self.groups, 1, 1)
-        };
+        dispatch(
+            frame,
+            &self.pipeline,
+            &self.sets.sets,
+            &self.n,
+            [self.groups, 1, 1],
+        )?;
         frame.end_pass();
         self.host.record(frame, &self.out, u64::from(self.n) * 4)
     }

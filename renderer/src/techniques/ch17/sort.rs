@@ -13,7 +13,9 @@ use crate::gpgpu::sort::padded_len;
 use crate::gpgpu::{keys, Pattern, PATTERNS};
 use crate::kernel::{Check, Kernel, KernelInfo, KernelSetup, Work};
 use crate::technique::{Frame, ParamKind, ParamSpec};
-use crate::techniques::kit::compute::{assume_uploaded, groups, storage, upload, HostCopy};
+use crate::techniques::kit::compute::{
+    assume_uploaded, dispatch, groups, storage, upload, HostCopy,
+};
 use crate::vk::pipeline::DescriptorSets;
 use crate::vk::{Access, Buffer, Pass, Pipeline};
 use ash::vk;
@@ -157,16 +159,22 @@ impl Kernel for Sort {
             }
             match *step {
                 Step::Local(k) => {
-                    self.local.bind(frame.cmd, &self.local_sets.sets);
-                    self.local.push(frame.cmd, &k)?;
-                    // SAFETY: as above; the set's buffer lives as long as self.
-                    unsafe { d.cmd_dispatch(frame.cmd, self.blocks, 1, 1) };
+                    dispatch(
+                        frame,
+                        &self.local,
+                        &self.local_sets.sets,
+                        &k,
+                        [self.blocks, 1, 1],
+                    )?;
                 }
                 Step::Global(k, j) => {
-                    self.global.bind(frame.cmd, &self.global_sets.sets);
-                    self.global.push(frame.cmd, &GlobalPush { k, j })?;
-                    // SAFETY: as above.
-                    unsafe { d.cmd_dispatch(frame.cmd, self.pair_groups, 1, 1) };
+                    dispatch(
+                        frame,
+                        &self.global,
+                        &self.global_sets.sets,
+                        &GlobalPush { k, j },
+                        [self.pair_groups, 1, 1],
+                    )?;
                 }
             }
         }

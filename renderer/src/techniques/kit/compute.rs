@@ -3,7 +3,7 @@
 //! checked against the device's limits.
 use crate::error::{Error, Result};
 use crate::technique::Frame;
-use crate::vk::{Access, Buffer, BufferDesc, Context, MemoryLocation, Pass};
+use crate::vk::{Access, Buffer, BufferDesc, Context, MemoryLocation, Pass, Pipeline};
 use ash::vk;
 
 /// Most bytes one kernel buffer may have (a bound on `--set n=`).
@@ -36,6 +36,28 @@ pub fn upload<T: bytemuck::Pod>(ctx: &Context, name: &str, data: &[T]) -> Result
             | vk::BufferUsageFlags::TRANSFER_DST,
         name,
     )
+}
+
+/// Binds `pipeline` with `sets`, pushes `push` and dispatches `groups` workgroups (inside a
+/// pass the caller has begun, outside any render pass).
+pub fn dispatch<T: bytemuck::Pod>(
+    frame: &mut Frame,
+    pipeline: &Pipeline,
+    sets: &[vk::DescriptorSet],
+    push: &T,
+    groups: [u32; 3],
+) -> Result<()> {
+    pipeline.bind(frame.cmd, sets);
+    pipeline.push(frame.cmd, push)?;
+    // SAFETY: recording outside a render pass (compute passes only); the caller keeps the
+    // sets' resources alive while the command buffer runs.
+    unsafe {
+        frame
+            .ctx
+            .device()
+            .cmd_dispatch(frame.cmd, groups[0], groups[1], groups[2])
+    };
+    Ok(())
 }
 
 /// Workgroups covering `items` at `per_group` each, checked against

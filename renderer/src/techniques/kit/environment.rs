@@ -390,7 +390,7 @@ impl Environment {
         let project = |nearest: bool| -> Result<Vec<glam::DVec3>> {
             let texels = env::cubemap_from_fn(size, |d| {
                 let s = env::sky(d.as_vec3());
-                let h = |v: f32| f64::from(half_round(v, nearest));
+                let h = |v: f32| f64::from(crate::gpgpu::half_round(v, nearest));
                 glam::DVec3::new(h(s.x), h(s.y), h(s.z))
             })
             .map_err(|e| Error::Parameter(format!("environment check: {e}")))?;
@@ -419,21 +419,6 @@ impl Environment {
             format!("{} coefficients, {size}² faces", self.sh.len()),
         ))
     }
-}
-
-/// Rounds to binary16 as an rgba16f store may (to nearest even, or toward zero: llvmpipe).
-fn half_round(x: f32, nearest: bool) -> f32 {
-    if x == 0.0 || !x.is_finite() {
-        return x;
-    }
-    let e = ((x.to_bits() >> 23) & 0xff) as i32 - 127;
-    let step = 2f32.powi(e.max(-14) - 10);
-    let q = x / step;
-    (if nearest {
-        q.round_ties_even()
-    } else {
-        q.trunc()
-    }) * step
 }
 
 /// Adds sh-project.comp's per-workgroup partial sums in increasing group order, in f64.
