@@ -327,7 +327,7 @@ fn the_interop_draw_shows_the_simulated_particles() {
     let mut fl = tests::frame_loop_with(
         &ctx,
         "particles-compute-interop",
-        &[("count", "2048")],
+        &[("count", "2048"), ("start", "0")],
         size,
         false,
     );
@@ -340,7 +340,7 @@ fn the_interop_draw_shows_the_simulated_particles() {
     assert_clean(&ctx);
     let t = *times.last().unwrap();
     let img = rgba8(last.image.unwrap().into_pixels().unwrap());
-    let (pos, _) = interop_simulate_cpu(n, interop_steps_at(t, 10.0).unwrap());
+    let (pos, _) = interop_simulate_cpu(n, interop_steps_at(t, 0.0, 10.0).unwrap());
     let mvp = interop_mvp(1.0, t);
     let lit = |x: i64, y: i64| {
         (0..size as i64).contains(&x)

@@ -15,7 +15,8 @@
 //!
 //! Book erratum: `redisplay` passes `dt = lastTime − t`, which is negative (time runs
 //! backwards). Time here advances in fixed steps of 1/60 s, and the frame at time t shows the
-//! state after ⌊60 · speed · t⌋ steps (catching up with one dispatch a step, a barrier between
+//! state after ⌊60 · (start + speed · t)⌋ steps (`start`, default 5 simulated seconds, so that
+//! the frame at t = 0 shows the particles falling rather than all at the origin) (catching up with one dispatch a step, a barrier between
 //! them), so any frame is deterministic; an earlier time than the last frame's starts over.
 use crate::error::{Error, Result};
 use crate::technique::{Frame, Msaa, ParamKind, ParamSpec, Setup, Technique, TechniqueInfo};
@@ -50,6 +51,15 @@ const PARAMS: &[ParamSpec] = &[
         },
         default: "8192",
         help: "particles",
+    },
+    ParamSpec {
+        name: "start",
+        kind: ParamKind::Float {
+            min: 0.0,
+            max: 60.0,
+        },
+        default: "5",
+        help: "simulated seconds before t = 0 (0: the book's start, every particle at the origin)",
     },
     ParamSpec {
         name: "speed",
@@ -104,9 +114,10 @@ pub fn interop_simulate_cpu(n: u32, steps: u32) -> (Vec<Vec3>, Vec<Vec3>) {
     (pos, vel)
 }
 
-/// Steps simulated by time `t` at `speed`.
-pub fn interop_steps_at(t: f32, speed: f32) -> Result<u32> {
-    let steps = (f64::from(t.max(0.0)) * f64::from(speed) * 60.0 + 1e-3).floor();
+/// Steps simulated by time `t` at `speed`, `start` simulated seconds before t = 0.
+pub fn interop_steps_at(t: f32, start: f32, speed: f32) -> Result<u32> {
+    let simulated = f64::from(start) + f64::from(t.max(0.0)) * f64::from(speed);
+    let steps = (simulated * 60.0 + 1e-3).floor();
     if steps > f64::from(INTEROP_MAX_STEPS) {
         return Err(Error::Parameter(format!(
             "particles-compute-interop: time {t} s at speed {speed} needs {steps} steps of \
@@ -278,6 +289,7 @@ struct ParticlesInterop {
     draw: Pipeline,
     sim: Simulation,
     aspect: f32,
+    start: f32,
     speed: f32,
 }
 
@@ -307,13 +319,14 @@ fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
         draw,
         sim,
         aspect: setup.aspect(),
+        start: setup.params.f32("start"),
         speed: setup.params.f32("speed"),
     }))
 }
 
 impl Technique for ParticlesInterop {
     fn record(&mut self, frame: &mut Frame) -> Result<()> {
-        let target = interop_steps_at(frame.time, self.speed)?;
+        let target = interop_steps_at(frame.time, self.start, self.speed)?;
         self.sim.advance(frame, target)?;
         // The interop seam: the draw declares the particle buffer as vertex input, so the
         // tracker puts compute write → vertex attribute read between the passes.
