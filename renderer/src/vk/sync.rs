@@ -46,6 +46,9 @@ pub enum Access {
     StencilAttachmentWrite,
     ComputeShaderRead,
     ComputeShaderWrite,
+    /// A storage image (or buffer) only read by a compute shader: `imageLoad` needs the
+    /// GENERAL layout, where `ComputeShaderRead` is sampled (SHADER_READ_ONLY_OPTIMAL).
+    ComputeStorageRead,
     VertexBufferRead,
     IndexBufferRead,
     UniformRead,
@@ -172,6 +175,7 @@ impl Access {
                 A::SHADER_WRITE | A::SHADER_READ,
                 L::GENERAL,
             ),
+            Access::ComputeStorageRead => (S::COMPUTE_SHADER, A::SHADER_READ, L::GENERAL),
             Access::VertexBufferRead => (S::VERTEX_INPUT, A::VERTEX_ATTRIBUTE_READ, L::UNDEFINED),
             Access::IndexBufferRead => (S::VERTEX_INPUT, A::INDEX_READ, L::UNDEFINED),
             Access::UniformRead => (
@@ -208,7 +212,7 @@ impl Access {
     }
 
     /// Every state, in declaration order (for tables and tests).
-    pub const ALL: [Access; 30] = [
+    pub const ALL: [Access; 31] = [
         Access::Nothing,
         Access::ColorAttachmentWrite,
         Access::DepthAttachmentWrite,
@@ -229,6 +233,7 @@ impl Access {
         Access::StencilAttachmentWrite,
         Access::ComputeShaderRead,
         Access::ComputeShaderWrite,
+        Access::ComputeStorageRead,
         Access::VertexBufferRead,
         Access::IndexBufferRead,
         Access::UniformRead,
@@ -365,6 +370,7 @@ mod tests {
                 | Access::StencilAttachmentWrite
                 | Access::ComputeShaderRead
                 | Access::ComputeShaderWrite
+                | Access::ComputeStorageRead
                 | Access::VertexBufferRead
                 | Access::IndexBufferRead
                 | Access::UniformRead

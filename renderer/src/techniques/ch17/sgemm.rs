@@ -4,9 +4,10 @@
 //! of C in registers, vec4 loads, the reuse between invocations left to the caches) and
 //! `blocked-shared` (4×4 an invocation, a workgroup's 64×64 block staged through shared
 //! memory, the layout a discrete GPU's shared memory favours) and `blocked-image` (16×16 an
-//! invocation, A and B read through the texture path as RGBA32F images: lavapipe's
-//! storage-buffer loads go a lane at a time, its image fetches are vector gathers, 6× faster
-//! here). The result is checked
+//! invocation, A and B read as RGBA32F storage images by `imageLoad`: lavapipe's
+//! storage-buffer loads go a lane at a time, its image loads are vector gathers, 12× faster
+//! here than `blocked`, 1.25× faster than `texelFetch` from sampled images). The result is
+//! checked
 //! against the CPU SGEMM of the `matrixmultiply` crate, which is also timed after every GPU
 //! run as the peer: on lavapipe both run on the same cores, so the ratio compares llvmpipe's
 //! code generation with a hand-tuned CPU kernel.
@@ -31,10 +32,9 @@ use crate::technique::{Frame, ParamKind, ParamSpec};
 use crate::techniques::kit::compute::{
     assume_uploaded, dispatch, groups, storage, upload, HostCopy,
 };
-use crate::techniques::kit::nearest_sampler;
 use crate::texture::Texture;
 use crate::vk::pipeline::DescriptorSets;
-use crate::vk::{vk, Access, Buffer, Image, ImageDesc, Pass, Pipeline, Sampler};
+use crate::vk::{vk, Access, Buffer, Image, ImageDesc, Pass, Pipeline};
 
 /// blocked-image's block of C an invocation: (rows, vec4 columns), its specialization
 /// constants: 16×16, so an 8×8 workgroup covers 128×128 (the best of 4–32 rows and 4–32
@@ -57,7 +57,7 @@ const PARAMS: &[ParamSpec] = &[
         name: "variant",
         kind: ParamKind::Choice(&["naive", "tiled", "blocked", "blocked-shared", "blocked-image"]),
         default: "blocked",
-        help: "naive (one element an invocation), tiled (the book's 16×16 shared tiles), blocked (8×8 an invocation in registers, vec4 loads), blocked-shared (4×4 an invocation, 64×64 staged in shared memory), blocked-image (16×16 an invocation, A and B read as RGBA32F images by texelFetch)",
+        help: "naive (one element an invocation), tiled (the book's 16×16 shared tiles), blocked (8×8 an invocation in registers, vec4 loads), blocked-shared (4×4 an invocation, 64×64 staged in shared memory), blocked-image (16×16 an invocation, A and B read as RGBA32F storage images by imageLoad)",
     },
     ParamSpec {
         name: "input",
@@ -67,19 +67,10 @@ const PARAMS: &[ParamSpec] = &[
     },
 ];
 
-/// A and B: storage buffers, or (blocked-image) sampled RGBA32F images N/4 × N.
+/// A and B: storage buffers, or (blocked-image) RGBA32F storage images N/4 × N, read by imageLoad.
 enum Inputs {
-    Buffers {
-        a: Buffer,
-        b: Buffer,
-    },
-    Images {
-        a: Image,
-        b: Image,
-        /// Kept alive for the descriptors.
-        #[allow(dead_code)]
-        sampler: Sampler,
-    },
+    Buffers { a: Buffer, b: Buffer },
+    Images { a: Image, b: Image },
 }
 
 struct Sgemm {
@@ -146,23 +137,22 @@ fn create(setup: &KernelSetup) -> Result<Box<dyn Kernel>> {
                 n / 4,
                 n,
                 vk::Format::R32G32B32A32_SFLOAT,
-                vk::ImageUsageFlags::SAMPLED,
+                vk::ImageUsageFlags::SAMPLED | vk::ImageUsageFlags::STORAGE,
             );
             Texture::from_texels(ctx, desc, bytemuck::cast_slice(m), name).map(|t| t.image)
         };
         let (a, b) = (image("sgemm.a", &av)?, image("sgemm.b", &bv)?);
-        let sampler = nearest_sampler(ctx, "sgemm.nearest")?;
         for (i, img) in [&a, &b].into_iter().enumerate() {
             pipeline.layout.write_image(
                 sets.first()?,
                 0,
                 i as u32,
                 img.view(),
-                Some(&sampler),
-                vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
+                None,
+                vk::ImageLayout::GENERAL,
             )?;
         }
-        Inputs::Images { a, b, sampler }
+        Inputs::Images { a, b }
     } else {
         let a = upload(ctx, "sgemm.a", &av)?;
         let b = upload(ctx, "sgemm.b", &bv)?;
@@ -201,7 +191,8 @@ impl Kernel for Sgemm {
             }
             Inputs::Images { a, b, .. } => {
                 if !self.uploaded {
-                    // Texture::from_texels leaves them shader-readable, its barrier done.
+                    // Texture::from_texels leaves them shader-readable, its barrier done; the
+                    // tracker moves them to GENERAL for imageLoad.
                     for img in [a, b] {
                         frame
                             .tracker()
@@ -210,8 +201,8 @@ impl Kernel for Sgemm {
                     self.uploaded = true;
                 }
                 Pass::new(&name)
-                    .image(a, Access::ComputeShaderRead)
-                    .image(b, Access::ComputeShaderRead)
+                    .image(a, Access::ComputeStorageRead)
+                    .image(b, Access::ComputeStorageRead)
             }
         };
         frame.begin(pass.buffer(&self.c, Access::ComputeShaderWrite))?;
