@@ -6,8 +6,8 @@
 // constants), 4 k a step. On a CPU implementation an image load is a vectorised gather where
 // storage-buffer loads may go a lane at a time (llvmpipe). C is a storage buffer.
 layout(local_size_x = 8, local_size_y = 8) in;
-layout(constant_id = 0) const int R = 16; // rows of C an invocation
-layout(constant_id = 1) const int Q = 4;  // vec4 columns of C an invocation
+layout(constant_id = 0) const int R = 32; // rows of C an invocation
+layout(constant_id = 1) const int Q = 8;  // vec4 columns of C an invocation
 layout(set = 0, binding = 0, rgba32f) readonly uniform image2D a;
 layout(set = 0, binding = 1, rgba32f) readonly uniform image2D b;
 layout(set = 0, binding = 2) writeonly buffer C { vec4 c[]; };

@@ -78,7 +78,8 @@ fn sgemm_variants_match_the_cpu_sgemm_and_the_books_test() {
         "blocked-shared",
         "blocked-image",
     ] {
-        // 48 and 80: not multiples of the 64×64 (128×128) blocks; 128: two blocks a side.
+        // 48 and 80: not multiples of the 64×64 blocks; 128: two blocks a side (partial
+        // 256×256 blocks for blocked-image).
         for n in [16u32, 48, 80, 128] {
             let r = kernel(
                 &ctx,

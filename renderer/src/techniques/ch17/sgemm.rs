@@ -1,14 +1,13 @@
-//! `sgemm` (17.4): C = A·B for N×N row-major matrices, N a multiple of 16, in three kernels:
+//! `sgemm` (17.4): C = A·B for N×N row-major matrices, N a multiple of 16, in five kernels:
 //! `naive` (the book's first: one invocation an element, 2N memory reads each), `tiled` (the
 //! book's 16×16 tiles through shared memory, (17.2)), `blocked` (each invocation an 8×8 block
-//! of C in registers, vec4 loads, the reuse between invocations left to the caches) and
+//! of C in registers, vec4 loads, the reuse between invocations left to the caches),
 //! `blocked-shared` (4×4 an invocation, a workgroup's 64×64 block staged through shared
-//! memory, the layout a discrete GPU's shared memory favours) and `blocked-image` (16×16 an
+//! memory, the layout a discrete GPU's shared memory favours) and `blocked-image` (32×32 an
 //! invocation, A and B read as RGBA32F storage images by `imageLoad`: lavapipe's
-//! storage-buffer loads go a lane at a time, its image loads are vector gathers, 12× faster
-//! here than `blocked`, 1.25× faster than `texelFetch` from sampled images). The result is
-//! checked
-//! against the CPU SGEMM of the `matrixmultiply` crate, which is also timed after every GPU
+//! storage-buffer loads go a lane at a time, its image loads are vector gathers — 20× faster
+//! here than `blocked`, and imageLoad 1.25× faster than `texelFetch` from sampled images).
+//! The result is checked against the CPU SGEMM of the `matrixmultiply` crate, which is also timed after every GPU
 //! run as the peer: on lavapipe both run on the same cores, so the ratio compares llvmpipe's
 //! code generation with a hand-tuned CPU kernel.
 //!
@@ -37,9 +36,11 @@ use crate::vk::pipeline::DescriptorSets;
 use crate::vk::{vk, Access, Buffer, Image, ImageDesc, Pass, Pipeline};
 
 /// blocked-image's block of C an invocation: (rows, vec4 columns), its specialization
-/// constants: 16×16, so an 8×8 workgroup covers 128×128 (the best of 4–32 rows and 4–32
-/// columns measured on lavapipe, where the fetches, not the spilled accumulators, cost most).
-const IMAGE_BLOCK: (u32, u32) = (16, 4);
+/// constants: 32×32 (256 vec4 accumulators, mostly spilled to the stack on a CPU), so an 8×8
+/// workgroup covers 256×256. Measured on lavapipe at N = 1024: 4×4 2.8, 8×8 5.0, 16×16 7.2
+/// (under load) and 16.3 (quiet), 32×32 22–25 GFLOP/s: the image loads, not the spills,
+/// cost most, so the most reuse a load wins. A GPU would want a smaller block (registers).
+const IMAGE_BLOCK: (u32, u32) = (32, 8);
 // A square block of 4Q columns and R rows: one workgroup count serves both axes.
 const _: () = assert!(IMAGE_BLOCK.0 == 4 * IMAGE_BLOCK.1);
 
@@ -57,7 +58,7 @@ const PARAMS: &[ParamSpec] = &[
         name: "variant",
         kind: ParamKind::Choice(&["naive", "tiled", "blocked", "blocked-shared", "blocked-image"]),
         default: "blocked",
-        help: "naive (one element an invocation), tiled (the book's 16×16 shared tiles), blocked (8×8 an invocation in registers, vec4 loads), blocked-shared (4×4 an invocation, 64×64 staged in shared memory), blocked-image (16×16 an invocation, A and B read as RGBA32F storage images by imageLoad)",
+        help: "naive (one element an invocation), tiled (the book's 16×16 shared tiles), blocked (8×8 an invocation in registers, vec4 loads), blocked-shared (4×4 an invocation, 64×64 staged in shared memory), blocked-image (32×32 an invocation, A and B read as RGBA32F storage images by imageLoad)",
     },
     ParamSpec {
         name: "input",
