@@ -6,8 +6,8 @@
 //!
 //! Two drivers run kernels: `compute::run` (`ashlar compute`: one submission a run, no image)
 //! and the frame loop, where a kernel technique records the kernel inside its frame.
-use crate::error::{Error, Result};
-use crate::technique::{Frame, ParamSpec, Params};
+use crate::error::Result;
+use crate::technique::{check_features, Frame, ParamSpec, Params};
 use crate::vk::{Context, Feature, PassTiming};
 
 /// What a kernel gets when it is created.
@@ -82,10 +82,11 @@ pub trait Kernel {
     /// inputs as it found them (or restores them in a pass of its own, see [`Kernel::timed`]).
     fn record(&mut self, frame: &mut Frame) -> Result<()>;
 
-    /// Whether `pass`'s GPU time counts for the rates (a reset or readback copy does not).
+    /// Whether `pass`'s GPU time counts for the rates: by convention not the copies around
+    /// the work — passes named `readback…` (the kit's `HostCopy`) or `….reset` (restoring
+    /// an input between runs).
     fn timed(&self, pass: &str) -> bool {
-        let _ = pass;
-        true
+        !pass.starts_with("readback") && !pass.ends_with(".reset")
     }
 
     fn work(&self) -> Work;
@@ -132,31 +133,12 @@ impl KernelInfo {
     /// `Err` naming the missing features when the device cannot run this kernel.
     pub fn check_device(&self, ctx: &Context) -> Result<()> {
         let have = ctx.features();
-        let missing: Vec<&str> = self
+        let missing: Vec<Feature> = self
             .features
             .iter()
-            .filter(|f| !have.has(**f))
-            .map(|f| f.name())
+            .copied()
+            .filter(|f| !have.has(*f))
             .collect();
-        if missing.is_empty() {
-            return Ok(());
-        }
-        Err(Error::Unsupported(format!(
-            "kernel '{}' needs {}, which this device ({}) lacks",
-            self.name,
-            missing.join(", "),
-            ctx.device_name()
-        )))
+        check_features("kernel", self.name, &missing, ctx)
     }
-}
-
-/// Bytes of `n` elements of `size` bytes, as a buffer size, with a bound naming the kernel.
-pub fn buffer_bytes(kernel: &str, n: u64, size: u64, max: u64) -> Result<u64> {
-    let bytes = n.checked_mul(size).filter(|b| *b <= max).ok_or_else(|| {
-        Error::Parameter(format!(
-            "kernel '{kernel}': {n} elements of {size} bytes exceed the {} MiB bound",
-            max >> 20
-        ))
-    })?;
-    Ok(bytes.max(4))
 }

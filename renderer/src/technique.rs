@@ -382,18 +382,22 @@ impl TechniqueInfo {
 
     /// `Err` naming the missing features when the device cannot run this technique.
     pub fn check_device(&self, ctx: &Context) -> Result<()> {
-        let missing = self.missing_features(ctx);
-        if missing.is_empty() {
-            return Ok(());
-        }
-        let names: Vec<&str> = missing.iter().map(|f| f.name()).collect();
-        Err(Error::Unsupported(format!(
-            "technique '{}' needs {}, which this device ({}) lacks",
-            self.name,
-            names.join(", "),
-            ctx.device_name()
-        )))
+        check_features("technique", self.name, &self.missing_features(ctx), ctx)
     }
+}
+
+/// `Err` naming `missing`, the features `what` (`"technique"` or `"kernel"`) `name` needs and
+/// `ctx`'s device lacks; `Ok` when there are none.
+pub fn check_features(what: &str, name: &str, missing: &[Feature], ctx: &Context) -> Result<()> {
+    if missing.is_empty() {
+        return Ok(());
+    }
+    let names: Vec<&str> = missing.iter().map(|f| f.name()).collect();
+    Err(Error::Unsupported(format!(
+        "{what} '{name}' needs {}, which this device ({}) lacks",
+        names.join(", "),
+        ctx.device_name()
+    )))
 }
 
 #[cfg(test)]

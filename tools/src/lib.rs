@@ -120,6 +120,18 @@ pub struct ComputePlan {
     pub json: Option<Option<PathBuf>>,
 }
 
+/// `path`'s folder exists (checked before a run, not after it).
+fn check_output_dir(flag: &str, path: &std::path::Path) -> Result<(), Failure> {
+    match path.parent() {
+        Some(dir) if !dir.as_os_str().is_empty() && !dir.is_dir() => Err(Failure::Usage(format!(
+            "{flag} {}: {} is not a directory",
+            path.display(),
+            dir.display()
+        ))),
+        _ => Ok(()),
+    }
+}
+
 /// Checks `compute`'s kernel, parameters, run counts and JSON path before any device work.
 pub fn compute_plan(a: &ComputeArgs) -> Result<ComputePlan, Failure> {
     let kernel = renderer::techniques::find_kernel(&a.kernel)?;
@@ -133,15 +145,7 @@ pub fn compute_plan(a: &ComputeArgs) -> Result<ComputePlan, Failure> {
         )));
     }
     if let Some(Some(path)) = &a.json {
-        if let Some(dir) = path.parent() {
-            if !dir.as_os_str().is_empty() && !dir.is_dir() {
-                return Err(Failure::Usage(format!(
-                    "--json {}: {} is not a directory",
-                    path.display(),
-                    dir.display()
-                )));
-            }
-        }
+        check_output_dir("--json", path)?;
     }
     Ok(ComputePlan {
         kernel,
@@ -540,16 +544,8 @@ pub fn bench_plan(a: &BenchArgs, samples: u32) -> Result<BenchPlan, Failure> {
     let extent = parse_size(size.as_deref().unwrap_or(default_size))?;
     let sets = sets(raw_sets)?;
     for (flag, path) in [("--json", json), ("--csv", csv), ("--plot", plot)] {
-        if let Some(dir) = path.as_deref().and_then(|p| p.parent()) {
-            if !dir.as_os_str().is_empty() && !dir.is_dir() {
-                return Err(Failure::Usage(format!(
-                    "{flag} {}: {} is not a directory",
-                    path.as_deref()
-                        .map(|p| p.display().to_string())
-                        .unwrap_or_default(),
-                    dir.display()
-                )));
-            }
+        if let Some(p) = path {
+            check_output_dir(flag, p)?;
         }
     }
     let params = match entries {

@@ -3,7 +3,7 @@
 //! the SH projection and the GGX pre-filtered chain ([`crate::techniques::kit::environment`])
 //! — run alone by `ashlar compute environment`, each pass timed, the SH coefficients checked
 //! against the CPU projection of the same sky.
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::kernel::{Kernel, KernelInfo, KernelSetup};
 use crate::technique::{ParamKind, ParamSpec};
 use crate::techniques::kit::environment::Environment;
@@ -19,12 +19,8 @@ const PARAMS: &[ParamSpec] = &[
 ];
 
 fn create(setup: &KernelSetup) -> Result<Box<dyn Kernel>> {
-    let size = u32::try_from(setup.params.int("env-size"))
-        .ok()
-        .filter(|s| s.is_power_of_two())
-        .ok_or_else(|| {
-            Error::Parameter("environment: env-size must be a power of two in 32..=1024".into())
-        })?;
+    // Environment::new checks the size (a power of two) and the bands.
+    let size = setup.params.int("env-size") as u32;
     let bands = setup.params.int("bands") as u32;
     Ok(Box::new(Environment::new(setup.ctx, size, bands)?))
 }

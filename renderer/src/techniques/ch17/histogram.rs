@@ -8,7 +8,6 @@
 //! (`histogram.reset`, transfer write → compute read/write, derived), atomics on `shared` and
 //! on storage buffers, and a shared array sized by a specialization constant. Checked exactly
 //! against the CPU count.
-use super::counts;
 use crate::error::{Error, Result};
 use crate::gpgpu::{histogram_reference, keys, Pattern, PATTERNS};
 use crate::kernel::{Check, Kernel, KernelInfo, KernelSetup, Work};
@@ -133,10 +132,6 @@ impl Kernel for Histogram {
         )?;
         frame.end_pass();
         self.host.record(frame, &self.hist, bytes)
-    }
-
-    fn timed(&self, pass: &str) -> bool {
-        counts(pass)
     }
 
     fn work(&self) -> Work {

@@ -37,16 +37,11 @@ mod sort;
 
 pub use particles_interop::{
     interop_frames, interop_initial, interop_mvp, interop_simulate_cpu, interop_step,
-    interop_steps_at, INTEROP_DT, INTEROP_PARTICLES,
+    interop_steps_at, INTEROP_DT,
 };
 
 use crate::kernel::KernelInfo;
 use crate::technique::TechniqueInfo;
-
-/// Whether a pass's time counts for a kernel's rates: the reset and readback copies do not.
-fn counts(pass: &str) -> bool {
-    !pass.starts_with("readback") && !pass.ends_with(".reset")
-}
 
 /// The kernels of chapter 17, in book order.
 pub(crate) const KERNELS: &[KernelInfo] = &[

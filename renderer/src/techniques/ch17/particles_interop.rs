@@ -30,8 +30,6 @@ use crate::vk::{
 use ash::vk;
 use glam::{Mat4, Vec3};
 
-/// The default particle count (the book leaves NUM_PARTICLES open; 16 of its 512-wide groups).
-pub const INTEROP_PARTICLES: u32 = 8192;
 /// The simulation step, seconds (fixed: the book's dt is negative).
 pub const INTEROP_DT: f32 = 1.0 / 60.0;
 /// Most steps one frame may need (10 simulated minutes).
@@ -50,7 +48,7 @@ const PARAMS: &[ParamSpec] = &[
             max: 1 << 20,
         },
         default: "8192",
-        help: "particles",
+        help: "particles (the book leaves NUM_PARTICLES open; 8192: 16 of its 512-wide groups)",
     },
     ParamSpec {
         name: "start",

@@ -14,7 +14,6 @@
 //! The Vulkan code shows a specialization constant choosing the operation, multi-level
 //! dispatches over buffers of shrinking size with the derived compute write → compute read
 //! barrier between them, and the subgroup path chosen from VkPhysicalDeviceSubgroupProperties.
-use super::counts;
 use crate::error::{Error, Result};
 use crate::gpgpu::{floats, gamma, reduce_reference, Pattern, ReduceOp, PATTERNS};
 use crate::kernel::{Check, Kernel, KernelInfo, KernelSetup, Work};
@@ -186,10 +185,6 @@ impl Kernel for Reduce {
         }
         let last = self.levels.last().map_or(&self.input, |l| &l.out);
         self.host.record(frame, last, 4)
-    }
-
-    fn timed(&self, pass: &str) -> bool {
-        counts(pass)
     }
 
     fn work(&self) -> Work {

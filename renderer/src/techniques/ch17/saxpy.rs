@@ -5,7 +5,6 @@
 //! the scalar `a` and `n` as push constants (OpenCL's by-value kernel arguments), and a reset
 //! pass before the kernel — `vkCmdCopyBuffer` of the initial y over y, so every run starts from
 //! the same input — whose transfer write → compute read/write barrier the tracker derives.
-use super::counts;
 use crate::error::Result;
 use crate::gpgpu::{floats, Pattern, PATTERNS};
 use crate::kernel::{Check, Kernel, KernelInfo, KernelSetup, Work};
@@ -127,10 +126,6 @@ impl Kernel for Saxpy {
         )?;
         frame.end_pass();
         self.host.record(frame, &self.y, bytes)
-    }
-
-    fn timed(&self, pass: &str) -> bool {
-        counts(pass)
     }
 
     fn work(&self) -> Work {

@@ -8,7 +8,6 @@
 //!
 //! Checked exactly against the CPU scan on the chosen input (random, all equal, sorted,
 //! reverse; any N including 1 and non-powers of two).
-use super::counts;
 use crate::error::Result;
 use crate::gpgpu::{keys, scan_reference, Pattern, PATTERNS};
 use crate::kernel::{Check, Kernel, KernelInfo, KernelSetup, Work};
@@ -204,10 +203,6 @@ impl Kernel for Scan {
             frame.end_pass();
         }
         self.host.record(frame, &self.data, bytes)
-    }
-
-    fn timed(&self, pass: &str) -> bool {
-        counts(pass)
     }
 
     fn work(&self) -> Work {

@@ -20,7 +20,6 @@
 //! three storage buffers in one set, shared memory and `barrier()` (the book's `__local`
 //! tiles and `barrier(CLK_LOCAL_MEM_FENCE)`), and storage buffers declared as `vec4[]` for
 //! 16-byte loads.
-use super::counts;
 use crate::error::{Error, Result};
 use crate::gpgpu::linalg::{
     abs_product, book_expected, book_inputs, sgemm, sgemm_bound, sgemm_threads, worst_relative,
@@ -81,7 +80,8 @@ struct Sgemm {
     c: Buffer,
     host: HostCopy,
     n: u32,
-    variant: String,
+    /// The pass, `sgemm-<variant>`.
+    name: String,
     book: bool,
     groups: u32,
     av: Vec<f32>,
@@ -170,7 +170,7 @@ fn create(setup: &KernelSetup) -> Result<Box<dyn Kernel>> {
         inputs,
         c,
         n,
-        variant,
+        name,
         book,
         groups: g,
         av,
@@ -182,11 +182,11 @@ fn create(setup: &KernelSetup) -> Result<Box<dyn Kernel>> {
 
 impl Kernel for Sgemm {
     fn record(&mut self, frame: &mut Frame) -> Result<()> {
-        let name = format!("sgemm-{}", self.variant);
+        let name = &self.name;
         let pass = match &self.inputs {
             Inputs::Buffers { a, b } => {
                 assume_uploaded(frame, &[a, b], &mut self.uploaded);
-                Pass::new(&name)
+                Pass::new(name)
                     .buffer(a, Access::ComputeShaderRead)
                     .buffer(b, Access::ComputeShaderRead)
             }
@@ -201,7 +201,7 @@ impl Kernel for Sgemm {
                     }
                     self.uploaded = true;
                 }
-                Pass::new(&name)
+                Pass::new(name)
                     .image(a, Access::ComputeStorageRead)
                     .image(b, Access::ComputeStorageRead)
             }
@@ -216,10 +216,6 @@ impl Kernel for Sgemm {
         )?;
         frame.end_pass();
         self.host.record(frame, &self.c, self.c.size())
-    }
-
-    fn timed(&self, pass: &str) -> bool {
-        counts(pass)
     }
 
     fn work(&self) -> Work {

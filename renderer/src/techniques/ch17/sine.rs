@@ -12,7 +12,6 @@
 //!
 //! Book erratum (17.2's device query): the LOCAL_MEM_SIZE query writes into `sizGlobal`; ashlar
 //! reads maxComputeSharedMemorySize into its own field (`ashlar info`).
-use super::counts;
 use crate::error::Result;
 use crate::gpgpu::{sine_reference, U32};
 use crate::kernel::{Check, Kernel, KernelInfo, KernelSetup, Work};
@@ -82,10 +81,6 @@ impl Kernel for Sine {
         )?;
         frame.end_pass();
         self.host.record(frame, &self.out, u64::from(self.n) * 4)
-    }
-
-    fn timed(&self, pass: &str) -> bool {
-        counts(pass)
     }
 
     fn work(&self) -> Work {

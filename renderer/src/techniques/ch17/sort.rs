@@ -7,7 +7,6 @@
 //! between dispatches (`frame.sync`). The network is [`crate::gpgpu::sort`]'s.
 //!
 //! Checked exactly against the CPU's sort (std's sort_unstable) on the chosen input.
-use super::counts;
 use crate::error::Result;
 use crate::gpgpu::sort::padded_len;
 use crate::gpgpu::{keys, Pattern, PATTERNS};
@@ -181,10 +180,6 @@ impl Kernel for Sort {
         frame.end_pass();
         self.host
             .record(frame, &self.data, self.xs.len() as u64 * 4)
-    }
-
-    fn timed(&self, pass: &str) -> bool {
-        counts(pass)
     }
 
     fn work(&self) -> Work {

@@ -6,9 +6,6 @@ use crate::technique::Frame;
 use crate::vk::{Access, Buffer, BufferDesc, Context, MemoryLocation, Pass, Pipeline};
 use ash::vk;
 
-/// Most bytes one kernel buffer may have (a bound on `--set n=`).
-pub const MAX_BUFFER_BYTES: u64 = 256 << 20;
-
 /// A storage buffer in device memory that transfers may fill, read and write.
 pub fn storage(ctx: &Context, name: &str, bytes: u64) -> Result<Buffer> {
     Buffer::new(
@@ -145,9 +142,7 @@ impl HostCopy {
                 bytes.len()
             )));
         }
-        Ok((0..n)
-            .map(|i| bytemuck::pod_read_unaligned(&bytes[i * size..(i + 1) * size]))
-            .collect())
+        Ok(bytemuck::pod_collect_to_vec(&bytes[..n * size]))
     }
 }
 
