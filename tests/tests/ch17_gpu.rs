@@ -79,8 +79,14 @@ fn sgemm_variants_match_the_cpu_sgemm_and_the_books_test() {
         "blocked-image",
     ] {
         // 48 and 80: not multiples of the 64×64 blocks; 128: two blocks a side (partial
-        // 256×256 blocks for blocked-image).
-        for n in [16u32, 48, 80, 128] {
+        // 256×256 blocks for blocked-image); 528: blocked-image's 32×64 block from N = 512,
+        // partial workgroups on both axes.
+        let sizes: &[u32] = if variant == "blocked-image" {
+            &[16, 48, 80, 128, 528]
+        } else {
+            &[16, 48, 80, 128]
+        };
+        for &n in sizes {
             let r = kernel(
                 &ctx,
                 "sgemm",

@@ -3,8 +3,8 @@
 //! book's 16×16 tiles through shared memory, (17.2)), `blocked` (each invocation an 8×8 block
 //! of C in registers, vec4 loads, the reuse between invocations left to the caches),
 //! `blocked-shared` (4×4 an invocation, a workgroup's 64×64 block staged through shared
-//! memory, the layout a discrete GPU's shared memory favours) and `blocked-image` (32×32 an
-//! invocation, A and B read as RGBA32F storage images by `imageLoad`: lavapipe's
+//! memory, the layout a discrete GPU's shared memory favours) and `blocked-image` (32×64 an
+//! invocation, 32×32 below N = 512; A and B read as RGBA32F storage images by `imageLoad`: lavapipe's
 //! storage-buffer loads go a lane at a time, its image loads are vector gathers — 20× faster
 //! here than `blocked`, and imageLoad 1.25× faster than `texelFetch` from sampled images).
 //! The result is checked against the CPU SGEMM of the `matrixmultiply` crate, which is also timed after every GPU
@@ -34,14 +34,24 @@ use crate::texture::Texture;
 use crate::vk::pipeline::DescriptorSets;
 use crate::vk::{vk, Access, Buffer, Image, ImageDesc, Pass, Pipeline};
 
-/// blocked-image's block of C an invocation: (rows, vec4 columns), its specialization
-/// constants: 32×32 (256 vec4 accumulators, mostly spilled to the stack on a CPU), so an 8×8
-/// workgroup covers 256×256. Measured on lavapipe at N = 1024: 4×4 2.8, 8×8 5.0, 16×16 7.2
-/// (under load) and 16.3 (quiet), 32×32 22–25 GFLOP/s: the image loads, not the spills,
-/// cost most, so the most reuse a load wins. A GPU would want a smaller block (registers).
-const IMAGE_BLOCK: (u32, u32) = (32, 8);
-// A square block of 4Q columns and R rows: one workgroup count serves both axes.
-const _: () = assert!(IMAGE_BLOCK.0 == 4 * IMAGE_BLOCK.1);
+/// blocked-image's block of C an invocation for an N×N product: (rows, vec4 columns), its
+/// specialization constants, with an 8×8 workgroup. 32 rows by 64 columns (512 vec4
+/// accumulators, mostly spilled to the stack on a CPU) from N = 512, so an 8-wide row of
+/// invocations spans 512 columns with every lane in range; 32×32 below that. On lavapipe
+/// at N = 1024 (GPU/CPU medians of six alternating runs): 32×32 0.38×, 32×64 0.44×, 32×128
+/// 0.435×; 4×4 to 16×16 reached at most 16 GFLOP/s, and 40 or 64 rows fall to ~1 GFLOP/s
+/// (the accumulator array no longer unrolls). The image loads, not the spills, cost most,
+/// so the most reuse a load wins; 32×256 came back wrong from lavapipe (the check caught
+/// it). llvmpipe compiles the unrolled block on first use: ~30 s for 32×32, ~105 s for
+/// 32×64 on two cores (Mesa's shader cache keeps it after that; `--warmup` keeps it out of
+/// the timings). A GPU would want a smaller block (registers).
+fn image_block(n: u32) -> (u32, u32) {
+    if n >= 512 {
+        (32, 16)
+    } else {
+        (32, 8)
+    }
+}
 
 /// Largest N (three 64 MiB matrices).
 pub const MAX_N: i64 = 4096;
@@ -57,7 +67,7 @@ const PARAMS: &[ParamSpec] = &[
         name: "variant",
         kind: ParamKind::Choice(&["naive", "tiled", "blocked", "blocked-shared", "blocked-image"]),
         default: "blocked",
-        help: "naive (one element an invocation), tiled (the book's 16×16 shared tiles), blocked (8×8 an invocation in registers, vec4 loads), blocked-shared (4×4 an invocation, 64×64 staged in shared memory), blocked-image (32×32 an invocation, A and B read as RGBA32F storage images by imageLoad)",
+        help: "naive (one element an invocation), tiled (the book's 16×16 shared tiles), blocked (8×8 an invocation in registers, vec4 loads), blocked-shared (4×4 an invocation, 64×64 staged in shared memory), blocked-image (32×64 an invocation, A and B read as RGBA32F storage images by imageLoad)",
     },
     ParamSpec {
         name: "input",
@@ -83,7 +93,7 @@ struct Sgemm {
     /// The pass, `sgemm-<variant>`.
     name: String,
     book: bool,
-    groups: u32,
+    groups: (u32, u32),
     av: Vec<f32>,
     bv: Vec<f32>,
     /// The peer's last product (reused by the check).
@@ -114,15 +124,12 @@ fn create(setup: &KernelSetup) -> Result<Box<dyn Kernel>> {
         "naive" => ("ch17/sgemm-naive.comp", 16),
         "tiled" => ("ch17/sgemm-tiled.comp", 16),
         "blocked-shared" => ("ch17/sgemm-blocked-shared.comp", 64),
-        "blocked-image" => (
-            "ch17/sgemm-blocked-image.comp",
-            u64::from(8 * IMAGE_BLOCK.0),
-        ),
+        "blocked-image" => ("ch17/sgemm-blocked-image.comp", 0),
         _ => ("ch17/sgemm-blocked.comp", 64),
     };
     let name = format!("sgemm-{variant}");
     let pipeline = if variant == "blocked-image" {
-        let (r, q) = IMAGE_BLOCK;
+        let (r, q) = image_block(n);
         Pipeline::compute_specialized(ctx, &name, shader, &[(0, r), (1, q)])?
     } else {
         Pipeline::compute(ctx, &name, shader)?
@@ -162,7 +169,18 @@ fn create(setup: &KernelSetup) -> Result<Box<dyn Kernel>> {
         Inputs::Buffers { a, b }
     };
     pipeline.layout.write_buffer(sets.first()?, 0, 2, &c)?;
-    let g = groups(ctx, "sgemm", n.into(), per_group, 0)?;
+    // (columns, rows) of C a workgroup covers: square but for blocked-image's block.
+    let (per_x, per_y) = match variant.as_str() {
+        "blocked-image" => {
+            let (r, q) = image_block(n);
+            (u64::from(8 * 4 * q), u64::from(8 * r))
+        }
+        _ => (per_group, per_group),
+    };
+    let g = (
+        groups(ctx, "sgemm", n.into(), per_x, 0)?,
+        groups(ctx, "sgemm", n.into(), per_y, 1)?,
+    );
     Ok(Box::new(Sgemm {
         host: HostCopy::new(ctx, "sgemm.c", bytes)?,
         pipeline,
@@ -212,7 +230,7 @@ impl Kernel for Sgemm {
             &self.pipeline,
             &self.sets.sets,
             &self.n,
-            [self.groups, self.groups, 1],
+            [self.groups.0, self.groups.1, 1],
         )?;
         frame.end_pass();
         self.host.record(frame, &self.c, self.c.size())
