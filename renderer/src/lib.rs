@@ -19,6 +19,7 @@ pub mod files;
 pub mod frames;
 pub mod geometry;
 pub mod gpgpu;
+pub mod imgproc;
 pub mod kernel;
 pub mod lighting;
 pub mod math;

@@ -12,6 +12,7 @@ pub mod ch11;
 pub mod ch12;
 pub mod ch13;
 pub mod ch14;
+pub mod ch15;
 pub mod ch16;
 pub mod ch17;
 pub mod kit;
@@ -34,6 +35,7 @@ const CHAPTERS: &[&[TechniqueInfo]] = &[
     ch12::TECHNIQUES,
     ch13::TECHNIQUES,
     ch14::TECHNIQUES,
+    ch15::TECHNIQUES,
     ch16::TECHNIQUES,
     ch17::TECHNIQUES,
     // vkmark's scenes (`bench --suite vkmark`), after the book's.

@@ -19,9 +19,17 @@ pub const MAX_TEXTURE_DECODE_BYTES: u64 = 1 << 30;
 /// RGBA8. Bounded before decoding: the header's size against `max_dim` (the device's largest
 /// 2D image), and the decoder's allocations ([`MAX_TEXTURE_DECODE_BYTES`]).
 pub fn decode<R: std::io::BufRead + std::io::Seek>(
-    mut source: R,
+    source: R,
     max_dim: u32,
 ) -> std::result::Result<image::RgbaImage, String> {
+    decode_dynamic(source, max_dim).map(|i| i.to_rgba8())
+}
+
+/// [`decode`] without the conversion: the decoded image in its own layout (8/16-bit, float).
+pub fn decode_dynamic<R: std::io::BufRead + std::io::Seek>(
+    mut source: R,
+    max_dim: u32,
+) -> std::result::Result<image::DynamicImage, String> {
     let start = source.stream_position().map_err(|e| e.to_string())?;
     check_exr(&mut source)?;
     source
@@ -48,7 +56,7 @@ pub fn decode<R: std::io::BufRead + std::io::Seek>(
     limits.max_image_height = Some(max_dim);
     limits.max_alloc = Some(MAX_TEXTURE_DECODE_BYTES);
     r.limits(limits);
-    Ok(r.decode().map_err(|e| e.to_string())?.to_rgba8())
+    r.decode().map_err(|e| e.to_string())
 }
 
 /// An EXR texture is one layer, one level, at most four channels: anything else is refused

@@ -13,7 +13,7 @@ use crate::error::{Error, Result, VkCall};
 use ash::vk;
 
 /// Most passes one frame may time.
-pub const MAX_PASSES: u32 = 16;
+pub const MAX_PASSES: u32 = 64;
 
 /// Pipeline statistics of one pass. The geometry and tessellation counters exist only on a
 /// device with those stages (`None` elsewhere: Vulkan forbids asking for them there).

@@ -1,0 +1,147 @@
+//! Chapter 15 on the device, validation on: every filter's fragment pass and compute twin
+//! against the CPU reference (renderer::imgproc) within 1e-4 in float and 1/255 in 8-bit, on a
+//! picture whose size is no multiple of the 16×16 workgroups; chains; the techniques' output.
+use renderer::imgproc::{cpu_chain, parse_chain, test_picture, Filter, FloatImage, FILTERS};
+use renderer::techniques::ch15::{run_chain, FilterPath};
+use renderer::vk::{AllocatorKind, Context, FileFormat};
+use tests::{assert_clean, context, render, rgba8};
+
+/// Worst |a − b| / max(1, |b|) over every channel, and the worst 8-bit difference.
+fn compare(a: &FloatImage, b: &FloatImage) -> (f32, u8) {
+    assert_eq!((a.width, a.height), (b.width, b.height));
+    let mut worst = 0.0f32;
+    for (p, q) in a.pixels.iter().zip(&b.pixels) {
+        for k in 0..4 {
+            worst = worst.max((p[k] - q[k]).abs() / q[k].abs().max(1.0));
+        }
+    }
+    let bytes = a
+        .to_rgba8()
+        .iter()
+        .zip(b.to_rgba8())
+        .map(|(x, y)| x.abs_diff(y))
+        .max()
+        .unwrap_or(0);
+    (worst, bytes)
+}
+
+fn check(ctx: &Context, chain: &[Filter], src: &FloatImage, time: f32, what: &str) {
+    let cpu = cpu_chain(chain, src, time).unwrap();
+    for path in [FilterPath::Fragment, FilterPath::Compute] {
+        let (gpu, passes) =
+            run_chain(ctx, chain, src, path, time).unwrap_or_else(|e| panic!("{what}: {e}"));
+        assert_clean(ctx);
+        let (worst, bytes) = compare(&gpu, &cpu);
+        assert!(
+            worst <= 1e-4 && bytes <= 1,
+            "{what} on the {path:?} path: {worst:e} relative, {bytes}/255 in 8-bit"
+        );
+        // One pass a stage, then the readback.
+        let stages: usize = chain.iter().map(|f| f.stages(1, 1, 0.0).len()).sum();
+        assert_eq!(passes.len(), stages + 1, "{what}: {passes:?}");
+    }
+}
+
+#[test]
+fn every_filter_on_both_paths_matches_the_cpu_reference() {
+    let ctx = context(AllocatorKind::Gpu);
+    let src = test_picture(61, 47).unwrap();
+    for info in FILTERS {
+        let chain = parse_chain(info.name, &[]).unwrap();
+        check(&ctx, &chain, &src, 0.0, info.name);
+    }
+}
+
+#[test]
+fn filter_parameters_reach_the_shaders() {
+    let ctx = context(AllocatorKind::Gpu);
+    let src = test_picture(37, 29).unwrap();
+    let s = |k: &str, v: &str| (k.to_string(), v.to_string());
+    let cases: Vec<(&str, Vec<(String, String)>)> = vec![
+        ("sobel", vec![s("output", "x")]),
+        ("prewitt", vec![s("output", "abs-y")]),
+        ("central-diff", vec![s("output", "y")]),
+        ("laplacian", vec![s("output", "signed")]),
+        ("laplacian8", vec![s("output", "bias")]),
+        ("box", vec![s("radius", "3")]),
+        (
+            "gaussian",
+            vec![s("radius", "4"), s("sigma", "1.5"), s("passes", "2d")],
+        ),
+        ("gaussian", vec![s("radius", "20"), s("sigma", "6")]),
+        (
+            "selective-saturation",
+            vec![s("eps", "0.1"), s("c1", "2"), s("c2", "0")],
+        ),
+        (
+            "bilateral",
+            vec![s("radius", "1"), s("k1", "1"), s("k2", "5")],
+        ),
+        ("bilateral-book", vec![s("k1", "0.5"), s("k2", "200")]),
+        // Shudder, flicker and map offsets all non-zero.
+        ("old-film", vec![s("time", "1.2345")]),
+    ];
+    for (name, sets) in &cases {
+        let chain = parse_chain(name, sets).unwrap();
+        check(&ctx, &chain, &src, 0.0, &format!("{name} {sets:?}"));
+    }
+    // A technique's frame time is added to old film's own.
+    let chain = parse_chain("old-film", &[]).unwrap();
+    check(&ctx, &chain, &src, 7.5, "old-film at frame time 7.5");
+}
+
+#[test]
+fn chains_run_on_the_gpu_without_round_trips() {
+    let ctx = context(AllocatorKind::Gpu);
+    let src = test_picture(50, 33).unwrap();
+    for chain in [
+        "gaussian,sobel",
+        "sepia,sharpen,emboss",
+        "bilateral,box,laplacian",
+    ] {
+        let filters = parse_chain(chain, &[]).unwrap();
+        check(&ctx, &filters, &src, 0.0, chain);
+    }
+    // One pixel: every tap clamps to it.
+    let one = FloatImage::from_pixels(1, 1, vec![[0.3, 0.6, 0.9, 1.0]]).unwrap();
+    check(
+        &ctx,
+        &parse_chain("gaussian,sobel,sharpen", &[]).unwrap(),
+        &one,
+        0.0,
+        "1x1",
+    );
+}
+
+#[test]
+fn filter_techniques_show_the_cpu_result_in_the_output() {
+    let ctx = context(AllocatorKind::Gpu);
+    let size = 64;
+    let src = test_picture(size, size).unwrap();
+    for (name, path) in [
+        ("sobel", "fragment"),
+        ("gaussian", "compute"),
+        ("sepia", "compute"),
+    ] {
+        let want = cpu_chain(&parse_chain(name, &[]).unwrap(), &src, 0.0)
+            .unwrap()
+            .to_rgba8();
+        let got = rgba8(render(
+            &ctx,
+            &format!("filter-{name}"),
+            &[("path", path)],
+            size,
+            FileFormat::Png,
+            0.0,
+        ));
+        // The sRGB output stores the filter's value through decode-then-encode: ±1.
+        let worst = got
+            .as_raw()
+            .iter()
+            .zip(&want)
+            .map(|(a, b)| a.abs_diff(*b))
+            .max()
+            .unwrap_or(0);
+        assert!(worst <= 1, "filter-{name} ({path}): {worst}/255");
+    }
+}
