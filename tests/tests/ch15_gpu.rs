@@ -2,7 +2,7 @@
 //! against the CPU reference (renderer::imgproc) within 1e-4 in float and 1/255 in 8-bit, on a
 //! picture whose size is no multiple of the 16×16 workgroups; chains; the techniques' output.
 use renderer::imgproc::{cpu_chain, parse_chain, test_picture, Filter, FloatImage, FILTERS};
-use renderer::techniques::ch15::{run_chain, FilterPath};
+use renderer::techniques::ch15::{filter_picture, run_chain, FilterPath};
 use renderer::vk::{AllocatorKind, Context, FileFormat};
 use tests::{assert_clean, context, render, rgba8};
 
@@ -144,4 +144,35 @@ fn filter_techniques_show_the_cpu_result_in_the_output() {
             .unwrap_or(0);
         assert!(worst <= 1, "filter-{name} ({path}): {worst}/255");
     }
+}
+
+#[test]
+fn pictures_larger_than_a_tile_are_filtered_in_tiles_exactly() {
+    let ctx = context(AllocatorKind::Gpu);
+    let src = test_picture(83, 57).unwrap();
+    // Reach 7 + 1 = 8: 32-pixel tiles have 16-pixel cores, so 6 × 4 tiles with halos.
+    for (chain, tile) in [("gaussian,sobel", 32), ("bilateral,sharpen", 20)] {
+        let filters = parse_chain(chain, &[]).unwrap();
+        let cpu = cpu_chain(&filters, &src, 0.0).unwrap();
+        for path in [FilterPath::Fragment, FilterPath::Compute] {
+            let gpu = filter_picture(&ctx, &filters, &src, path, 0.0, tile).unwrap();
+            assert_clean(&ctx);
+            let (worst, bytes) = compare(&gpu, &cpu);
+            assert!(
+                worst <= 1e-4 && bytes <= 1,
+                "{chain} in {tile}-pixel tiles ({path:?}): {worst:e}"
+            );
+        }
+    }
+    // Old film moves the whole picture: refused, not tiled wrongly.
+    let e = filter_picture(
+        &ctx,
+        &parse_chain("old-film", &[]).unwrap(),
+        &src,
+        FilterPath::Fragment,
+        0.0,
+        32,
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("cannot be tiled"), "{e}");
 }

@@ -21,7 +21,27 @@ pub const TARGETS: &[(&str, Harness)] = &[
     ("cli", cli),
     ("spirv", spirv),
     ("bench_base", bench_base),
+    ("filter_chain", filter_chain),
 ];
+
+/// `ashlar filter`'s chain and `--set`s: the bytes are split at newlines into the chain and
+/// `key=value` lines; a chain that parses runs on the CPU over a 5×4 picture (any parameter
+/// in range must filter without panicking).
+pub fn filter_chain(data: &[u8]) {
+    let text = String::from_utf8_lossy(data);
+    let mut lines = text.lines();
+    let chain = lines.next().unwrap_or_default();
+    let sets: Vec<(String, String)> = lines.take(16).filter_map(|l| parse_set(l).ok()).collect();
+    if let Ok(filters) = renderer::imgproc::parse_chain(chain, &sets) {
+        if let Ok(img) = renderer::imgproc::test_picture(5, 4) {
+            let out = renderer::imgproc::cpu_chain(&filters, &img, 0.0);
+            assert!(
+                out.is_ok_and(|o| o.pixels.len() == 20),
+                "a parsed chain failed to run"
+            );
+        }
+    }
+}
 
 /// The OBJ loader (`--set mesh=FILE`): parse, triangulate, validate, compute tangents.
 pub fn obj(data: &[u8]) {

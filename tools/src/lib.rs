@@ -56,6 +56,9 @@ pub enum Command {
         /// Only the kernels (with --json: an array of kernels instead of techniques).
         #[arg(long)]
         kernels: bool,
+        /// Only the filters of `ashlar filter` (with --json: an array of filters).
+        #[arg(long, conflicts_with = "kernels")]
+        filters: bool,
     },
     /// Vulkan devices, the chosen one, its driver, features and limits.
     Info {
@@ -85,6 +88,9 @@ pub enum Command {
     /// precomputation): per-pass GPU time, GFLOP/s or GB/s, its CPU peer timed in the same
     /// run, and the check of its results against the CPU; exit 1 if the check fails.
     Compute(ComputeArgs),
+    /// Chapter 15's filters on your own pictures, on the GPU: `ashlar filter sobel in.png -o
+    /// out.png`, a chain `gaussian,sobel`, or every picture of a directory into another.
+    Filter(FilterArgs),
     /// One start timed, printed as a JSON line (what `bench --cold` runs).
     #[command(hide = true)]
     FirstFrame(FirstFrameArgs),
@@ -109,6 +115,126 @@ pub struct ComputeArgs {
     /// The report as JSON: on standard output, or written to FILE.
     #[arg(long, num_args = 0..=1, value_name = "FILE")]
     pub json: Option<Option<PathBuf>>,
+}
+
+#[derive(clap::Args)]
+pub struct FilterArgs {
+    /// A filter or a chain `name[,name...]` (see `ashlar list --filters`).
+    pub chain: String,
+    /// A picture (PNG, JPEG, EXR; 8/16-bit, grey, RGB, RGBA) or a directory of them.
+    pub input: PathBuf,
+    /// The output picture (.png: 8-bit RGBA, .exr: float RGBA), or a directory for a directory
+    /// input.
+    #[arg(short = 'o')]
+    pub output: PathBuf,
+    /// key=value filter parameter (repeatable); `name.key=value` for one filter of a chain.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub sets: Vec<String>,
+    /// fragment (full-screen passes) or compute (the compute twins).
+    #[arg(long, default_value = "fragment")]
+    pub path: String,
+    /// For a directory: png or exr (default png).
+    #[arg(long)]
+    pub format: Option<String>,
+}
+
+/// Most pictures one `ashlar filter` run takes from a directory.
+pub const MAX_FILTER_FILES: usize = 100_000;
+
+/// `filter`'s arguments, checked: the chain, every (input, output) pair.
+pub struct FilterPlan {
+    pub chain: Vec<renderer::imgproc::Filter>,
+    pub path: renderer::techniques::ch15::FilterPath,
+    pub jobs: Vec<(PathBuf, PathBuf)>,
+}
+
+fn picture_extension(p: &std::path::Path) -> Option<String> {
+    let e = p.extension()?.to_str()?.to_ascii_lowercase();
+    matches!(e.as_str(), "png" | "jpg" | "jpeg" | "exr").then_some(e)
+}
+
+/// Checks `filter`'s chain, parameters, path and files before any device work.
+pub fn filter_plan(a: &FilterArgs) -> Result<FilterPlan, Failure> {
+    let chain = renderer::imgproc::parse_chain(&a.chain, &sets(&a.sets)?)?;
+    let path = renderer::techniques::ch15::FilterPath::parse(&a.path)?;
+    let format = match a.format.as_deref() {
+        None | Some("png") => "png",
+        Some("exr") => "exr",
+        Some(f) => return Err(Failure::Usage(format!("--format {f}: expected png or exr"))),
+    };
+    let mut jobs = Vec::new();
+    if a.input.is_dir() {
+        if !a.output.is_dir() {
+            return Err(Failure::Usage(format!(
+                "-o {}: a directory input needs an existing output directory",
+                a.output.display()
+            )));
+        }
+        let entries = std::fs::read_dir(&a.input)
+            .map_err(|e| Failure::Usage(format!("{}: {e}", a.input.display())))?;
+        let mut files: Vec<PathBuf> = entries
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| p.is_file() && picture_extension(p).is_some())
+            .collect();
+        files.sort();
+        if files.is_empty() {
+            return Err(Failure::Usage(format!(
+                "{}: no PNG, JPEG or EXR pictures in it",
+                a.input.display()
+            )));
+        }
+        if files.len() > MAX_FILTER_FILES {
+            return Err(Failure::Usage(format!(
+                "{}: {} pictures; at most {MAX_FILTER_FILES} a run",
+                a.input.display(),
+                files.len()
+            )));
+        }
+        for f in files {
+            let stem = f.file_stem().unwrap_or_default().to_os_string();
+            let out = a.output.join(stem).with_extension(format);
+            jobs.push((f, out));
+        }
+    } else {
+        if !a.input.is_file() {
+            return Err(Failure::Usage(format!(
+                "{}: no such picture or directory",
+                a.input.display()
+            )));
+        }
+        if a.format.is_some() {
+            return Err(Failure::Usage(
+                "--format is for a directory input; a file's output format is its extension".into(),
+            ));
+        }
+        match a
+            .output
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase)
+        {
+            Some(e) if e == "png" || e == "exr" => {}
+            _ => {
+                return Err(Failure::Usage(format!(
+                    "-o {}: the output must end in .png or .exr",
+                    a.output.display()
+                )))
+            }
+        }
+        check_output_dir("-o", &a.output)?;
+        jobs.push((a.input.clone(), a.output.clone()));
+    }
+    // Never write over an input (a directory filtered into itself).
+    let canon = |p: &std::path::Path| std::fs::canonicalize(p).ok();
+    for (i, o) in &jobs {
+        if o.exists() && canon(i) == canon(o) {
+            return Err(Failure::Usage(format!(
+                "{}: the output would overwrite its input",
+                o.display()
+            )));
+        }
+    }
+    Ok(FilterPlan { chain, path, jobs })
 }
 
 /// `compute`'s arguments, checked.
@@ -643,6 +769,7 @@ pub fn check(cli: &Cli) -> Result<(), Failure> {
         Command::Explain { name, size, sets } => explain_plan(name, size, sets).map(drop),
         Command::Bench(args) => bench_plan(args, cli.msaa).map(drop),
         Command::Compute(args) => compute_plan(args).map(drop),
+        Command::Filter(args) => filter_plan(args).map(drop),
         Command::FirstFrame(a) => explain_plan(&a.name, &a.size, &a.sets).map(drop),
     }
 }

@@ -93,9 +93,43 @@ fn list_kernels(as_json: bool) -> Result<(), Failure> {
     Ok(())
 }
 
-fn list(as_json: bool, kernels: bool) -> Result<(), Failure> {
+fn list_filters(as_json: bool) -> Result<(), Failure> {
+    let filters = renderer::imgproc::FILTERS;
+    if as_json {
+        let v: Vec<_> = filters
+            .iter()
+            .map(|f| {
+                json!({
+                    "name": f.name, "section": f.section, "description": f.description,
+                    "params": f.params.iter().map(|p| json!({"name": p.name, "default": p.default, "help": p.help, "kind": kind_json(p.kind)})).collect::<Vec<_>>(),
+                })
+            })
+            .collect();
+        out!("{}", serde_json::to_string_pretty(&v).unwrap_or_default());
+        return Ok(());
+    }
+    out!("filters (ashlar filter <name>[,<name>...] INPUT -o OUTPUT [--set key=value]...):");
+    for f in filters {
+        out!("{:<22} §{:<6} {}", f.name, f.section, f.description);
+        for p in f.params {
+            out!(
+                "    --set {}=<{}>  default {}  — {}",
+                p.name,
+                p.domain(),
+                p.default,
+                p.help
+            );
+        }
+    }
+    Ok(())
+}
+
+fn list(as_json: bool, kernels: bool, filters: bool) -> Result<(), Failure> {
     if kernels {
         return list_kernels(as_json);
+    }
+    if filters {
+        return list_filters(as_json);
     }
     if as_json {
         let v: Vec<_> = registry()
@@ -137,7 +171,58 @@ fn list(as_json: bool, kernels: bool) -> Result<(), Failure> {
         }
     }
     out!("");
-    list_kernels(false)
+    list_kernels(false)?;
+    out!("");
+    list_filters(false)
+}
+
+/// `ashlar filter`: each (input, output) in turn, the first error stopping the run (the files
+/// written before it are complete); a progress bar for a directory.
+fn filter(cli: &Cli, plan: &tools::FilterPlan) -> Result<(), Failure> {
+    let ctx = context(cli)?;
+    let mut progress = Progress::new();
+    let total = plan.jobs.len() as u64;
+    let limit = ctx.limits().max_image_dimension2_d;
+    for (i, (input, output)) in plan.jobs.iter().enumerate() {
+        if let Some(e) = renderer::capture::stop_error("filter") {
+            return Err(e.into());
+        }
+        let name = input
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        if total > 1 {
+            progress.show(i as u64, total, &name);
+        }
+        let img = renderer::imgproc::load(input)?;
+        let t = std::time::Instant::now();
+        let done = renderer::techniques::ch15::filter_picture(
+            &ctx,
+            &plan.chain,
+            &img,
+            plan.path,
+            0.0,
+            limit,
+        )?;
+        ctx.check_validation_if_enabled()?;
+        let ms = t.elapsed().as_secs_f64() * 1e3;
+        renderer::imgproc::save(&done, output)?;
+        if total == 1 || !std::io::stderr().is_terminal() {
+            out!(
+                "{} → {}  {}x{}  {} filter(s), {} path  {ms:.0} ms",
+                input.display(),
+                output.display(),
+                done.width,
+                done.height,
+                plan.chain.len(),
+                plan.path.name()
+            );
+        }
+    }
+    if total > 1 {
+        progress.show(total, total, "");
+    }
+    Ok(())
 }
 
 fn compute(cli: &Cli, plan: &tools::ComputePlan) -> Result<(), Failure> {
@@ -273,7 +358,12 @@ fn run(cli: &Cli) -> Result<(), Failure> {
     // Every argument is checked before any device work.
     tools::check(cli)?;
     match &cli.command {
-        Command::List { json, kernels } => list(*json, *kernels),
+        Command::List {
+            json,
+            kernels,
+            filters,
+        } => list(*json, *kernels, *filters),
+        Command::Filter(args) => filter(cli, &tools::filter_plan(args)?),
         Command::Compute(args) => compute(cli, &tools::compute_plan(args)?),
         Command::Info { json } => info(cli, *json),
         Command::Capture(args) => {

@@ -1967,3 +1967,218 @@ fn compute_runs_kernels_reports_and_rejects_bad_input() {
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert_eq!(v.as_array().unwrap().len(), 8);
 }
+
+/// CRC-32 (PNG's), for hand-made chunks.
+fn crc32(bytes: &[u8]) -> u32 {
+    let mut c = 0xffff_ffffu32;
+    for &b in bytes {
+        c ^= u32::from(b);
+        for _ in 0..8 {
+            c = if c & 1 != 0 {
+                0xedb8_8320 ^ (c >> 1)
+            } else {
+                c >> 1
+            };
+        }
+    }
+    !c
+}
+
+/// A PNG whose header claims `w`×`h` RGBA8 followed by a tiny IDAT (a decompression bomb's
+/// shape: the size is only in the header).
+fn png_header_only(w: u32, h: u32) -> Vec<u8> {
+    let mut v = vec![0x89, b'P', b'N', b'G', 0x0d, 0x0a, 0x1a, 0x0a];
+    let mut ihdr = b"IHDR".to_vec();
+    ihdr.extend(w.to_be_bytes());
+    ihdr.extend(h.to_be_bytes());
+    ihdr.extend([8, 6, 0, 0, 0]);
+    v.extend(13u32.to_be_bytes());
+    v.extend(&ihdr);
+    v.extend(crc32(&ihdr).to_be_bytes());
+    let idat = b"IDAT\x78\x9c\x03\x00\x00\x00\x00\x01";
+    v.extend(((idat.len() - 4) as u32).to_be_bytes());
+    v.extend(idat);
+    v.extend(crc32(idat).to_be_bytes());
+    v.extend(0u32.to_be_bytes());
+    v.extend(b"IEND");
+    v.extend(crc32(b"IEND").to_be_bytes());
+    v
+}
+
+/// The CPU reference of `chain` on `input` as ashlar reads it.
+fn cpu_filter(chain: &str, sets: &[(&str, &str)], input: &Path) -> renderer::imgproc::FloatImage {
+    let sets: Vec<(String, String)> = sets
+        .iter()
+        .map(|(k, v)| (k.to_string(), v.to_string()))
+        .collect();
+    let filters = renderer::imgproc::parse_chain(chain, &sets).unwrap();
+    let img = renderer::imgproc::load(input).unwrap();
+    renderer::imgproc::cpu_chain(&filters, &img, 0.0).unwrap()
+}
+
+#[test]
+fn filter_reads_every_format_chains_and_matches_the_cpu() {
+    let dir = scratch("filter");
+    // RGB8 PNG, 16-bit grey PNG, RGB JPEG, float RGBA EXR.
+    let rgb = image::RgbImage::from_fn(45, 31, |x, y| {
+        image::Rgb([(x * 5) as u8, (y * 8) as u8, ((x * y) % 256) as u8])
+    });
+    rgb.save(dir.join("rgb.png")).unwrap();
+    rgb.save(dir.join("photo.jpg")).unwrap();
+    let grey = image::ImageBuffer::<image::Luma<u16>, _>::from_fn(33, 20, |x, y| {
+        image::Luma([(x * 1900 + y * 700) as u16])
+    });
+    grey.save(dir.join("grey16.png")).unwrap();
+    let exr = image::Rgba32FImage::from_fn(17, 19, |x, y| {
+        image::Rgba([x as f32 * 0.1, y as f32 * 0.05, 2.0, 0.5])
+    });
+    exr.save(dir.join("float.exr")).unwrap();
+    type Case<'a> = (&'a str, &'a str, &'a [(&'a str, &'a str)], &'a str);
+    let cases: [Case; 4] = [
+        ("rgb.png", "gaussian,sobel", &[("radius", "3")], "fragment"),
+        ("photo.jpg", "bilateral", &[], "compute"),
+        ("grey16.png", "sharpen,emboss", &[], "compute"),
+        ("float.exr", "box", &[("radius", "2")], "fragment"),
+    ];
+    for (input, chain, sets, path) in cases {
+        let src = dir.join(input);
+        for ext in ["png", "exr"] {
+            let out = dir.join(format!("{input}.out.{ext}"));
+            let mut args = vec![
+                "--validation".to_string(),
+                "filter".into(),
+                chain.into(),
+                src.display().to_string(),
+                "-o".into(),
+                out.display().to_string(),
+                "--path".into(),
+                path.into(),
+            ];
+            for (k, v) in sets {
+                args.push("--set".into());
+                args.push(format!("{k}={v}"));
+            }
+            let argv: Vec<&str> = args.iter().map(String::as_str).collect();
+            let o = ashlar(&argv);
+            assert!(o.status.success(), "{input} {chain}: {}", stderr(&o));
+            let want = cpu_filter(chain, sets, &src);
+            let got = renderer::imgproc::load(&out).unwrap();
+            assert_eq!((got.width, got.height), (want.width, want.height));
+            if ext == "png" {
+                let worst = got
+                    .to_rgba8()
+                    .iter()
+                    .zip(want.to_rgba8())
+                    .map(|(a, b)| a.abs_diff(b))
+                    .max()
+                    .unwrap();
+                assert!(worst <= 1, "{input} {chain} png: {worst}/255");
+            } else {
+                let worst = got
+                    .pixels
+                    .iter()
+                    .zip(&want.pixels)
+                    .flat_map(|(p, q)| {
+                        (0..4).map(move |k| (p[k] - q[k]).abs() / q[k].abs().max(1.0))
+                    })
+                    .fold(0.0f32, f32::max);
+                assert!(worst <= 1e-4, "{input} {chain} exr: {worst:e}");
+            }
+        }
+    }
+    // A directory: every picture in it (not the text file), into another directory.
+    let (src, out) = (dir.join("many"), dir.join("many-out"));
+    std::fs::create_dir_all(&src).unwrap();
+    std::fs::create_dir_all(&out).unwrap();
+    std::fs::copy(dir.join("rgb.png"), src.join("a.png")).unwrap();
+    std::fs::copy(dir.join("photo.jpg"), src.join("b.jpg")).unwrap();
+    std::fs::write(src.join("notes.txt"), "not a picture").unwrap();
+    let o = ashlar(&[
+        "filter",
+        "sepia",
+        src.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let mut names: Vec<String> = no_files_left(&out)
+        .iter()
+        .map(|p| p.file_name().unwrap().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    assert_eq!(names, ["a.png", "b.png"]);
+    // Filtered into itself: refused before anything is written.
+    std::fs::copy(out.join("a.png"), src.join("c.png")).unwrap();
+    let o = ashlar(&[
+        "filter",
+        "sepia",
+        src.to_str().unwrap(),
+        "-o",
+        src.to_str().unwrap(),
+    ]);
+    assert_error(&o, 2, "overwrite its input");
+}
+
+#[test]
+fn filter_rejects_bad_input_and_leaves_nothing_behind() {
+    let dir = scratch("filter-bad");
+    let good = dir.join("good.png");
+    image::RgbaImage::from_pixel(8, 8, image::Rgba([10, 20, 30, 255]))
+        .save(&good)
+        .unwrap();
+    std::fs::write(dir.join("garbage.png"), b"not a png at all").unwrap();
+    std::fs::write(dir.join("bomb.png"), png_header_only(70_000, 70_000)).unwrap();
+    std::fs::write(dir.join("zero.png"), png_header_only(0, 16)).unwrap();
+    let out = dir.join("out");
+    std::fs::create_dir_all(&out).unwrap();
+    let o_png = out.join("x.png");
+    let o = o_png.to_str().unwrap();
+    let g = good.to_str().unwrap();
+    let path = |n: &str| dir.join(n).display().to_string();
+    let cases: Vec<(Vec<String>, i32, &str)> = vec![
+        (vec!["nope".into(), g.into()], 2, "unknown filter 'nope'"),
+        (vec!["sobel,".into(), g.into()], 2, "bad filter chain"),
+        (
+            vec!["box".into(), g.into(), "--set".into(), "radius=99".into()],
+            2,
+            "parameter 'radius'",
+        ),
+        (
+            vec!["box".into(), g.into(), "--set".into(), "sigma=2".into()],
+            2,
+            "takes parameter 'sigma'",
+        ),
+        (
+            vec!["box".into(), g.into(), "--path".into(), "vertex".into()],
+            2,
+            "bad path 'vertex'",
+        ),
+        (
+            vec!["box".into(), path("missing.png")],
+            2,
+            "no such picture",
+        ),
+        (vec!["box".into(), path("garbage.png")], 2, "garbage.png"),
+        (vec!["box".into(), path("bomb.png")], 2, "70000x70000"),
+        (vec!["box".into(), path("zero.png")], 2, "zero.png"),
+    ];
+    for (mut args, code, needle) in cases {
+        args.insert(0, "filter".into());
+        args.push("-o".into());
+        args.push(o.into());
+        let argv: Vec<&str> = args.iter().map(String::as_str).collect();
+        let r = ashlar(&argv);
+        assert_error(&r, code, needle);
+    }
+    let r = ashlar(&[
+        "filter",
+        "box",
+        g,
+        "-o",
+        dir.join("out.jpg").to_str().unwrap(),
+    ]);
+    assert_error(&r, 2, ".png or .exr");
+    let r = ashlar(&["filter", "box", g, "-o", "/nonexistent/dir/x.png"]);
+    assert_error(&r, 2, "not a directory");
+    assert!(no_files_left(&out).is_empty(), "{:?}", no_files_left(&out));
+}

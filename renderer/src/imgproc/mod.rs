@@ -218,3 +218,23 @@ pub fn load(path: &std::path::Path) -> Result<FloatImage> {
         .collect();
     FloatImage::from_pixels(w, h, px)
 }
+
+/// Writes `img` atomically: `.exr` as float RGBA, anything else as 8-bit RGBA PNG
+/// ([`FloatImage::to_rgba8`]).
+pub fn save(img: &FloatImage, path: &std::path::Path) -> Result<()> {
+    let inconsistent = || Error::Size(format!("{}: inconsistent picture", path.display()));
+    let pixels = if path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("exr"))
+    {
+        let flat: Vec<f32> = img.pixels.iter().flatten().copied().collect();
+        image::Rgba32FImage::from_raw(img.width, img.height, flat)
+            .map(crate::vk::Pixels::Rgba32F)
+            .ok_or_else(inconsistent)?
+    } else {
+        image::RgbaImage::from_raw(img.width, img.height, img.to_rgba8())
+            .map(crate::vk::Pixels::Rgba8)
+            .ok_or_else(inconsistent)?
+    };
+    crate::vk::readback::save(&pixels, path)
+}

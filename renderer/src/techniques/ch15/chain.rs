@@ -469,3 +469,51 @@ pub fn run_chain(
     let passes = runner.run(&mut job)?;
     Ok((job.result()?, passes))
 }
+
+/// Filters `img` on the GPU (`ashlar filter`): in one piece when it fits `max_tile` (the
+/// device's largest image, or less), else in tiles, each cut with the chain's whole reach
+/// (the sum of its filters' radii) as a halo inside the picture, so a tile's core is exactly
+/// what the whole picture would give (at the picture's own edges the tile's clamp is the
+/// picture's).
+pub fn filter_picture(
+    ctx: &Context,
+    filters: &[Filter],
+    img: &FloatImage,
+    path: FilterPath,
+    time: f32,
+    max_tile: u32,
+) -> Result<FloatImage> {
+    let max_tile = max_tile.min(ctx.limits().max_image_dimension2_d);
+    if img.width <= max_tile && img.height <= max_tile {
+        return run_chain(ctx, filters, img, path, time).map(|(r, _)| r);
+    }
+    if filters.iter().any(|f| matches!(f, Filter::OldFilm { .. })) {
+        return Err(Error::Unsupported(format!(
+            "old-film moves and marks the whole picture: a {}x{} picture is larger than one \
+             image ({max_tile}x{max_tile}) and old-film cannot be tiled",
+            img.width, img.height
+        )));
+    }
+    let halo: u32 = filters.iter().map(|f| f.reach(img.width, img.height)).sum();
+    if max_tile <= 2 * halo {
+        return Err(Error::Unsupported(format!(
+            "the chain reaches {halo} pixels: tiles of {max_tile} leave no core"
+        )));
+    }
+    let core = max_tile - 2 * halo;
+    let mut out = FloatImage::new(img.width, img.height, [0.0; 4])?;
+    for ty in (0..img.height).step_by(core as usize) {
+        for tx in (0..img.width).step_by(core as usize) {
+            let (cw, ch) = (core.min(img.width - tx), core.min(img.height - ty));
+            let x0 = tx.saturating_sub(halo);
+            let y0 = ty.saturating_sub(halo);
+            let x1 = (tx + cw + halo).min(img.width);
+            let y1 = (ty + ch + halo).min(img.height);
+            let tile = img.crop(i64::from(x0), i64::from(y0), x1 - x0, y1 - y0)?;
+            let (done, _) = run_chain(ctx, filters, &tile, path, time)?;
+            let inner = done.crop(i64::from(tx - x0), i64::from(ty - y0), cw, ch)?;
+            out.paste(&inner, tx, ty);
+        }
+    }
+    Ok(out)
+}

@@ -6,7 +6,8 @@ mod chain;
 mod filters;
 
 pub use chain::{
-    read_result, run_chain, FilterChain, FilterJob, FilterPath, MAX_STAGES, WORK_FORMAT,
+    filter_picture, read_result, run_chain, FilterChain, FilterJob, FilterPath, MAX_STAGES,
+    WORK_FORMAT,
 };
 pub use filters::{technique_input, INPUT, PATH};
 
