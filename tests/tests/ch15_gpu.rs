@@ -176,3 +176,26 @@ fn pictures_larger_than_a_tile_are_filtered_in_tiles_exactly() {
     .unwrap_err();
     assert!(e.to_string().contains("cannot be tiled"), "{e}");
 }
+
+#[test]
+fn aliasing_shows_moire_without_mipmaps_and_none_with_them() {
+    let ctx = context(AllocatorKind::Gpu);
+    let img = rgba8(render(&ctx, "aliasing", &[], 256, FileFormat::Png, 0.0));
+    assert_clean(&ctx);
+    // The bottom panels: nearest keeps the zone plate's full contrast as moiré, the mip chain
+    // averages the rings the panel cannot resolve to grey.
+    let stats = |x0: u32, x1: u32| {
+        let v: Vec<f64> = (140..256)
+            .flat_map(|y| (x0..x1).map(move |x| (x, y)))
+            .map(|(x, y)| f64::from(img.get_pixel(x, y)[1]))
+            .collect();
+        let mean = v.iter().sum::<f64>() / v.len() as f64;
+        (v.iter().map(|a| (a - mean).powi(2)).sum::<f64>() / v.len() as f64).sqrt()
+    };
+    let (nearest, mipmapped) = (stats(4, 124), stats(132, 252));
+    assert!(nearest > 60.0, "nearest: σ = {nearest}");
+    assert!(
+        nearest > 3.0 * mipmapped,
+        "nearest σ {nearest} vs mip-mapped σ {mipmapped}"
+    );
+}

@@ -743,3 +743,41 @@ mod tests {
         assert!(f.pixels.iter().all(|p| p[0] == p[1] && p[1] == p[2]));
     }
 }
+
+#[cfg(test)]
+mod aliasing {
+    use super::super::{alias_frequency, zone_plate};
+
+    #[test]
+    fn sin_pi_x_sampled_at_three_halves_is_sin_minus_pi_x_over_3() {
+        let a = alias_frequency(0.5, 1.5);
+        assert!((a + 1.0 / 6.0).abs() < 1e-12, "{a}");
+        for i in 0..40 {
+            let x = 1.5 * f64::from(i);
+            let s = (std::f64::consts::PI * x).sin();
+            let r = (2.0 * std::f64::consts::PI * a * x).sin();
+            assert!((s - r).abs() < 1e-9, "sample {i}: {s} vs {r}");
+            assert!((r - (-std::f64::consts::PI * x / 3.0).sin()).abs() < 1e-9);
+        }
+        // Below the Nyquist step 1/(2·0.5) = 1 the frequency survives; at or above it, not.
+        assert_eq!(alias_frequency(0.5, 0.25), 0.5);
+        assert_eq!(alias_frequency(0.5, 0.999), 0.5);
+        assert!(alias_frequency(0.5, 1.2).abs() < 0.5);
+    }
+
+    #[test]
+    fn the_zone_plate_reaches_the_texture_nyquist_limit() {
+        let n = 64;
+        let z = zone_plate(n);
+        assert_eq!(z.len(), (n * n * 4) as usize);
+        // Centre bright; along the middle row the period shrinks towards the edge: sign changes
+        // of (v − 128) are rarer near the centre than near the edge.
+        let row: Vec<i32> = (0..n)
+            .map(|x| i32::from(z[((n / 2 * n + x) * 4) as usize]) - 128)
+            .collect();
+        let flips = |r: &[i32]| r.windows(2).filter(|w| (w[0] > 0) != (w[1] > 0)).count();
+        let (inner, outer) = (flips(&row[24..40]), flips(&row[0..16]));
+        assert!(z[((n / 2 * n + n / 2) * 4) as usize] > 240);
+        assert!(outer > 2 * inner.max(1), "inner {inner}, outer {outer}");
+    }
+}

@@ -238,3 +238,35 @@ pub fn save(img: &FloatImage, path: &std::path::Path) -> Result<()> {
     };
     crate::vk::readback::save(&pixels, path)
 }
+
+/// 15.1: the frequency (cycles per unit) that samples of a sine of frequency `f` taken `dx`
+/// apart are indistinguishable from, in (−fs/2, fs/2] with fs = 1/dx: `f` itself when
+/// `dx < 1/(2f)` (Nyquist), else its alias f − fs·round(f/fs). The book's sin(πx) (f = ½)
+/// sampled at Δx = 3/2 gives −1/6: the samples lie on sin(−πx/3).
+pub fn alias_frequency(f: f64, dx: f64) -> f64 {
+    let fs = 1.0 / dx;
+    let a = f - fs * (f / fs).round();
+    // round() sends the exact half to the far side; (−fs/2, fs/2] keeps +fs/2.
+    if a <= -fs / 2.0 {
+        a + fs
+    } else {
+        a
+    }
+}
+
+/// A zone plate, `n`×`n` RGBA8: 0.5 + 0.5·cos(π r²/n) with r from the centre in texels, so the
+/// local frequency r/n grows to the texture's own Nyquist limit (½ cycle a texel) at its edge
+/// midpoints: the classic picture for minification aliasing (15.1).
+pub fn zone_plate(n: u32) -> Vec<u8> {
+    let c = n as f64 / 2.0;
+    let mut px = Vec::with_capacity((n * n * 4) as usize);
+    for y in 0..n {
+        for x in 0..n {
+            let (dx, dy) = (x as f64 + 0.5 - c, y as f64 + 0.5 - c);
+            let v = 0.5 + 0.5 * (std::f64::consts::PI * (dx * dx + dy * dy) / n as f64).cos();
+            let b = (v * 255.0).round() as u8;
+            px.extend([b, b, b, 255]);
+        }
+    }
+    px
+}

@@ -2,9 +2,11 @@
 //! and as its compute twin over RGBA32F images (`chain`), shown by the `filter-<name>`
 //! techniques and run on the user's own pictures by `ashlar filter`; the CPU reference is
 //! `crate::imgproc`. 15.1's aliasing demonstration is `aliasing`.
+mod aliasing;
 mod chain;
 mod filters;
 
+pub use aliasing::{PLATE, REPEATS};
 pub use chain::{
     filter_picture, read_result, run_chain, FilterChain, FilterJob, FilterPath, MAX_STAGES,
     WORK_FORMAT,
@@ -15,6 +17,7 @@ use crate::technique::TechniqueInfo;
 
 /// The techniques of chapter 15, in book order.
 pub(crate) const TECHNIQUES: &[TechniqueInfo] = &[
+    aliasing::INFO,
     filters::T_SEPIA,
     filters::T_SELECTIVE_SATURATION,
     filters::T_CENTRAL_DIFF,

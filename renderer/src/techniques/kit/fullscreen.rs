@@ -83,6 +83,19 @@ impl OutputPass {
         })
     }
 
+    /// Binds `image` with `sampler` at set 0 `binding` (a second sampler of an input, a lookup
+    /// texture), sampled in SHADER_READ_ONLY_OPTIMAL; the caller keeps both alive.
+    pub fn bind_sampled(&self, binding: u32, image: &Image, sampler: &Sampler) -> Result<()> {
+        self.pipeline.layout.write_image(
+            self.sets.first()?,
+            0,
+            binding,
+            image.view(),
+            Some(sampler),
+            vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
+        )
+    }
+
     /// Records the pass `pass` reading `inputs` (the images given to `new`), with `push` as
     /// the fragment shader's push constants if any.
     pub fn record<T: bytemuck::Pod>(
