@@ -1,8 +1,9 @@
 //! Chapter 15 on the device, validation on: every filter's fragment pass and compute twin
 //! against the CPU reference (renderer::imgproc) within 1e-4 in float and 1/255 in 8-bit, on a
 //! picture whose size is no multiple of the 16×16 workgroups; chains; the techniques' output.
+use renderer::compute::KernelRunner;
 use renderer::imgproc::{cpu_chain, parse_chain, test_picture, Filter, FloatImage, FILTERS};
-use renderer::techniques::ch15::{filter_picture, run_chain, FilterPath};
+use renderer::techniques::ch15::{filter_picture, run_chain, FilterJob, FilterPath};
 use renderer::vk::{AllocatorKind, Context, FileFormat};
 use tests::{assert_clean, context, render, rgba8};
 
@@ -88,6 +89,26 @@ fn filter_parameters_reach_the_shaders() {
     // A technique's frame time is added to old film's own.
     let chain = parse_chain("old-film", &[]).unwrap();
     check(&ctx, &chain, &src, 7.5, "old-film at frame time 7.5");
+}
+
+#[test]
+fn a_chain_runs_again_and_again() {
+    // The benchmark's case: the result read back, then every stage rewritten, on both paths
+    // (the fragment path's render pass must find its targets sampled-readable again).
+    let ctx = context(AllocatorKind::Gpu);
+    let src = test_picture(40, 24).unwrap();
+    let filters = parse_chain("gaussian,sobel", &[]).unwrap();
+    let cpu = cpu_chain(&filters, &src, 0.0).unwrap();
+    for path in [FilterPath::Fragment, FilterPath::Compute] {
+        let mut job = FilterJob::new(&ctx, "again", &filters, &src, path, 0.0).unwrap();
+        let mut runner = KernelRunner::new(&ctx, "again").unwrap();
+        for _ in 0..3 {
+            runner.run(&mut job).unwrap();
+            let (worst, _) = compare(&job.result().unwrap(), &cpu);
+            assert!(worst <= 1e-4, "{path:?}: {worst:e}");
+        }
+        assert_clean(&ctx);
+    }
 }
 
 #[test]

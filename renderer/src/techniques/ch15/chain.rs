@@ -366,6 +366,11 @@ impl FilterChain {
         frame.begin(Pass::new("readback").image(result, Access::TransferRead))?;
         readback.record(frame.ctx, frame.cmd, result);
         frame.end_pass();
+        if self.path == FilterPath::Fragment {
+            // The stages' render pass starts from the sampled layout: the next run's first
+            // write to this target must find it there.
+            frame.sync(Pass::new("readback.done").image(result, Access::FragmentShaderRead))?;
+        }
         Ok(())
     }
 
