@@ -61,6 +61,27 @@ fn kind_json(k: ParamKind) -> serde_json::Value {
     }
 }
 
+fn params_json(params: &[renderer::technique::ParamSpec]) -> Vec<serde_json::Value> {
+    params
+        .iter()
+        .map(|p| json!({"name": p.name, "default": p.default, "help": p.help, "kind": kind_json(p.kind)}))
+        .collect()
+}
+
+/// One `--set` line a parameter (kernels and filters: their defaults are never empty).
+fn print_params(params: &[renderer::technique::ParamSpec]) -> Result<(), Failure> {
+    for p in params {
+        out!(
+            "    --set {}=<{}>  default {}  — {}",
+            p.name,
+            p.domain(),
+            p.default,
+            p.help
+        );
+    }
+    Ok(())
+}
+
 fn list_kernels(as_json: bool) -> Result<(), Failure> {
     let kernels = renderer::techniques::kernels();
     if as_json {
@@ -69,7 +90,7 @@ fn list_kernels(as_json: bool) -> Result<(), Failure> {
             .map(|k| {
                 json!({
                     "name": k.name, "section": k.section, "description": k.description,
-                    "params": k.params.iter().map(|p| json!({"name": p.name, "default": p.default, "help": p.help, "kind": kind_json(p.kind)})).collect::<Vec<_>>(),
+                    "params": params_json(k.params),
                     "features": k.features.iter().map(|f| f.name()).collect::<Vec<_>>(),
                 })
             })
@@ -80,15 +101,7 @@ fn list_kernels(as_json: bool) -> Result<(), Failure> {
     out!("kernels (ashlar compute <kernel> [--set key=value]...):");
     for k in kernels {
         out!("{:<16} §{:<12} {}", k.name, k.section, k.description);
-        for p in k.params {
-            out!(
-                "    --set {}=<{}>  default {}  — {}",
-                p.name,
-                p.domain(),
-                p.default,
-                p.help
-            );
-        }
+        print_params(k.params)?;
     }
     Ok(())
 }
@@ -101,7 +114,7 @@ fn list_filters(as_json: bool) -> Result<(), Failure> {
             .map(|f| {
                 json!({
                     "name": f.name, "section": f.section, "description": f.description,
-                    "params": f.params.iter().map(|p| json!({"name": p.name, "default": p.default, "help": p.help, "kind": kind_json(p.kind)})).collect::<Vec<_>>(),
+                    "params": params_json(f.params),
                 })
             })
             .collect();
@@ -111,15 +124,7 @@ fn list_filters(as_json: bool) -> Result<(), Failure> {
     out!("filters (ashlar filter <name>[,<name>...] INPUT -o OUTPUT [--set key=value]...):");
     for f in filters {
         out!("{:<22} §{:<6} {}", f.name, f.section, f.description);
-        for p in f.params {
-            out!(
-                "    --set {}=<{}>  default {}  — {}",
-                p.name,
-                p.domain(),
-                p.default,
-                p.help
-            );
-        }
+        print_params(f.params)?;
     }
     Ok(())
 }
@@ -137,7 +142,7 @@ fn list(as_json: bool, kernels: bool, filters: bool) -> Result<(), Failure> {
             .map(|t| {
                 json!({
                     "name": t.name, "section": t.section, "description": t.description,
-                    "params": t.params.iter().map(|p| json!({"name": p.name, "default": p.default, "help": p.help, "kind": kind_json(p.kind)})).collect::<Vec<_>>(),
+                    "params": params_json(t.params),
                     "features": t.features.iter().map(|f| f.name()).collect::<Vec<_>>(),
                     "msaa": match t.msaa { renderer::technique::Msaa::Yes => json!(true), renderer::technique::Msaa::No(why) => json!(why) },
                 })
