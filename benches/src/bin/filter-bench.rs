@@ -123,82 +123,45 @@ fn main() {
         for (job, runner) in jobs.iter_mut() {
             runner.run(job).expect("warm-up run");
         }
-        type Peer = Box<dyn Fn()>;
-        let (peer_name, peer, halo): (&str, Option<Peer>, u32) = match name.as_str() {
+        // The imageproc peer: its name and the call on a number of strips (each with the
+        // filter's halo).
+        type Peer = Box<dyn Fn(u32)>;
+        let peer: Option<(&str, Peer)> = match name.as_str() {
             "gaussian" => {
                 let img = rgba8.clone();
-                (
+                Some((
                     "gaussian_blur_f32 σ 3 (RGBA8)",
-                    Some(Box::new(move || {
-                        strips(&img, 1, 0, |i| imageproc::filter::gaussian_blur_f32(i, 3.0))
-                    })),
-                    12,
-                )
+                    Box::new(move |t| {
+                        strips(&img, t, 12, |i| {
+                            imageproc::filter::gaussian_blur_f32(i, 3.0)
+                        })
+                    }),
+                ))
             }
             "sobel" => {
                 let g = grey.clone();
-                (
+                Some((
                     "sobel_gradients (grey8 → u16)",
-                    Some(Box::new(move || {
-                        strips(&g, 1, 0, imageproc::gradients::sobel_gradients)
-                    })),
-                    1,
-                )
+                    Box::new(move |t| strips(&g, t, 1, imageproc::gradients::sobel_gradients)),
+                ))
             }
             "box" => {
                 let g = grey.clone();
-                (
+                Some((
                     "box_filter 1,1 (grey8)",
-                    Some(Box::new(move || {
-                        strips(&g, 1, 0, |i| imageproc::filter::box_filter(i, 1, 1))
-                    })),
-                    1,
-                )
+                    Box::new(move |t| strips(&g, t, 1, |i| imageproc::filter::box_filter(i, 1, 1))),
+                ))
             }
             "bilateral" => {
                 let g = grey.clone();
-                (
+                Some((
                     "bilateral_filter 7, σc 25.5, σs 2 (grey8)",
-                    Some(Box::new(move || {
-                        strips(&g, 1, 0, |i| {
+                    Box::new(move |t| {
+                        strips(&g, t, 3, |i| {
                             imageproc::filter::bilateral_filter(i, 7, 25.5, 2.0)
                         })
-                    })),
-                    3,
-                )
-            }
-            _ => ("", None, 0),
-        };
-        let peer_strips: Option<Peer> = match name.as_str() {
-            "gaussian" => {
-                let img = rgba8.clone();
-                Some(Box::new(move || {
-                    strips(&img, threads, halo, |i| {
-                        imageproc::filter::gaussian_blur_f32(i, 3.0)
-                    })
-                }))
-            }
-            "sobel" => {
-                let g = grey.clone();
-                Some(Box::new(move || {
-                    strips(&g, threads, halo, imageproc::gradients::sobel_gradients)
-                }))
-            }
-            "box" => {
-                let g = grey.clone();
-                Some(Box::new(move || {
-                    strips(&g, threads, halo, |i| {
-                        imageproc::filter::box_filter(i, 1, 1)
-                    })
-                }))
-            }
-            "bilateral" => {
-                let g = grey.clone();
-                Some(Box::new(move || {
-                    strips(&g, threads, halo, |i| {
-                        imageproc::filter::bilateral_filter(i, 7, 25.5, 2.0)
-                    })
-                }))
+                    }),
+                ))
             }
             _ => None,
         };
@@ -221,24 +184,22 @@ fn main() {
             cpu.push(time_ms(|| {
                 drop(std::hint::black_box(cpu_chain(&chain, &src, 0.0)))
             }));
-            if let Some(p) = &peer {
-                p1.push(time_ms(p));
-            }
-            if let Some(p) = &peer_strips {
-                pn.push(time_ms(p));
+            if let Some((_, p)) = &peer {
+                p1.push(time_ms(|| p(1)));
+                pn.push(time_ms(|| p(threads)));
             }
         }
         let (f, c, r) = (median(frag), median(comp), median(cpu));
         let rate = |ms: f64| mp / (ms / 1e3);
-        let peer_cols = if p1.is_empty() {
-            format!("{:<34} {:>10} {:>10} {:>8}", "-", "-", "-", "-")
-        } else {
+        let peer_cols = if let Some((peer_name, _)) = &peer {
             let (a, b) = (median(p1), median(pn));
             let best_peer = a.min(b);
             format!(
                 "{peer_name:<34} {a:>10.1} {b:>10.1} {:>8.2}",
                 best_peer / f.min(c)
             )
+        } else {
+            format!("{:<34} {:>10} {:>10} {:>8}", "-", "-", "-", "-")
         };
         println!(
             "{name:<22} {f:>10.1} {:>8.1} {c:>10.1} {:>8.1} {r:>10.1} {:>8.1}  {peer_cols}",

@@ -67,13 +67,26 @@ impl FloatImage {
         })
     }
 
-    /// 8-bit RGBA as `byte / 255`.
-    pub fn from_rgba8(width: u32, height: u32, bytes: &[u8]) -> Result<FloatImage> {
-        let px = bytes
+    /// From the `image` crate's float RGBA.
+    pub fn from_rgba32f(img: image::Rgba32FImage) -> Result<FloatImage> {
+        let (w, h) = img.dimensions();
+        let px = img
+            .into_raw()
             .chunks_exact(4)
-            .map(|c| [c[0], c[1], c[2], c[3]].map(|b| f32::from(b) / 255.0))
+            .map(|c| [c[0], c[1], c[2], c[3]])
             .collect();
-        FloatImage::from_pixels(width, height, px)
+        FloatImage::from_pixels(w, h, px)
+    }
+
+    /// As the `image` crate's float RGBA.
+    pub fn to_rgba32f(&self) -> Result<image::Rgba32FImage> {
+        let flat: Vec<f32> = self.pixels.iter().flatten().copied().collect();
+        image::Rgba32FImage::from_raw(self.width, self.height, flat).ok_or_else(|| {
+            Error::Size(format!(
+                "{}x{}: inconsistent picture",
+                self.width, self.height
+            ))
+        })
     }
 
     /// 8-bit RGBA: `round(clamp(v, 0, 1) · 255)` (NaN as 0).
@@ -208,33 +221,22 @@ pub fn load(path: &std::path::Path) -> Result<FloatImage> {
     let file = std::fs::File::open(path).map_err(|e| bad(e.to_string()))?;
     let img =
         crate::texture::decode_dynamic(std::io::BufReader::new(file), MAX_SIDE).map_err(bad)?;
-    let (w, h) = (img.width(), img.height());
-    check_size(w, h).map_err(|e| bad(e.to_string()))?;
-    let rgba = img.into_rgba32f();
-    let px = rgba
-        .into_raw()
-        .chunks_exact(4)
-        .map(|c| [c[0], c[1], c[2], c[3]])
-        .collect();
-    FloatImage::from_pixels(w, h, px)
+    check_size(img.width(), img.height()).map_err(|e| bad(e.to_string()))?;
+    FloatImage::from_rgba32f(img.into_rgba32f())
 }
 
 /// Writes `img` atomically: `.exr` as float RGBA, anything else as 8-bit RGBA PNG
 /// ([`FloatImage::to_rgba8`]).
 pub fn save(img: &FloatImage, path: &std::path::Path) -> Result<()> {
-    let inconsistent = || Error::Size(format!("{}: inconsistent picture", path.display()));
     let pixels = if path
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("exr"))
     {
-        let flat: Vec<f32> = img.pixels.iter().flatten().copied().collect();
-        image::Rgba32FImage::from_raw(img.width, img.height, flat)
-            .map(crate::vk::Pixels::Rgba32F)
-            .ok_or_else(inconsistent)?
+        crate::vk::Pixels::Rgba32F(img.to_rgba32f()?)
     } else {
         image::RgbaImage::from_raw(img.width, img.height, img.to_rgba8())
             .map(crate::vk::Pixels::Rgba8)
-            .ok_or_else(inconsistent)?
+            .ok_or_else(|| Error::Size(format!("{}: inconsistent picture", path.display())))?
     };
     crate::vk::readback::save(&pixels, path)
 }

@@ -370,18 +370,41 @@ impl Filter {
         })
     }
 
-    /// How far a pixel's result reaches: the border a tile needs around it (per axis).
-    pub fn reach(&self, width: u32, height: u32) -> u32 {
-        match *self {
+    /// The registry name (`sobel`, `gaussian`).
+    pub fn name(&self) -> &'static str {
+        match self {
+            Filter::Sepia => "sepia",
+            Filter::SelectiveSaturation { .. } => "selective-saturation",
+            Filter::Edge { kernel, .. } => match kernel {
+                EdgeKernel::Central => "central-diff",
+                EdgeKernel::Prewitt => "prewitt",
+                EdgeKernel::Sobel => "sobel",
+            },
+            Filter::Laplacian { eight: false, .. } => "laplacian",
+            Filter::Laplacian { eight: true, .. } => "laplacian8",
+            Filter::Emboss => "emboss",
+            Filter::Box { .. } => "box",
+            Filter::Gaussian { .. } => "gaussian",
+            Filter::OldFilm { .. } => "old-film",
+            Filter::Sharpen => "sharpen",
+            Filter::Bilateral { .. } => "bilateral",
+            Filter::BilateralBook { .. } => "bilateral-book",
+        }
+    }
+
+    /// How far a pixel's result reaches: the border a tile needs around it (per axis); `None`
+    /// when the result depends on the whole picture (old film: the shudder moves it all and its
+    /// maps are indexed by position), so it cannot be tiled.
+    pub fn reach(&self) -> Option<u32> {
+        Some(match *self {
             Filter::Sepia | Filter::SelectiveSaturation { .. } => 0,
             Filter::Edge { .. } | Filter::Laplacian { .. } | Filter::Emboss | Filter::Sharpen => 1,
-            Filter::Box { radius } | Filter::Gaussian { radius, .. } => radius as u32,
-            Filter::Bilateral { radius, .. } => radius as u32,
+            Filter::Box { radius }
+            | Filter::Gaussian { radius, .. }
+            | Filter::Bilateral { radius, .. } => radius as u32,
             Filter::BilateralBook { .. } => 3,
-            // The shudder moves the whole picture by up to 0.0015 of its size (and the maps are
-            // indexed by position): old film is not tiled.
-            Filter::OldFilm { .. } => (width.max(height) / 600) + 1,
-        }
+            Filter::OldFilm { .. } => return None,
+        })
     }
 
     /// The stages of this filter on a `width`×`height` picture, `time` seconds added to the

@@ -77,28 +77,6 @@ pub struct FilterChain {
     uploaded: bool,
 }
 
-/// The chain's filter names, for labels: "sobel", "gaussian", ...
-fn filter_label(f: &Filter) -> &'static str {
-    match f {
-        Filter::Sepia => "sepia",
-        Filter::SelectiveSaturation { .. } => "selective-saturation",
-        Filter::Edge { kernel, .. } => match kernel {
-            crate::imgproc::EdgeKernel::Central => "central-diff",
-            crate::imgproc::EdgeKernel::Prewitt => "prewitt",
-            crate::imgproc::EdgeKernel::Sobel => "sobel",
-        },
-        Filter::Laplacian { eight: false, .. } => "laplacian",
-        Filter::Laplacian { eight: true, .. } => "laplacian8",
-        Filter::Emboss => "emboss",
-        Filter::Box { .. } => "box",
-        Filter::Gaussian { .. } => "gaussian",
-        Filter::OldFilm { .. } => "old-film",
-        Filter::Sharpen => "sharpen",
-        Filter::Bilateral { .. } => "bilateral",
-        Filter::BilateralBook { .. } => "bilateral-book",
-    }
-}
-
 impl FilterChain {
     /// The chain `filters` over `src` on `path`, `time` seconds added to time-driven filters.
     pub fn new(
@@ -123,7 +101,7 @@ impl FilterChain {
         let mut names = Vec::new();
         for f in filters {
             for s in f.stages(w, h, time) {
-                names.push(stage_name(filter_label(f), &s, stages.len()));
+                names.push(stage_name(f.name(), &s, stages.len()));
                 stages.push(s);
             }
         }
@@ -261,15 +239,6 @@ impl FilterChain {
         })
     }
 
-    pub fn path(&self) -> FilterPath {
-        self.path
-    }
-
-    /// The stages' pass names, in order.
-    pub fn pass_names(&self) -> &[String] {
-        &self.names
-    }
-
     /// The image the last stage writes.
     pub fn result(&self) -> &Image {
         &self.targets[(self.stages.len() - 1) % 2]
@@ -389,15 +358,7 @@ impl FilterChain {
 /// The read-back result as a picture.
 pub fn read_result(readback: &Readback) -> Result<FloatImage> {
     match readback.pixels()? {
-        crate::vk::Pixels::Rgba32F(img) => {
-            let (w, h) = img.dimensions();
-            let px = img
-                .into_raw()
-                .chunks_exact(4)
-                .map(|c| [c[0], c[1], c[2], c[3]])
-                .collect();
-            FloatImage::from_pixels(w, h, px)
-        }
+        crate::vk::Pixels::Rgba32F(img) => FloatImage::from_rgba32f(img),
         _ => Err(Error::Unsupported(
             "the filter result was not read back as RGBA32F".into(),
         )),
@@ -492,14 +453,19 @@ pub fn filter_picture(
     if img.width <= max_tile && img.height <= max_tile {
         return run_chain(ctx, filters, img, path, time).map(|(r, _)| r);
     }
-    if filters.iter().any(|f| matches!(f, Filter::OldFilm { .. })) {
-        return Err(Error::Unsupported(format!(
-            "old-film moves and marks the whole picture: a {}x{} picture is larger than one \
-             image ({max_tile}x{max_tile}) and old-film cannot be tiled",
-            img.width, img.height
-        )));
+    let mut halo = 0;
+    for f in filters {
+        halo += f.reach().ok_or_else(|| {
+            Error::Unsupported(format!(
+                "{} moves and marks the whole picture: a {}x{} picture is larger than one \
+                 image ({max_tile}x{max_tile}) and {} cannot be tiled",
+                f.name(),
+                img.width,
+                img.height,
+                f.name()
+            ))
+        })?;
     }
-    let halo: u32 = filters.iter().map(|f| f.reach(img.width, img.height)).sum();
     if max_tile <= 2 * halo {
         return Err(Error::Unsupported(format!(
             "the chain reaches {halo} pixels: tiles of {max_tile} leave no core"

@@ -38,16 +38,13 @@ pub fn technique_input(input: &str, w: u32, h: u32) -> Result<FloatImage> {
     if img.width == w && img.height == h {
         return Ok(img);
     }
-    let flat: Vec<f32> = img.pixels.iter().flatten().copied().collect();
-    let buf = image::Rgba32FImage::from_raw(img.width, img.height, flat)
-        .ok_or_else(|| Error::Size(format!("{input}: inconsistent picture")))?;
-    let r = image::imageops::resize(&buf, w, h, image::imageops::FilterType::Triangle);
-    let px = r
-        .into_raw()
-        .chunks_exact(4)
-        .map(|c| [c[0], c[1], c[2], c[3]])
-        .collect();
-    FloatImage::from_pixels(w, h, px)
+    let r = image::imageops::resize(
+        &img.to_rgba32f()?,
+        w,
+        h,
+        image::imageops::FilterType::Triangle,
+    );
+    FloatImage::from_rgba32f(r)
 }
 
 struct FilterTechnique {

@@ -120,16 +120,20 @@ fn create(setup: &KernelSetup) -> Result<Box<dyn Kernel>> {
             floats(nn, Pattern::Random, 0x5_6E_4D_42),
         )
     };
-    let (shader, per_group) = match variant.as_str() {
-        "naive" => ("ch17/sgemm-naive.comp", 16),
-        "tiled" => ("ch17/sgemm-tiled.comp", 16),
-        "blocked-shared" => ("ch17/sgemm-blocked-shared.comp", 64),
-        "blocked-image" => ("ch17/sgemm-blocked-image.comp", 0),
-        _ => ("ch17/sgemm-blocked.comp", 64),
+    // The block of C a workgroup covers, (columns, rows): square but for blocked-image's.
+    let (r, q) = image_block(n);
+    let (shader, (per_x, per_y)) = match variant.as_str() {
+        "naive" => ("ch17/sgemm-naive.comp", (16, 16)),
+        "tiled" => ("ch17/sgemm-tiled.comp", (16, 16)),
+        "blocked-shared" => ("ch17/sgemm-blocked-shared.comp", (64, 64)),
+        "blocked-image" => (
+            "ch17/sgemm-blocked-image.comp",
+            (u64::from(8 * 4 * q), u64::from(8 * r)),
+        ),
+        _ => ("ch17/sgemm-blocked.comp", (64, 64)),
     };
     let name = format!("sgemm-{variant}");
     let pipeline = if variant == "blocked-image" {
-        let (r, q) = image_block(n);
         Pipeline::compute_specialized(ctx, &name, shader, &[(0, r), (1, q)])?
     } else {
         Pipeline::compute(ctx, &name, shader)?
@@ -169,14 +173,6 @@ fn create(setup: &KernelSetup) -> Result<Box<dyn Kernel>> {
         Inputs::Buffers { a, b }
     };
     pipeline.layout.write_buffer(sets.first()?, 0, 2, &c)?;
-    // (columns, rows) of C a workgroup covers: square but for blocked-image's block.
-    let (per_x, per_y) = match variant.as_str() {
-        "blocked-image" => {
-            let (r, q) = image_block(n);
-            (u64::from(8 * 4 * q), u64::from(8 * r))
-        }
-        _ => (per_group, per_group),
-    };
     let g = (
         groups(ctx, "sgemm", n.into(), per_x, 0)?,
         groups(ctx, "sgemm", n.into(), per_y, 1)?,
