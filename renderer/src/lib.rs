@@ -14,6 +14,7 @@ pub mod color;
 pub mod compare;
 pub mod compute;
 pub mod curves;
+pub mod effects;
 pub mod error;
 pub mod files;
 pub mod frames;

@@ -46,7 +46,7 @@ static ALL: LazyLock<Vec<TechniqueInfo>> =
     LazyLock::new(|| CHAPTERS.iter().flat_map(|c| c.iter().copied()).collect());
 
 /// Each chapter's kernels (`ashlar compute`), in book order.
-const KERNEL_CHAPTERS: &[&[KernelInfo]] = &[ch13::KERNELS, ch17::KERNELS];
+const KERNEL_CHAPTERS: &[&[KernelInfo]] = &[ch13::KERNELS, ch16::KERNELS, ch17::KERNELS];
 
 static ALL_KERNELS: LazyLock<Vec<KernelInfo>> = LazyLock::new(|| {
     KERNEL_CHAPTERS

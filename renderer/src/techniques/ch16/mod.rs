@@ -1,12 +1,32 @@
-//! Chapter 16, special effects, on the GPU: one file per technique.
+//! Chapter 16, special effects, on the GPU: one file per technique, and the `effects-check`
+//! kernel that runs the techniques' shader functions against their CPU twins
+//! (`renderer::effects`).
+mod bump_mapping;
+mod cone_map;
 mod deferred;
+mod effects_check;
+mod parallax;
+mod perez_sky;
 
+pub use bump_mapping::{fieldstone_normal_map, with_book_tangents};
 pub use deferred::{
     deferred_camera, ground_albedo, ground_mesh, knot_model, GROUND_SPECULAR, GROUND_Y, LIGHT_SEED,
     TRANSPARENT_ALBEDO, TRANSPARENT_CENTER, TRANSPARENT_RADIUS, TRANSPARENT_SPECULAR,
 };
+pub use effects_check::{field_texture, FUNCTIONS as CHECK_FUNCTIONS, RELIEF};
+pub use parallax::{parallax_camera, METHODS as PARALLAX_METHODS};
+pub use perez_sky::perez_sky_view;
 
+use crate::kernel::KernelInfo;
 use crate::technique::TechniqueInfo;
 
 /// The techniques of chapter 16, in book order.
-pub(crate) const TECHNIQUES: &[TechniqueInfo] = &[deferred::INFO];
+pub(crate) const TECHNIQUES: &[TechniqueInfo] = &[
+    bump_mapping::INFO,
+    parallax::INFO,
+    perez_sky::INFO,
+    deferred::INFO,
+];
+
+/// The kernels of chapter 16 (`ashlar compute`).
+pub(crate) const KERNELS: &[KernelInfo] = &[effects_check::KERNEL, cone_map::KERNEL];

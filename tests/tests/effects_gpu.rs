@@ -1,0 +1,137 @@
+//! Chapter 16's special effects on the device, under the validation layer: the shader
+//! functions of every technique against their f64 twins (`effects-check`), and each technique's
+//! frame against the CPU model where the book gives an equation.
+use glam::{DVec3, Vec4};
+use renderer::compute::{run, ComputeOptions, KernelRun};
+use renderer::effects::sky;
+use renderer::techniques::find_kernel;
+use renderer::vk::{AllocatorKind, Context, FileFormat};
+use tests::{assert_clean, context, render, rgba32f};
+
+const ONCE: ComputeOptions = ComputeOptions {
+    repeat: 1,
+    warmup: 0,
+    peer: false,
+};
+
+fn kernel(ctx: &Context, name: &str, sets: &[(&str, String)]) -> KernelRun {
+    let info = find_kernel(name).unwrap();
+    let sets: Vec<(String, String)> = sets
+        .iter()
+        .map(|(k, v)| (k.to_string(), v.clone()))
+        .collect();
+    let r = run(ctx, info, &sets, &ONCE).unwrap_or_else(|e| panic!("{name} {sets:?}: {e}"));
+    assert_clean(ctx);
+    assert!(
+        r.check.passed,
+        "{name} {sets:?}: {} = {:e} > {:e} ({})",
+        r.check.what, r.check.error, r.check.bound, r.check.detail
+    );
+    r
+}
+
+#[test]
+fn every_effect_shader_function_matches_its_cpu_twin() {
+    let ctx = context(AllocatorKind::Gpu);
+    for f in renderer::techniques::ch16::CHECK_FUNCTIONS {
+        let r = kernel(
+            &ctx,
+            "effects-check",
+            &[("function", f.to_string()), ("cases", "2048".into())],
+        );
+        assert_eq!(r.results["function"], f);
+    }
+}
+
+/// The world direction through pixel (x, y) of an n×n frame of `perez-sky`.
+fn pixel_dir(m: glam::Mat4, x: u32, y: u32, n: u32) -> DVec3 {
+    let ndc = |i: u32| (i as f32 + 0.5) / n as f32 * 2.0 - 1.0;
+    let d = m * Vec4::new(ndc(x), ndc(y), 1.0, 1.0);
+    (d.truncate() / d.w).normalize().as_dvec3()
+}
+
+#[test]
+fn perez_sky_frame_is_the_cpu_model_at_each_pixel() {
+    let ctx = context(AllocatorKind::Gpu);
+    let n = 64;
+    for (hour, turbidity) in [(17.5, 3.0), (9.0, 6.0)] {
+        let img = rgba32f(render(
+            &ctx,
+            "perez-sky",
+            &[
+                ("hour", &hour.to_string()),
+                ("turbidity", &turbidity.to_string()),
+            ],
+            n,
+            FileFormat::Exr,
+            0.0,
+        ));
+        let sun = sky::sun_direction(hour, 45.0, 172.0);
+        let m = renderer::techniques::ch16::perez_sky_view(sun.as_vec3(), 1.0);
+        let (mut worst, mut sky_pixels) = (0.0f64, 0);
+        for y in 0..n {
+            for x in 0..n {
+                let dir = pixel_dir(m, x, y, n);
+                // Away from the horizon, where the frame switches to the ground.
+                if dir.z < 0.02 {
+                    continue;
+                }
+                sky_pixels += 1;
+                let want = sky::sky_rgb(turbidity, dir, sun);
+                let p = img.get_pixel(x, y);
+                let got = DVec3::new(p[0].into(), p[1].into(), p[2].into());
+                worst = worst.max((got - want).abs().max_element());
+            }
+        }
+        assert!(sky_pixels > n * n / 3, "{sky_pixels} sky pixels");
+        // A 128² cube of half floats sampled bilinearly: within 1% of full scale.
+        assert!(worst < 0.01, "hour {hour}: worst |GPU - CPU| = {worst}");
+    }
+    // After sunset smoothstep(0, 0.1, cos θ_S) = 0: the sky is black.
+    let night = rgba32f(render(
+        &ctx,
+        "perez-sky",
+        &[("hour", "22")],
+        16,
+        FileFormat::Exr,
+        0.0,
+    ));
+    assert!(night
+        .pixels()
+        .all(|p| p[0] == 0.0 && p[1] == 0.0 && p[2] == 0.0));
+}
+
+#[test]
+fn cone_map_on_the_gpu_is_the_cpu_cone_map() {
+    let ctx = context(AllocatorKind::Gpu);
+    for (size, cells) in [(64, 3), (17, 2), (2, 1)] {
+        kernel(
+            &ctx,
+            "cone-map",
+            &[("size", size.to_string()), ("cells", cells.to_string())],
+        );
+    }
+}
+
+#[test]
+fn every_parallax_method_renders_validation_clean() {
+    let ctx = context(AllocatorKind::Gpu);
+    let mut frames = Vec::new();
+    for m in renderer::techniques::ch16::PARALLAX_METHODS {
+        let img = tests::rgba8(render(
+            &ctx,
+            "parallax",
+            &[("method", m)],
+            64,
+            FileFormat::Png,
+            0.5,
+        ));
+        frames.push(img);
+    }
+    // The methods differ: each one's frame is its own.
+    for i in 0..frames.len() {
+        for j in i + 1..frames.len() {
+            assert_ne!(frames[i], frames[j], "methods {i} and {j} render the same");
+        }
+    }
+}
