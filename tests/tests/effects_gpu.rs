@@ -135,3 +135,73 @@ fn every_parallax_method_renders_validation_clean() {
         }
     }
 }
+
+/// `layered-fog show=distance`: where the fog polygon is drawn, R holds (16.1)'s distance. The
+/// CPU finds the same segment independently: the pixel's ray, the scene point at the depth
+/// read back, and the ray clipped against the slab z <= height.
+#[test]
+fn fog_distance_is_the_ray_slab_segment_at_every_pixel() {
+    use renderer::effects::fog::{eye_z, ray_slab_length};
+    let ctx = context(AllocatorKind::Gpu);
+    let n = 96u32;
+    let height = 0.8f64;
+    let info = renderer::techniques::find("layered-fog").unwrap();
+    let params = renderer::technique::Params::new(
+        info,
+        &[
+            ("show".into(), "distance".into()),
+            ("height".into(), height.to_string()),
+        ],
+    )
+    .unwrap();
+    let mut fl = renderer::frames::FrameLoop::new(
+        &ctx,
+        info,
+        &params,
+        renderer::vk::vk::Extent2D {
+            width: n,
+            height: n,
+        },
+        FileFormat::Exr.color_format(),
+        renderer::frames::Readout::Auto,
+        true,
+    )
+    .unwrap();
+    fl.submit(0.5).unwrap();
+    let r = fl.finish().unwrap().pop().unwrap();
+    drop(fl);
+    assert_clean(&ctx);
+    let Some(renderer::vk::Pixels::Depth { values, .. }) = r.depth else {
+        panic!("no depth came back");
+    };
+    let img = rgba32f(r.image.unwrap().into_pixels().unwrap());
+    let cam = renderer::techniques::ch16::fog_camera();
+    let view = cam.view().as_dmat4();
+    let inv = (cam.projection_vulkan(1.0) * cam.view())
+        .inverse()
+        .as_dmat4();
+    let eye = cam.eye.as_dvec3();
+    let (mut fogged, mut worst) = (0usize, 0.0f64);
+    for y in 0..n {
+        for x in 0..n {
+            let p = img.get_pixel(x, y);
+            // The fog pass writes B_z < 0 in blue; the scene's colours are >= 0.
+            if p[2] >= 0.0 {
+                continue;
+            }
+            fogged += 1;
+            let ndc = |i: u32| (f64::from(i) + 0.5) / f64::from(n) * 2.0 - 1.0;
+            let far = inv * glam::DVec4::new(ndc(x), ndc(y), 1.0, 1.0);
+            let dir = ((far.truncate() / far.w) - eye).normalize();
+            let bz = eye_z(f64::from(values[(y * n + x) as usize]), 0.1, 100.0);
+            // The ray's eye-space z per unit length: t_B = B_z / (view · dir).z.
+            let dz = (view * dir.extend(0.0)).z;
+            let want = ray_slab_length(eye, dir, bz / dz, -1e9, height);
+            let got = f64::from(p[0]);
+            worst = worst.max((got - want).abs() / want.max(1.0));
+        }
+    }
+    assert!(fogged > (n * n / 3) as usize, "{fogged} fogged pixels");
+    // Float depth of a D32 buffer through (16.20) and the GPU's interpolated A: 1e-3 relative.
+    assert!(worst < 1e-3, "worst relative error {worst}");
+}

@@ -1957,6 +1957,8 @@ fn compute_runs_kernels_reports_and_rejects_bad_input() {
         "histogram",
         "sort",
         "environment",
+        "effects-check",
+        "cone-map",
     ] {
         assert!(
             text[at..].lines().any(|l| l.starts_with(k)),
@@ -1965,7 +1967,10 @@ fn compute_runs_kernels_reports_and_rejects_bad_input() {
     }
     let o = ashlar(&["list", "--kernels", "--json"]);
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
-    assert_eq!(v.as_array().unwrap().len(), 8);
+    assert_eq!(
+        v.as_array().unwrap().len(),
+        renderer::techniques::kernels().len()
+    );
 }
 
 /// CRC-32 (PNG's), for hand-made chunks.

@@ -5,6 +5,8 @@ mod bump_mapping;
 mod cone_map;
 mod deferred;
 mod effects_check;
+mod env_refraction;
+mod layered_fog;
 mod parallax;
 mod perez_sky;
 
@@ -14,6 +16,7 @@ pub use deferred::{
     TRANSPARENT_ALBEDO, TRANSPARENT_CENTER, TRANSPARENT_RADIUS, TRANSPARENT_SPECULAR,
 };
 pub use effects_check::{field_texture, FUNCTIONS as CHECK_FUNCTIONS, RELIEF};
+pub use layered_fog::{fog_camera, FOG_COLOR};
 pub use parallax::{parallax_camera, METHODS as PARALLAX_METHODS};
 pub use perez_sky::perez_sky_view;
 
@@ -22,7 +25,9 @@ use crate::technique::TechniqueInfo;
 
 /// The techniques of chapter 16, in book order.
 pub(crate) const TECHNIQUES: &[TechniqueInfo] = &[
+    layered_fog::INFO,
     bump_mapping::INFO,
+    env_refraction::INFO,
     parallax::INFO,
     perez_sky::INFO,
     deferred::INFO,
