@@ -205,3 +205,100 @@ fn fog_distance_is_the_ray_slab_segment_at_every_pixel() {
     // Float depth of a D32 buffer through (16.20) and the GPU's interpolated A: 1e-3 relative.
     assert!(worst < 1e-3, "worst relative error {worst}");
 }
+
+/// `hdr show=scene`: the output is the RGBA16F scene as is; the compute reduction's log
+/// average (its results) is the CPU's over the same pixels, and on the first frame the adapted
+/// luminance is that average and the exposure key / average.
+#[test]
+fn hdr_luminance_reduction_is_the_cpu_log_average() {
+    use renderer::effects::tonemap::log_average;
+    let ctx = context(AllocatorKind::Gpu);
+    for n in [64u32, 77] {
+        let info = renderer::techniques::find("hdr").unwrap();
+        let params =
+            renderer::technique::Params::new(info, &[("show".into(), "scene".into())]).unwrap();
+        let mut fl = renderer::frames::FrameLoop::new(
+            &ctx,
+            info,
+            &params,
+            renderer::vk::vk::Extent2D {
+                width: n,
+                height: n,
+            },
+            FileFormat::Exr.color_format(),
+            renderer::frames::Readout::Auto,
+            false,
+        )
+        .unwrap();
+        fl.submit(0.5).unwrap();
+        let r = fl.finish().unwrap().pop().unwrap();
+        let results = fl.results().unwrap();
+        drop(fl);
+        assert_clean(&ctx);
+        let img = rgba32f(r.image.unwrap().into_pixels().unwrap());
+        let want = log_average(
+            img.pixels()
+                .map(|p| DVec3::new(p[0].into(), p[1].into(), p[2].into())),
+        );
+        let max = img
+            .pixels()
+            .map(|p| p[0].max(p[1]).max(p[2]))
+            .fold(0.0f32, f32::max);
+        assert!(max > 10.0, "the scene is not HDR: max {max}");
+        let got = results["log_average"].as_f64().unwrap();
+        assert!(
+            (got - want).abs() < 1e-4 * want,
+            "{n}: GPU {got} vs CPU {want}"
+        );
+        assert_eq!(results["adapted"].as_f64(), Some(got));
+        let exposure = results["exposure"].as_f64().unwrap();
+        assert!((exposure - 0.18 / got).abs() < 1e-5 * exposure);
+        assert_eq!(results["pixels"].as_f64(), Some(f64::from(n * n)));
+    }
+}
+
+/// Eye adaptation across frames: after frames at t = 0 and 0.5 the adapted luminance is
+/// L0 + (L1 − L0)(1 − e^{−τ·0.5}), with L0, L1 the averages of those frames alone.
+#[test]
+fn hdr_adaptation_follows_the_exponential_law_across_frames() {
+    use renderer::effects::tonemap::adapt;
+    let ctx = context(AllocatorKind::Gpu);
+    let run = |times: &[f32]| {
+        let info = renderer::techniques::find("hdr").unwrap();
+        let params = renderer::technique::Params::new(info, &[("tau".into(), "3".into())]).unwrap();
+        let mut fl = renderer::frames::FrameLoop::new(
+            &ctx,
+            info,
+            &params,
+            renderer::vk::vk::Extent2D {
+                width: 32,
+                height: 32,
+            },
+            FileFormat::Png.color_format(),
+            renderer::frames::Readout::Auto,
+            false,
+        )
+        .unwrap();
+        for &t in times {
+            fl.submit(t).unwrap();
+        }
+        fl.finish().unwrap();
+        let r = fl.results().unwrap();
+        drop(fl);
+        assert_clean(&ctx);
+        (
+            r["log_average"].as_f64().unwrap(),
+            r["adapted"].as_f64().unwrap(),
+        )
+    };
+    let (l0, _) = run(&[0.0]);
+    let (l1, _) = run(&[2.0]);
+    let (avg, adapted) = run(&[0.0, 2.0]);
+    assert!((avg - l1).abs() < 1e-6 * l1);
+    assert!(
+        (l1 - l0).abs() > 1e-4 * l0,
+        "the scene's average must change: {l0} {l1}"
+    );
+    let want = adapt(l0, l1, 2.0, 3.0);
+    assert!((adapted - want).abs() < 1e-5 * want, "{adapted} vs {want}");
+}

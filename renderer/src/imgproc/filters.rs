@@ -198,7 +198,7 @@ fn with_alpha(v: f32, a: f32) -> [f32; 4] {
     [v, v, v, a]
 }
 
-/// One stage on the CPU: the same taps, weights and order as ch15/filter.glsl.
+/// One stage on the CPU: the same taps, weights and order as common/filter.glsl.
 pub fn cpu_stage(stage: &Stage, src: &FloatImage, maps: &FilmMaps) -> Result<FloatImage> {
     let (w, h) = (src.width as usize, src.height as usize);
     let p = &stage.push;

@@ -4,7 +4,7 @@
 use crate::error::{Error, Result};
 use crate::technique::{ParamKind, ParamSpec, Params};
 
-/// The stage kinds, the `OP` specialization constant of ch15/filter.frag and filter.comp.
+/// The stage kinds, the `OP` specialization constant of common/filter.frag and filter.comp.
 pub mod op {
     pub const SEPIA: u32 = 0;
     pub const SELECTIVE: u32 = 1;
@@ -20,7 +20,7 @@ pub mod op {
     pub const BILATERAL_BOOK: u32 = 11;
 }
 
-/// The push constants of one stage (std430 `FilterPush` in ch15/filter.glsl: 64 bytes).
+/// The push constants of one stage (std430 `FilterPush` in common/filter.glsl: 64 bytes).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
 pub struct FilterPush {

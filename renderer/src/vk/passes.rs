@@ -187,6 +187,12 @@ fn needed_info(
         if needs_writer {
             src_stage |= ws;
             src_access |= wa;
+            // A layout transition in an earlier barrier made the write visible to other stages
+            // only (a compute read, then a fragment read): chain through those stages, so this
+            // barrier is also ordered after that transition.
+            if !writes && available {
+                src_stage |= s.visible_stages;
+            }
         }
     }
     if (writes || layout_change) && !s.readers.is_empty() {

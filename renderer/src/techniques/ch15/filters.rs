@@ -2,16 +2,16 @@
 //! `--set input=FILE`, resized to the output), as a chain of full-screen fragment passes or
 //! their compute twins (`--set path=fragment|compute`), then a `present` pass that copies the
 //! RGBA32F result into the output. What the Vulkan code shows: specialization constants
-//! selecting one filter's code from a shared shader (ch15/filter.glsl), ping-pong render
+//! selecting one filter's code from a shared shader (common/filter.glsl), ping-pong render
 //! targets sampled texel for texel, the same stage as a fragment pass and as a compute dispatch
 //! writing a storage image, and the seams the tracker derives between them.
-use super::chain::{FilterChain, FilterPath};
 use crate::error::{Error, Result};
 use crate::imgproc::{
     find_filter, load, test_picture, Filter, FloatImage, BILATERAL_PARAMS, EDGE_OUTPUT,
     FILM_PARAMS, FILTERS, GAUSS_PARAMS, K1, K2, LAPLACIAN_OUTPUT, RADIUS_BOX, SEL_PARAMS,
 };
 use crate::technique::{Frame, Msaa, ParamKind, ParamSpec, Setup, Technique, TechniqueInfo};
+use crate::techniques::kit::filter_chain::{FilterChain, FilterPath};
 use crate::techniques::kit::fullscreen::OutputPass;
 use crate::vk::vk;
 

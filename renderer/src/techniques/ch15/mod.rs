@@ -1,16 +1,15 @@
 //! Chapter 15, GPU image processing: every filter of the chapter as a full-screen fragment pass
-//! and as its compute twin over RGBA32F images (`chain`), shown by the `filter-<name>`
+//! and as its compute twin over RGBA32F images (the kit's `filter_chain`), shown by the `filter-<name>`
 //! techniques and run on the user's own pictures by `ashlar filter`; the CPU reference is
 //! `crate::imgproc`. 15.1's aliasing demonstration is `aliasing`.
 mod aliasing;
-mod chain;
 mod filters;
 
-pub use aliasing::{PLATE, REPEATS};
-pub use chain::{
+pub use crate::techniques::kit::filter_chain::{
     filter_picture, read_result, run_chain, FilterChain, FilterJob, FilterPath, MAX_STAGES,
     WORK_FORMAT,
 };
+pub use aliasing::{PLATE, REPEATS};
 pub use filters::{technique_input, INPUT, PATH};
 
 use crate::technique::TechniqueInfo;

@@ -6,6 +6,7 @@ mod cone_map;
 mod deferred;
 mod effects_check;
 mod env_refraction;
+mod hdr;
 mod layered_fog;
 mod parallax;
 mod perez_sky;
@@ -16,6 +17,7 @@ pub use deferred::{
     TRANSPARENT_ALBEDO, TRANSPARENT_CENTER, TRANSPARENT_RADIUS, TRANSPARENT_SPECULAR,
 };
 pub use effects_check::{field_texture, FUNCTIONS as CHECK_FUNCTIONS, RELIEF};
+pub use hdr::{hdr_camera, HDR_FORMAT};
 pub use layered_fog::{fog_camera, FOG_COLOR};
 pub use parallax::{parallax_camera, METHODS as PARALLAX_METHODS};
 pub use perez_sky::perez_sky_view;
@@ -30,6 +32,7 @@ pub(crate) const TECHNIQUES: &[TechniqueInfo] = &[
     env_refraction::INFO,
     parallax::INFO,
     perez_sky::INFO,
+    hdr::INFO,
     deferred::INFO,
 ];
 

@@ -35,6 +35,18 @@ pub struct OutputPass {
 
 impl OutputPass {
     pub fn new(setup: &Setup, name: &str, frag: &str, inputs: &[&Image]) -> Result<OutputPass> {
+        Self::new_specialized(setup, name, frag, inputs, &[])
+    }
+
+    /// [`OutputPass::new`] with specialization constants `(constant_id, value)` of the
+    /// fragment shader.
+    pub fn new_specialized(
+        setup: &Setup,
+        name: &str,
+        frag: &str,
+        inputs: &[&Image],
+        specialization: &[(u32, u32)],
+    ) -> Result<OutputPass> {
         let ctx = setup.ctx;
         let render_pass = RenderPass::new(
             ctx,
@@ -53,12 +65,11 @@ impl OutputPass {
                 render_pass.framebuffer(&[out.view()], setup.extent, &format!("{name}.fb{i}"))
             })
             .collect::<Result<Vec<_>>>()?;
-        let pipeline = Pipeline::graphics(
-            ctx,
-            &GraphicsPipelineDesc::new(name, &["common/fullscreen.vert", frag]),
-            render_pass.raw,
-            0,
-        )?;
+        let mut desc = GraphicsPipelineDesc::new(name, &["common/fullscreen.vert", frag]);
+        for &(id, value) in specialization {
+            desc = desc.specialize(id, value);
+        }
+        let pipeline = Pipeline::graphics(ctx, &desc, render_pass.raw, 0)?;
         let sampler = nearest_sampler(ctx, name)?;
         let sets = pipeline
             .layout
@@ -96,6 +107,14 @@ impl OutputPass {
         )
     }
 
+    /// Binds the storage (or uniform) buffer `buffer` at set 0 `binding`; the caller keeps it
+    /// alive and declares it with [`OutputPass::record_with`].
+    pub fn bind_buffer(&self, binding: u32, buffer: &crate::vk::Buffer) -> Result<()> {
+        self.pipeline
+            .layout
+            .write_buffer(self.sets.first()?, 0, binding, buffer)
+    }
+
     /// Records the pass `pass` reading `inputs` (the images given to `new`), with `push` as
     /// the fragment shader's push constants if any.
     pub fn record<T: bytemuck::Pod>(
@@ -103,6 +122,18 @@ impl OutputPass {
         frame: &mut Frame,
         pass: &str,
         inputs: &[&Image],
+        push: Option<&T>,
+    ) -> Result<()> {
+        self.record_with(frame, pass, inputs, &[], push)
+    }
+
+    /// [`OutputPass::record`] that also declares `buffers` as fragment-shader reads.
+    pub fn record_with<T: bytemuck::Pod>(
+        &self,
+        frame: &mut Frame,
+        pass: &str,
+        inputs: &[&Image],
+        buffers: &[&crate::vk::Buffer],
         push: Option<&T>,
     ) -> Result<()> {
         let fb = self.framebuffers.get(frame.slot).ok_or_else(|| {
@@ -115,6 +146,9 @@ impl OutputPass {
         let mut p = Pass::new(pass);
         for &image in inputs {
             p = p.image(image, Access::FragmentShaderRead);
+        }
+        for &buffer in buffers {
+            p = p.buffer(buffer, Access::FragmentShaderRead);
         }
         frame.begin(p.render_pass(&self.render_pass, &[output]))?;
         self.render_pass.begin(frame.cmd, fb);

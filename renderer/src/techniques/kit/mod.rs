@@ -3,6 +3,7 @@
 //! know nothing of chapters; a chapter uses the kit and never another chapter.
 pub mod compute;
 pub mod environment;
+pub mod filter_chain;
 pub mod fixtures;
 pub mod fullscreen;
 pub mod mesh_pass;

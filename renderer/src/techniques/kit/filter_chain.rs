@@ -7,6 +7,8 @@
 //! 16×16 workgroups writing the target as a storage image in GENERAL). The tracker derives
 //! each seam: fragment: color-attachment write → fragment sampled read; compute: shader write
 //! → compute sampled read, with the layout changes GENERAL ↔ SHADER_READ_ONLY_OPTIMAL.
+//! The input is an uploaded picture (the `filter-*` techniques, `ashlar filter`) or an image
+//! a pass of the same frame renders ([`FilterChain::over`]: the bloom of `hdr`).
 use crate::error::{Error, Result};
 use crate::imgproc::{op, FilmMaps, Filter, FloatImage, Stage, FILM_MAP};
 use crate::technique::Frame;
@@ -46,6 +48,17 @@ impl FilterPath {
     }
 }
 
+/// The device's largest 2D image bounds a chain's picture.
+fn check_size(ctx: &Context, w: u32, h: u32) -> Result<()> {
+    let limit = ctx.limits().max_image_dimension2_d;
+    if w > limit || h > limit {
+        return Err(Error::Size(format!(
+            "{w}x{h}: larger than this device's largest image, {limit}x{limit} (ashlar filter tiles larger pictures)"
+        )));
+    }
+    Ok(())
+}
+
 /// A pass name for a stage (`gaussian.v`, `sobel`).
 fn stage_name(filter: &str, s: &Stage, index: usize) -> String {
     let base = match s.op {
@@ -67,7 +80,9 @@ pub struct FilterChain {
     stages: Vec<Stage>,
     names: Vec<String>,
     extent: vk::Extent2D,
-    input: Image,
+    /// The uploaded picture; `None` when the chain runs over an image a pass of the frame
+    /// renders ([`FilterChain::over`]).
+    input: Option<Image>,
     targets: Vec<Image>,
     maps: [Image; 2],
     render_pass: Option<RenderPass>,
@@ -88,12 +103,53 @@ impl FilterChain {
         time: f32,
     ) -> Result<FilterChain> {
         let (w, h) = (src.width, src.height);
-        let limit = ctx.limits().max_image_dimension2_d;
-        if w > limit || h > limit {
-            return Err(Error::Size(format!(
-                "{w}x{h}: larger than this device's largest image, {limit}x{limit} (ashlar filter tiles larger pictures)"
-            )));
-        }
+        check_size(ctx, w, h)?;
+        let input = Texture::from_texels(
+            ctx,
+            ImageDesc::new_2d(w, h, WORK_FORMAT, vk::ImageUsageFlags::SAMPLED),
+            bytemuck::cast_slice(&src.pixels),
+            &format!("{name}.input"),
+        )?
+        .image;
+        let view = input.view();
+        Self::build(ctx, name, filters, (w, h), Some(input), view, path, time)
+    }
+
+    /// The chain over `source`, an image another pass of the frame renders (sampled, so it
+    /// needs `SAMPLED` usage; any colour format): [`FilterChain::record_over`] declares the
+    /// read, and the tracker derives the seam after the pass that wrote it (a bloom's blur).
+    pub fn over(
+        ctx: &Context,
+        name: &str,
+        filters: &[Filter],
+        source: &Image,
+        path: FilterPath,
+    ) -> Result<FilterChain> {
+        let e = source.extent();
+        check_size(ctx, e.width, e.height)?;
+        Self::build(
+            ctx,
+            name,
+            filters,
+            (e.width, e.height),
+            None,
+            source.view(),
+            path,
+            0.0,
+        )
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn build(
+        ctx: &Context,
+        name: &str,
+        filters: &[Filter],
+        (w, h): (u32, u32),
+        input: Option<Image>,
+        input_view: vk::ImageView,
+        path: FilterPath,
+        time: f32,
+    ) -> Result<FilterChain> {
         if filters.is_empty() {
             return Err(Error::Parameter("an empty filter chain".into()));
         }
@@ -111,13 +167,6 @@ impl FilterChain {
                 stages.len()
             )));
         }
-        let input = Texture::from_texels(
-            ctx,
-            ImageDesc::new_2d(w, h, WORK_FORMAT, vk::ImageUsageFlags::SAMPLED),
-            bytemuck::cast_slice(&src.pixels),
-            &format!("{name}.input"),
-        )?
-        .image;
         let fm = FilmMaps::new();
         let map = |values: &[f32], label: &str| {
             Texture::from_texels(
@@ -184,29 +233,31 @@ impl FilterChain {
                     ctx,
                     &GraphicsPipelineDesc::new(
                         &pname,
-                        &["common/fullscreen.vert", "ch15/filter.frag"],
+                        &["common/fullscreen.vert", "common/filter.frag"],
                     )
                     .specialize(0, s.op),
                     rp.raw,
                     0,
                 )?,
-                _ => Pipeline::compute_specialized(ctx, &pname, "ch15/filter.comp", &[(0, s.op)])?,
+                _ => {
+                    Pipeline::compute_specialized(ctx, &pname, "common/filter.comp", &[(0, s.op)])?
+                }
             };
             let sets = pipeline
                 .layout
                 .allocate_sets(0, 1, &format!("{pname}.set0"))?;
             let set = sets.first()?;
             let source = if k == 0 {
-                &input
+                input_view
             } else {
-                &targets[(k - 1) % 2]
+                targets[(k - 1) % 2].view()
             };
-            for (binding, image) in [(0, source), (1, &maps[0]), (2, &maps[1])] {
+            for (binding, view) in [(0, source), (1, maps[0].view()), (2, maps[1].view())] {
                 pipeline.layout.write_image(
                     set,
                     0,
                     binding,
-                    image.view(),
+                    view,
                     Some(&sampler),
                     vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
                 )?;
@@ -263,20 +314,33 @@ impl FilterChain {
     /// Records every stage; the result is left sampled-readable (fragment path) or in GENERAL
     /// after compute writes, the next pass's declaration deriving what it needs.
     pub fn record(&mut self, frame: &mut Frame) -> Result<()> {
+        self.record_from(frame, None)
+    }
+
+    /// [`FilterChain::record`] for a chain made by [`FilterChain::over`]: `source` is the image
+    /// it was made over.
+    pub fn record_over(&mut self, frame: &mut Frame, source: &Image) -> Result<()> {
+        self.record_from(frame, Some(source))
+    }
+
+    fn record_from(&mut self, frame: &mut Frame, external: Option<&Image>) -> Result<()> {
         if !self.uploaded {
             // Texture::from_texels ends with its own barrier to shader-readable.
-            for img in [&self.input, &self.maps[0], &self.maps[1]] {
+            for img in self.input.iter().chain(&self.maps) {
                 frame
                     .tracker()
                     .assume_image(img, Access::FragmentShaderRead);
             }
             self.uploaded = true;
         }
+        let first = external.or(self.input.as_ref()).ok_or_else(|| {
+            Error::Parameter("a filter chain over a frame's image records with record_over".into())
+        })?;
         let d = frame.ctx.device();
         for k in 0..self.stages.len() {
             let stage = self.stages[k];
             let source = if k == 0 {
-                &self.input
+                first
             } else {
                 &self.targets[(k - 1) % 2]
             };

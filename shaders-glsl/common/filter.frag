@@ -1,7 +1,7 @@
 #version 450
 // Chapter 15's filters as a full-screen fragment pass: one fragment a pixel, its integer
 // coordinate from gl_FragCoord (Vulkan's origin is the top-left, row 0 of the picture).
-#include "ch15/filter.glsl"
+#include "filter.glsl"
 
 layout(location = 0) out vec4 color;
 
