@@ -6,10 +6,12 @@ mod cone_map;
 mod deferred;
 mod effects_check;
 mod env_refraction;
+mod fur;
 mod hdr;
 mod layered_fog;
 mod parallax;
 mod perez_sky;
+mod water;
 
 pub use bump_mapping::{fieldstone_normal_map, with_book_tangents};
 pub use deferred::{
@@ -30,9 +32,11 @@ pub(crate) const TECHNIQUES: &[TechniqueInfo] = &[
     layered_fog::INFO,
     bump_mapping::INFO,
     env_refraction::INFO,
+    fur::INFO,
     parallax::INFO,
     perez_sky::INFO,
     hdr::INFO,
+    water::INFO,
     deferred::INFO,
 ];
 
