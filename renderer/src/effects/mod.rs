@@ -7,6 +7,7 @@
 //! vectors to the eye and to the light point away from the surface.
 pub mod bump;
 pub mod fog;
+pub mod mirror;
 pub mod parallax;
 pub mod refraction;
 pub mod sky;

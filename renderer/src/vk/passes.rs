@@ -190,7 +190,7 @@ fn needed_info(
             // A layout transition in an earlier barrier made the write visible to other stages
             // only (a compute read, then a fragment read): chain through those stages, so this
             // barrier is also ordered after that transition.
-            if !writes && available {
+            if !writes && available && is_image {
                 src_stage |= s.visible_stages;
             }
         }
@@ -679,6 +679,14 @@ mod tests {
         };
         let (ss, sa) = needed(&b, Access::VertexShaderRead, false).expect("a barrier");
         assert_eq!(ss, vk::PipelineStageFlags::COMPUTE_SHADER);
+        assert_eq!(sa, vk::AccessFlags::SHADER_WRITE);
+        // An image whose earlier barrier was a layout transition visible to the fragment stage
+        // only: the new barrier chains through that stage too, so it follows the transition.
+        let (ss, sa) = needed(&r, Access::VertexShaderRead, true).expect("a barrier");
+        assert_eq!(
+            ss,
+            vk::PipelineStageFlags::COMPUTE_SHADER | vk::PipelineStageFlags::FRAGMENT_SHADER
+        );
         assert_eq!(sa, vk::AccessFlags::SHADER_WRITE);
     }
 }

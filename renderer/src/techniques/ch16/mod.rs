@@ -11,6 +11,7 @@ mod hdr;
 mod layered_fog;
 mod parallax;
 mod perez_sky;
+mod planar_reflection;
 mod water;
 
 pub use bump_mapping::{fieldstone_normal_map, with_book_tangents};
@@ -23,12 +24,14 @@ pub use hdr::{hdr_camera, HDR_FORMAT};
 pub use layered_fog::{fog_camera, FOG_COLOR};
 pub use parallax::{parallax_camera, METHODS as PARALLAX_METHODS};
 pub use perez_sky::perez_sky_view;
+pub use planar_reflection::{mirror_camera, MIRROR};
 
 use crate::kernel::KernelInfo;
 use crate::technique::TechniqueInfo;
 
 /// The techniques of chapter 16, in book order.
 pub(crate) const TECHNIQUES: &[TechniqueInfo] = &[
+    planar_reflection::INFO,
     layered_fog::INFO,
     bump_mapping::INFO,
     env_refraction::INFO,
