@@ -302,3 +302,42 @@ fn hdr_adaptation_follows_the_exponential_law_across_frames() {
     let want = adapt(l0, l1, 2.0, 3.0);
     assert!((adapted - want).abs() < 1e-5 * want, "{adapted} vs {want}");
 }
+
+/// The book's two billboard variants build the same quads: four vertices a sprite and a point
+/// grown by the geometry shader give the same picture, hard or soft; soft differs from hard.
+#[test]
+fn particle_billboards_by_vertices_and_by_geometry_shader_agree() {
+    let ctx = context(AllocatorKind::Gpu);
+    if !ctx.features().geometry_shader {
+        eprintln!("skipped: no geometryShader");
+        return;
+    }
+    let frame = |billboard: &str, soft: &str| {
+        tests::rgba8(render(
+            &ctx,
+            "soft-particles",
+            &[("billboard", billboard), ("soft", soft)],
+            96,
+            FileFormat::Png,
+            1.3,
+        ))
+    };
+    let mut hard_soft = Vec::new();
+    for soft in ["false", "true"] {
+        let (a, b) = (frame("quad", soft), frame("gs", soft));
+        let worst = a
+            .pixels()
+            .zip(b.pixels())
+            .map(|(p, q)| (0..3).map(|c| p[c].abs_diff(q[c])).max().unwrap_or(0))
+            .max()
+            .unwrap_or(0);
+        assert!(worst <= 2, "soft={soft}: quad and gs differ by {worst}/255");
+        hard_soft.push(a);
+    }
+    let changed = hard_soft[0]
+        .pixels()
+        .zip(hard_soft[1].pixels())
+        .filter(|(p, q)| p != q)
+        .count();
+    assert!(changed > 200, "soft particles change only {changed} pixels");
+}

@@ -9,6 +9,7 @@ pub mod bump;
 pub mod fog;
 pub mod mirror;
 pub mod parallax;
+pub mod particles;
 pub mod refraction;
 pub mod sky;
 pub mod tonemap;

@@ -12,6 +12,7 @@ mod layered_fog;
 mod parallax;
 mod perez_sky;
 mod planar_reflection;
+mod soft_particles;
 mod water;
 
 pub use bump_mapping::{fieldstone_normal_map, with_book_tangents};
@@ -33,6 +34,7 @@ use crate::technique::TechniqueInfo;
 pub(crate) const TECHNIQUES: &[TechniqueInfo] = &[
     planar_reflection::INFO,
     layered_fog::INFO,
+    soft_particles::INFO,
     bump_mapping::INFO,
     env_refraction::INFO,
     fur::INFO,
