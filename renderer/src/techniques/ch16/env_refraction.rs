@@ -11,6 +11,7 @@
 //! specialization constants of one fragment shader, the normal map a second sampled image. The
 //! refraction directions are checked against Snell's law by the `effects-check` kernel
 //! (`--set function=refraction`).
+use super::env_sky::EnvSky;
 use super::fieldstone_normal_map;
 use crate::error::Result;
 use crate::mesh::Mesh;
@@ -22,24 +23,13 @@ use crate::techniques::kit::{
 use crate::texture::Texture;
 use crate::vk::pipeline::DescriptorSets;
 use crate::vk::{
-    Access, Buffer, GraphicsPipelineDesc, Image, ImageDesc, Pipeline, Sampler, SamplerDesc,
-    VertexLayout,
+    Access, Buffer, GraphicsPipelineDesc, Image, Pipeline, Sampler, SamplerDesc, VertexLayout,
 };
 use ash::vk;
-use glam::{Mat3, Mat4, Vec4};
 
 const MODES: [&str; 4] = ["reflect", "refract", "chromatic", "embm"];
 const FRESNELS: [&str; 3] = ["book", "schlick", "none"];
 const OBJECTS: [&str; 2] = ["sphere", "knot"];
-/// Texels along each face of the environment.
-const FACE: u32 = 256;
-
-#[repr(C)]
-#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
-struct SkyPush {
-    clip_to_world_dir: [f32; 16],
-    extent: [f32; 4],
-}
 
 #[repr(C)]
 #[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
@@ -50,12 +40,12 @@ struct ObjectPush {
 
 struct EnvRefraction {
     pass: DepthPass,
-    sky: (Pipeline, DescriptorSets),
+    sky: EnvSky,
     object: (Pipeline, DescriptorSets),
     mesh: MeshBuffers,
     camera: Camera,
     aspect: f32,
-    textures: [Texture; 2],
+    normals: Texture,
     _sampler: Sampler,
     _uniform: Buffer,
     uploaded: bool,
@@ -66,16 +56,6 @@ fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
     let ctx = setup.ctx;
     let p = setup.params;
     let pass = DepthPass::new(setup, name, [0.0, 0.0, 0.0, 1.0])?;
-    let environment = Texture::from_texels(
-        ctx,
-        ImageDesc::new_cube(
-            FACE,
-            vk::Format::R8G8B8A8_SRGB,
-            vk::ImageUsageFlags::SAMPLED,
-        ),
-        &crate::texture::procedural::environment_cube(FACE),
-        &format!("{name}.environment"),
-    )?;
     let diffuse = crate::texture::procedural::fieldstone(256, 256, 7);
     let normals = Texture::from_rgba8(
         ctx,
@@ -88,27 +68,7 @@ fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
         SamplerDesc::default().address(vk::SamplerAddressMode::CLAMP_TO_EDGE),
         &format!("{name}.sampler"),
     )?;
-    let sky = Pipeline::graphics(
-        ctx,
-        &GraphicsPipelineDesc::new(
-            &format!("{name}.environment"),
-            &["common/fullscreen.vert", "ch16/env-sky.frag"],
-        )
-        .samples(setup.samples),
-        pass.render_pass.raw,
-        0,
-    )?;
-    let sky_sets = sky
-        .layout
-        .allocate_sets(0, 1, &format!("{name}.environment.set0"))?;
-    sky.layout.write_image(
-        sky_sets.first()?,
-        0,
-        0,
-        environment.image.view(),
-        Some(&sampler),
-        vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
-    )?;
+    let sky = EnvSky::new(setup, name, &pass.render_pass, &sampler)?;
     let mode = MODES.iter().position(|m| *m == p.text("mode")).unwrap_or(2) as u32;
     let fresnel = FRESNELS
         .iter()
@@ -153,7 +113,7 @@ fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
         .allocate_sets(0, 1, &format!("{name}.object.set0"))?;
     let ds = sets.first()?;
     object.layout.write_buffer(ds, 0, 0, &uniform)?;
-    for (k, img) in [&environment.image, &normals.image].into_iter().enumerate() {
+    for (k, img) in [&sky.cube.image, &normals.image].into_iter().enumerate() {
         object.layout.write_image(
             ds,
             0,
@@ -165,12 +125,12 @@ fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
     }
     Ok(Box::new(EnvRefraction {
         pass,
-        sky: (sky, sky_sets),
+        sky,
         object: (object, sets),
         mesh: MeshBuffers::new(ctx, &mesh, &format!("{name}.mesh"))?,
         camera,
         aspect: setup.aspect(),
-        textures: [environment, normals],
+        normals,
         _sampler: sampler,
         _uniform: uniform,
         uploaded: false,
@@ -179,33 +139,18 @@ fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
 
 impl Technique for EnvRefraction {
     fn record(&mut self, frame: &mut Frame) -> Result<()> {
+        self.sky.assume_uploaded(frame);
         if !self.uploaded {
-            for t in &self.textures {
-                frame
-                    .tracker()
-                    .assume_image(&t.image, Access::FragmentShaderRead);
-            }
+            frame
+                .tracker()
+                .assume_image(&self.normals.image, Access::FragmentShaderRead);
             self.uploaded = true;
         }
         self.pass.begin(frame, "shade")?;
         let d = frame.ctx.device();
         let view = self.camera.view();
         let proj = self.camera.projection_vulkan(self.aspect);
-        let rotation = Mat4::from_mat3(Mat3::from_mat4(view));
-        let sky = SkyPush {
-            clip_to_world_dir: (proj * rotation).inverse().to_cols_array(),
-            extent: Vec4::new(
-                frame.extent.width as f32,
-                frame.extent.height as f32,
-                0.0,
-                0.0,
-            )
-            .to_array(),
-        };
-        self.sky.0.bind(frame.cmd, &self.sky.1.sets);
-        self.sky.0.push(frame.cmd, &sky)?;
-        // SAFETY: inside the render pass; one full-screen triangle, no vertex buffer.
-        unsafe { d.cmd_draw(frame.cmd, 3, 1, 0, 0) };
+        self.sky.draw(frame, &self.camera, self.aspect)?;
         let model = model_at(frame.time);
         self.object.0.bind(frame.cmd, &self.object.1.sets);
         self.object.0.push(

@@ -10,6 +10,7 @@
 //! (`gl_InstanceIndex` = the shell), alpha blending with depth writes on, so inner shells
 //! drawn first are hidden only where an outer hair covers them; the hair map is an RGBA8 UNORM
 //! texture with mipmaps.
+use super::float;
 use crate::error::Result;
 use crate::technique::{Frame, Msaa, ParamKind, ParamSpec, Setup, Technique, TechniqueInfo};
 use crate::techniques::kit::{book_torus, uniform_buffer, DepthPass, MeshBuffers, Transform};
@@ -157,21 +158,6 @@ impl Technique for Fur {
     }
     fn depth(&self) -> Option<&Image> {
         self.pass.depth()
-    }
-}
-
-const fn float(
-    name: &'static str,
-    min: f64,
-    max: f64,
-    default: &'static str,
-    help: &'static str,
-) -> ParamSpec {
-    ParamSpec {
-        name,
-        kind: ParamKind::Float { min, max },
-        default,
-        help,
     }
 }
 

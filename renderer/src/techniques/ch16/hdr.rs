@@ -15,6 +15,7 @@
 //! pass; the filter chain's ping-pong passes; the full-screen tone map reading two images and
 //! the storage buffer. Every seam between them is derived by the tracker, the state buffer's
 //! included (compute write → fragment read, → host read, → next frame's compute write).
+use super::float;
 use crate::effects::tonemap::Operator;
 use crate::error::{Error, Result};
 use crate::imgproc::Filter;
@@ -429,21 +430,6 @@ impl Technique for Hdr {
         Some(serde_json::json!({
             "log_average": s[0], "adapted": s[1], "exposure": s[2], "pixels": s[3],
         }))
-    }
-}
-
-const fn float(
-    name: &'static str,
-    min: f64,
-    max: f64,
-    default: &'static str,
-    help: &'static str,
-) -> ParamSpec {
-    ParamSpec {
-        name,
-        kind: ParamKind::Float { min, max },
-        default,
-        help,
     }
 }
 

@@ -14,15 +14,15 @@
 //! DEPTH_STENCIL_READ_ONLY_OPTIMAL) for the test while sampling the copy. Every seam (depth
 //! write → transfer read, transfer write → fragment read, the output's colour write → load) is
 //! derived by the tracker; the law and the view are specialization constants.
-use crate::error::{Error, Result};
+use super::overlay::DepthOverlay;
+use crate::error::Result;
 use crate::mesh::Mesh;
 use crate::scene::Camera;
 use crate::technique::{Frame, Msaa, ParamKind, ParamSpec, Setup, Technique, TechniqueInfo};
-use crate::techniques::kit::{depth_image, uniform_buffer, MeshBuffers, Transform, DEPTH_FORMAT};
+use crate::techniques::kit::{uniform_buffer, MeshBuffers, Transform};
 use crate::vk::pipeline::DescriptorSets;
 use crate::vk::{
-    Access, Attachment, Blend, Buffer, Framebuffer, GraphicsPipelineDesc, Image, ImageDesc, Pass,
-    Pipeline, RenderPass, RenderPassDesc, Sampler, VertexLayout,
+    Blend, Buffer, GraphicsPipelineDesc, Image, Pass, Pipeline, Sampler, VertexLayout,
 };
 use ash::vk;
 use glam::{Mat4, Vec3};
@@ -55,13 +55,7 @@ struct Object {
 }
 
 struct LayeredFog {
-    scene_pass: RenderPass,
-    fog_pass: RenderPass,
-    scene_fbs: Vec<Framebuffer>,
-    fog_fbs: Vec<Framebuffer>,
-    depth: Image,
-    depth_copy: Image,
-    depth_output: bool,
+    passes: DepthOverlay,
     scene: (Pipeline, DescriptorSets),
     fog: (Pipeline, DescriptorSets),
     objects: Vec<Object>,
@@ -111,76 +105,7 @@ fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
     let name = "layered-fog";
     let ctx = setup.ctx;
     let p = setup.params;
-    let out = setup.output_state;
-    // The depth's state between frames: what the fog pass leaves it in.
-    let rest = if setup.depth_output {
-        Access::TransferRead
-    } else {
-        Access::DepthStencilReadOnly
-    };
-    let scene_pass = RenderPass::new(
-        ctx,
-        RenderPassDesc::single(
-            &format!("{name}.scene"),
-            vec![
-                Attachment::color("output", setup.color_format, [0.55, 0.6, 0.7, 1.0])
-                    .before(out)
-                    .after(Access::ColorAttachmentWrite),
-                Attachment::depth("depth", DEPTH_FORMAT)
-                    .store(vk::AttachmentStoreOp::STORE)
-                    .before(rest)
-                    .after(Access::TransferRead),
-            ],
-        ),
-    )?;
-    let fog_pass = RenderPass::new(
-        ctx,
-        RenderPassDesc::single(
-            &format!("{name}.fog"),
-            vec![
-                Attachment::color("output", setup.color_format, [0.0; 4])
-                    .load(vk::AttachmentLoadOp::LOAD)
-                    .before(Access::ColorAttachmentWrite)
-                    .after(out),
-                Attachment::depth("depth", DEPTH_FORMAT)
-                    .load(vk::AttachmentLoadOp::LOAD)
-                    .store(if setup.depth_output {
-                        vk::AttachmentStoreOp::STORE
-                    } else {
-                        vk::AttachmentStoreOp::DONT_CARE
-                    })
-                    .read_only_in(0)
-                    .before(Access::TransferRead)
-                    .after(rest),
-            ],
-        ),
-    )?;
-    let depth = depth_image(setup, name)?;
-    let depth_copy = Image::new(
-        ctx,
-        ImageDesc::new_2d(
-            setup.extent.width,
-            setup.extent.height,
-            DEPTH_FORMAT,
-            vk::ImageUsageFlags::SAMPLED | vk::ImageUsageFlags::TRANSFER_DST,
-        ),
-        &format!("{name}.depth-copy"),
-    )?;
-    let fbs = |rp: &RenderPass, label: &str| {
-        setup
-            .outputs
-            .iter()
-            .enumerate()
-            .map(|(i, o)| {
-                rp.framebuffer(
-                    &[o.view(), depth.view()],
-                    setup.extent,
-                    &format!("{name}.{label}{i}"),
-                )
-            })
-            .collect::<Result<Vec<_>>>()
-    };
-    let (scene_fbs, fog_fbs) = (fbs(&scene_pass, "scene-fb")?, fbs(&fog_pass, "fog-fb")?);
+    let passes = DepthOverlay::new(setup, name, [0.55, 0.6, 0.7, 1.0])?;
     let camera = fog_camera();
     let light = camera.view() * glam::Vec4::new(-4.0, -6.0, 9.0, 1.0);
     let mut block = vec![light.x, light.y, light.z, 1.0];
@@ -206,7 +131,7 @@ fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
         .vertex(VertexLayout::mesh())
         .cull(vk::CullModeFlags::NONE)
         .depth(),
-        scene_pass.raw,
+        passes.scene_pass.raw,
         0,
     )?;
     let scene_sets = scene
@@ -230,7 +155,7 @@ fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
             }])
             .specialize(0, law)
             .specialize(1, show),
-        fog_pass.raw,
+        passes.overlay_pass.raw,
         0,
     )?;
     let fog_uniform = uniform_buffer(
@@ -257,18 +182,12 @@ fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
         fog_sets.first()?,
         0,
         1,
-        depth_copy.view(),
+        passes.depth_copy.view(),
         Some(&sampler),
         vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
     )?;
     Ok(Box::new(LayeredFog {
-        scene_pass,
-        fog_pass,
-        scene_fbs,
-        fog_fbs,
-        depth,
-        depth_copy,
-        depth_output: setup.depth_output,
+        passes,
         scene: (scene, scene_sets),
         fog: (fog, fog_sets),
         objects: objects(ctx)?,
@@ -293,13 +212,8 @@ impl LayeredFog {
 
 impl Technique for LayeredFog {
     fn record(&mut self, frame: &mut Frame) -> Result<()> {
-        let slot = frame.slot;
-        let missing = || Error::Parameter(format!("layered-fog: no framebuffer for slot {slot}"));
         let d = frame.ctx.device();
-        let output = frame.output;
-        frame.begin(Pass::new("scene").render_pass(&self.scene_pass, &[output, &self.depth]))?;
-        self.scene_pass
-            .begin(frame.cmd, self.scene_fbs.get(slot).ok_or_else(missing)?);
+        self.passes.begin_scene(frame)?;
         self.scene.0.bind(frame.cmd, &self.scene.1.sets);
         for (i, o) in self.objects.iter().enumerate() {
             self.scene
@@ -310,59 +224,20 @@ impl Technique for LayeredFog {
             // SAFETY: inside the render pass with the scene pipeline and this mesh bound.
             unsafe { d.cmd_draw_indexed(frame.cmd, o.mesh.count, 1, 0, 0, i as u32) };
         }
-        self.scene_pass.end(frame.cmd);
-        frame.end_pass();
-
-        frame.begin(
-            Pass::new("depth-copy")
-                .image(&self.depth, Access::TransferRead)
-                .image(&self.depth_copy, Access::TransferWrite),
-        )?;
-        let layers = vk::ImageSubresourceLayers::default()
-            .aspect_mask(vk::ImageAspectFlags::DEPTH)
-            .layer_count(1);
-        let e = frame.extent;
-        // SAFETY: outside any render pass; both images are e-sized D32 in the layouts the
-        // seam above put them in.
-        unsafe {
-            d.cmd_copy_image(
-                frame.cmd,
-                self.depth.raw(),
-                vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
-                self.depth_copy.raw(),
-                vk::ImageLayout::TRANSFER_DST_OPTIMAL,
-                &[vk::ImageCopy::default()
-                    .src_subresource(layers)
-                    .dst_subresource(layers)
-                    .extent(vk::Extent3D {
-                        width: e.width,
-                        height: e.height,
-                        depth: 1,
-                    })],
-            )
-        };
-        frame.end_pass();
-
-        frame.begin(
-            Pass::new("fog")
-                .image(&self.depth_copy, Access::FragmentShaderRead)
-                .render_pass(&self.fog_pass, &[output, &self.depth]),
-        )?;
-        self.fog_pass
-            .begin(frame.cmd, self.fog_fbs.get(slot).ok_or_else(missing)?);
+        self.passes
+            .copy_and_begin_overlay(frame, Pass::new("fog"))?;
         self.fog.0.bind(frame.cmd, &self.fog.1.sets);
         let polygon = Mat4::from_translation(Vec3::new(0.0, 0.0, self.height))
             * Mat4::from_scale(Vec3::new(EXTENT, EXTENT, 1.0));
         self.fog.0.push(frame.cmd, &self.transform(polygon))?;
         self.polygon.bind(d, frame.cmd);
         self.polygon.draw(d, frame.cmd);
-        self.fog_pass.end(frame.cmd);
-        frame.end_pass();
+        self.passes.end_overlay(frame);
         Ok(())
     }
 
     fn depth(&self) -> Option<&Image> {
-        self.depth_output.then_some(&self.depth)
+        self.passes.depth()
     }
 }
 

@@ -6,9 +6,11 @@ mod cone_map;
 mod deferred;
 mod effects_check;
 mod env_refraction;
+mod env_sky;
 mod fur;
 mod hdr;
 mod layered_fog;
+mod overlay;
 mod parallax;
 mod perez_sky;
 mod planar_reflection;
@@ -28,7 +30,23 @@ pub use perez_sky::perez_sky_view;
 pub use planar_reflection::{mirror_camera, MIRROR};
 
 use crate::kernel::KernelInfo;
-use crate::technique::TechniqueInfo;
+use crate::technique::{ParamKind, ParamSpec, TechniqueInfo};
+
+/// A number parameter in `min..=max`.
+const fn float(
+    name: &'static str,
+    min: f64,
+    max: f64,
+    default: &'static str,
+    help: &'static str,
+) -> ParamSpec {
+    ParamSpec {
+        name,
+        kind: ParamKind::Float { min, max },
+        default,
+        help,
+    }
+}
 
 /// The techniques of chapter 16, in book order.
 pub(crate) const TECHNIQUES: &[TechniqueInfo] = &[

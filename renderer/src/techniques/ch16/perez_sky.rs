@@ -11,6 +11,7 @@
 //! compute write → fragment read inside a frame, and fragment read → compute write (a
 //! write-after-read) into the next frame, since every frame rewrites the cube. The check of the
 //! GLSL against the CPU model is the `effects-check` kernel (`--set function=perez`).
+use super::float;
 use crate::effects::sky::sun_direction;
 use crate::error::Result;
 use crate::technique::{Frame, Msaa, ParamKind, ParamSpec, Setup, Technique, TechniqueInfo};
@@ -153,21 +154,6 @@ impl Technique for PerezSky {
             .to_array(),
         };
         self.view.record(frame, "sky", &[&self.cube], Some(&push))
-    }
-}
-
-const fn float(
-    name: &'static str,
-    min: f64,
-    max: f64,
-    default: &'static str,
-    help: &'static str,
-) -> ParamSpec {
-    ParamSpec {
-        name,
-        kind: ParamKind::Float { min, max },
-        default,
-        help,
     }
 }
 

@@ -14,18 +14,18 @@
 //! blended without depth writes; per-slot host-visible vertex buffers; one pipeline per
 //! variant, the soft fade a specialization constant; a static index buffer of quads for the
 //! 4-vertex variant, a point list for the geometry shader.
+use super::overlay::DepthOverlay;
 use crate::effects::particles::particle;
 use crate::error::{Error, Result};
 use crate::mesh::Mesh;
 use crate::scene::Camera;
 use crate::technique::{Frame, Msaa, ParamKind, ParamSpec, Setup, Technique, TechniqueInfo};
-use crate::techniques::kit::{depth_image, uniform_buffer, MeshBuffers, Transform, DEPTH_FORMAT};
+use crate::techniques::kit::{uniform_buffer, MeshBuffers, Transform};
 use crate::texture::Texture;
 use crate::vk::pipeline::DescriptorSets;
 use crate::vk::{
-    Access, Attachment, Blend, Buffer, BufferDesc, Feature, Framebuffer, GraphicsPipelineDesc,
-    Image, ImageDesc, MemoryLocation, Pass, Pipeline, RenderPass, RenderPassDesc, Sampler,
-    VertexLayout,
+    Access, Blend, Buffer, BufferDesc, Feature, GraphicsPipelineDesc, Image, MemoryLocation, Pass,
+    Pipeline, Sampler, VertexLayout,
 };
 use ash::vk;
 use glam::{Mat3, Mat4, Vec3};
@@ -63,12 +63,7 @@ pub fn particles_camera() -> Camera {
 }
 
 struct SoftParticles {
-    scene_pass: RenderPass,
-    particle_pass: RenderPass,
-    scene_fbs: Vec<Framebuffer>,
-    particle_fbs: Vec<Framebuffer>,
-    depth: Image,
-    depth_copy: Image,
+    passes: DepthOverlay,
     scene: (Pipeline, DescriptorSets),
     sprites: (Pipeline, DescriptorSets),
     objects: Vec<(MeshBuffers, Mat4)>,
@@ -94,68 +89,7 @@ fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
             "soft-particles: billboard=gs needs the geometryShader feature".into(),
         ));
     }
-    let out = setup.output_state;
-    let scene_pass = RenderPass::new(
-        ctx,
-        RenderPassDesc::single(
-            &format!("{name}.scene"),
-            vec![
-                Attachment::color("output", setup.color_format, [0.3, 0.33, 0.4, 1.0])
-                    .before(out)
-                    .after(Access::ColorAttachmentWrite),
-                Attachment::depth("depth", DEPTH_FORMAT)
-                    .store(vk::AttachmentStoreOp::STORE)
-                    .before(Access::DepthStencilReadOnly)
-                    .after(Access::TransferRead),
-            ],
-        ),
-    )?;
-    let particle_pass = RenderPass::new(
-        ctx,
-        RenderPassDesc::single(
-            &format!("{name}.particles"),
-            vec![
-                Attachment::color("output", setup.color_format, [0.0; 4])
-                    .load(vk::AttachmentLoadOp::LOAD)
-                    .before(Access::ColorAttachmentWrite)
-                    .after(out),
-                Attachment::depth("depth", DEPTH_FORMAT)
-                    .load(vk::AttachmentLoadOp::LOAD)
-                    .read_only_in(0)
-                    .before(Access::TransferRead)
-                    .after(Access::DepthStencilReadOnly),
-            ],
-        ),
-    )?;
-    let depth = depth_image(setup, name)?;
-    let depth_copy = Image::new(
-        ctx,
-        ImageDesc::new_2d(
-            setup.extent.width,
-            setup.extent.height,
-            DEPTH_FORMAT,
-            vk::ImageUsageFlags::SAMPLED | vk::ImageUsageFlags::TRANSFER_DST,
-        ),
-        &format!("{name}.depth-copy"),
-    )?;
-    let fbs = |rp: &RenderPass, label: &str| {
-        setup
-            .outputs
-            .iter()
-            .enumerate()
-            .map(|(i, o)| {
-                rp.framebuffer(
-                    &[o.view(), depth.view()],
-                    setup.extent,
-                    &format!("{name}.{label}{i}"),
-                )
-            })
-            .collect::<Result<Vec<_>>>()
-    };
-    let (scene_fbs, particle_fbs) = (
-        fbs(&scene_pass, "scene-fb")?,
-        fbs(&particle_pass, "particle-fb")?,
-    );
+    let passes = DepthOverlay::new(setup, name, [0.3, 0.33, 0.4, 1.0])?;
     let camera = particles_camera();
     let light = camera.view() * glam::Vec4::new(-3.0, -5.0, 6.0, 1.0);
     let mut block = vec![light.x, light.y, light.z, 1.0];
@@ -173,7 +107,7 @@ fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
         .vertex(VertexLayout::mesh())
         .cull(vk::CullModeFlags::NONE)
         .depth(),
-        scene_pass.raw,
+        passes.scene_pass.raw,
         0,
     )?;
     let scene_sets = scene
@@ -211,7 +145,7 @@ fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
     if gs {
         desc = desc.topology(vk::PrimitiveTopology::POINT_LIST);
     }
-    let sprites = Pipeline::graphics(ctx, &desc, particle_pass.raw, 0)?;
+    let sprites = Pipeline::graphics(ctx, &desc, passes.overlay_pass.raw, 0)?;
     let texture = Texture::from_rgba8(
         ctx,
         &crate::texture::procedural::fire_sprite(128),
@@ -245,7 +179,7 @@ fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
         ds,
         0,
         1,
-        depth_copy.view(),
+        passes.depth_copy.view(),
         Some(&sampler),
         vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
     )?;
@@ -300,12 +234,7 @@ fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
         ),
     ];
     Ok(Box::new(SoftParticles {
-        scene_pass,
-        particle_pass,
-        scene_fbs,
-        particle_fbs,
-        depth,
-        depth_copy,
+        passes,
         scene: (scene, scene_sets),
         sprites: (sprites, sets),
         objects,
@@ -358,12 +287,9 @@ impl Technique for SoftParticles {
         let vb = self.slots.get(slot).ok_or_else(missing)?;
         vb.write(0, bytemuck::cast_slice(&self.vertices(frame.time)))?;
         let d = frame.ctx.device();
-        let output = frame.output;
         let view = self.camera.view();
         let proj = self.camera.projection_vulkan(self.aspect);
-        frame.begin(Pass::new("scene").render_pass(&self.scene_pass, &[output, &self.depth]))?;
-        self.scene_pass
-            .begin(frame.cmd, self.scene_fbs.get(slot).ok_or_else(missing)?);
+        self.passes.begin_scene(frame)?;
         self.scene.0.bind(frame.cmd, &self.scene.1.sets);
         for (i, (mesh, model)) in self.objects.iter().enumerate() {
             let mv = view * *model;
@@ -374,46 +300,10 @@ impl Technique for SoftParticles {
             // SAFETY: inside the render pass; firstInstance picks the object's colour.
             unsafe { d.cmd_draw_indexed(frame.cmd, mesh.count, 1, 0, 0, i as u32) };
         }
-        self.scene_pass.end(frame.cmd);
-        frame.end_pass();
-
-        frame.begin(
-            Pass::new("depth-copy")
-                .image(&self.depth, Access::TransferRead)
-                .image(&self.depth_copy, Access::TransferWrite),
+        self.passes.copy_and_begin_overlay(
+            frame,
+            Pass::new("particles").image(&self.texture.image, Access::FragmentShaderRead),
         )?;
-        let layers = vk::ImageSubresourceLayers::default()
-            .aspect_mask(vk::ImageAspectFlags::DEPTH)
-            .layer_count(1);
-        let e = frame.extent;
-        // SAFETY: outside a render pass; both images e-sized D32 in the seam's layouts.
-        unsafe {
-            d.cmd_copy_image(
-                frame.cmd,
-                self.depth.raw(),
-                vk::ImageLayout::TRANSFER_SRC_OPTIMAL,
-                self.depth_copy.raw(),
-                vk::ImageLayout::TRANSFER_DST_OPTIMAL,
-                &[vk::ImageCopy::default()
-                    .src_subresource(layers)
-                    .dst_subresource(layers)
-                    .extent(vk::Extent3D {
-                        width: e.width,
-                        height: e.height,
-                        depth: 1,
-                    })],
-            )
-        };
-        frame.end_pass();
-
-        frame.begin(
-            Pass::new("particles")
-                .image(&self.depth_copy, Access::FragmentShaderRead)
-                .image(&self.texture.image, Access::FragmentShaderRead)
-                .render_pass(&self.particle_pass, &[output, &self.depth]),
-        )?;
-        self.particle_pass
-            .begin(frame.cmd, self.particle_fbs.get(slot).ok_or_else(missing)?);
         let rot = Mat3::from_mat4(view).transpose();
         let push = ParticlePush {
             vp: (proj * view).to_cols_array(),
@@ -433,9 +323,12 @@ impl Technique for SoftParticles {
                 None => d.cmd_draw(frame.cmd, self.count, 1, 0, 0),
             }
         }
-        self.particle_pass.end(frame.cmd);
-        frame.end_pass();
+        self.passes.end_overlay(frame);
         Ok(())
+    }
+
+    fn depth(&self) -> Option<&Image> {
+        self.passes.depth()
     }
 }
 

@@ -12,6 +12,7 @@
 //! volume (RGBA8, `REPEAT`) is sampled by both the vertex and the fragment stage, so its upload
 //! is declared readable by any stage; push constants shared by the two stages (view-projection,
 //! time, wave height).
+use super::env_sky::EnvSky;
 use crate::error::Result;
 use crate::mesh::{Mesh, Vertex};
 use crate::scene::Camera;
@@ -24,12 +25,10 @@ use crate::vk::{
     VertexLayout,
 };
 use ash::vk;
-use glam::{Mat3, Mat4, Vec3, Vec4};
+use glam::Vec3;
 
 /// The noise volume's side.
 const NOISE: u32 = 64;
-/// The environment's face size.
-const FACE: u32 = 256;
 /// Half the side of the water grid, in world units.
 const HALF: f32 = 40.0;
 
@@ -38,13 +37,6 @@ const HALF: f32 = 40.0;
 struct WaterPush {
     vp: [f32; 16],
     params: [f32; 4],
-}
-
-#[repr(C)]
-#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
-struct SkyPush {
-    clip_to_world_dir: [f32; 16],
-    extent: [f32; 4],
 }
 
 /// The water grid: (n + 1)² vertices over [−HALF, HALF]² at z = 0, two triangles a cell.
@@ -91,13 +83,13 @@ pub fn water_camera() -> Camera {
 
 struct Water {
     pass: DepthPass,
-    sky: (Pipeline, DescriptorSets),
+    sky: EnvSky,
     water: (Pipeline, DescriptorSets),
     mesh: MeshBuffers,
     camera: Camera,
     aspect: f32,
     waves: f32,
-    textures: [Texture; 2],
+    noise: Texture,
     _sampler: Sampler,
     _uniform: Buffer,
     uploaded: bool,
@@ -120,38 +112,8 @@ fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
         &crate::texture::procedural::noise_volume(NOISE, 12),
         &format!("{name}.noise"),
     )?;
-    let environment = Texture::from_texels(
-        ctx,
-        ImageDesc::new_cube(
-            FACE,
-            vk::Format::R8G8B8A8_SRGB,
-            vk::ImageUsageFlags::SAMPLED,
-        ),
-        &crate::texture::procedural::environment_cube(FACE),
-        &format!("{name}.environment"),
-    )?;
     let sampler = Sampler::new(ctx, SamplerDesc::default(), &format!("{name}.sampler"))?;
-    let sky = Pipeline::graphics(
-        ctx,
-        &GraphicsPipelineDesc::new(
-            &format!("{name}.environment"),
-            &["common/fullscreen.vert", "ch16/env-sky.frag"],
-        )
-        .samples(setup.samples),
-        pass.render_pass.raw,
-        0,
-    )?;
-    let sky_sets = sky
-        .layout
-        .allocate_sets(0, 1, &format!("{name}.environment.set0"))?;
-    sky.layout.write_image(
-        sky_sets.first()?,
-        0,
-        0,
-        environment.image.view(),
-        Some(&sampler),
-        vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
-    )?;
+    let sky = EnvSky::new(setup, name, &pass.render_pass, &sampler)?;
     let water = Pipeline::graphics(
         ctx,
         &GraphicsPipelineDesc::new(
@@ -206,13 +168,13 @@ fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
         ds,
         0,
         2,
-        environment.image.view(),
+        sky.cube.image.view(),
         Some(&sampler),
         vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
     )?;
     Ok(Box::new(Water {
         pass,
-        sky: (sky, sky_sets),
+        sky,
         water: (water, sets),
         mesh: MeshBuffers::new(
             ctx,
@@ -222,7 +184,7 @@ fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
         camera,
         aspect: setup.aspect(),
         waves: p.f32("waves"),
-        textures: [noise, environment],
+        noise,
         _sampler: sampler,
         _uniform: uniform,
         uploaded: false,
@@ -231,37 +193,19 @@ fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
 
 impl Technique for Water {
     fn record(&mut self, frame: &mut Frame) -> Result<()> {
+        self.sky.assume_uploaded(frame);
         if !self.uploaded {
             // The noise is read by the vertex and the fragment stage.
             frame
                 .tracker()
-                .assume_image(&self.textures[0].image, Access::AnyRead);
-            frame
-                .tracker()
-                .assume_image(&self.textures[1].image, Access::FragmentShaderRead);
+                .assume_image(&self.noise.image, Access::AnyRead);
             self.uploaded = true;
         }
         self.pass.begin(frame, "shade")?;
         let d = frame.ctx.device();
         let view = self.camera.view();
         let proj = self.camera.projection_vulkan(self.aspect);
-        let rotation = Mat4::from_mat3(Mat3::from_mat4(view));
-        self.sky.0.bind(frame.cmd, &self.sky.1.sets);
-        self.sky.0.push(
-            frame.cmd,
-            &SkyPush {
-                clip_to_world_dir: (proj * rotation).inverse().to_cols_array(),
-                extent: Vec4::new(
-                    frame.extent.width as f32,
-                    frame.extent.height as f32,
-                    0.0,
-                    0.0,
-                )
-                .to_array(),
-            },
-        )?;
-        // SAFETY: inside the render pass; one full-screen triangle.
-        unsafe { d.cmd_draw(frame.cmd, 3, 1, 0, 0) };
+        self.sky.draw(frame, &self.camera, self.aspect)?;
         self.water.0.bind(frame.cmd, &self.water.1.sets);
         self.water.0.push(
             frame.cmd,
