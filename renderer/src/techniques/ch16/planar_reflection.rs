@@ -121,7 +121,7 @@ struct Ripple {
     fb: Framebuffer,
     image: Image,
     depth: Image,
-    _noise: Texture,
+    noise: Texture,
 }
 
 struct PlanarReflection {
@@ -355,7 +355,7 @@ fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
                 fb,
                 image,
                 depth: rdepth,
-                _noise: noise,
+                noise,
             }),
             Some(p),
         )
@@ -383,7 +383,7 @@ fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
     for (&ds, u) in mirror_sets.sets.iter().zip(&mirror_uniforms) {
         pipelines[4].layout.write_buffer(ds, 0, 0, u)?;
         if let Some(rip) = &ripple {
-            for (binding, view) in [(1, rip.image.view()), (2, rip._noise.image.view())] {
+            for (binding, view) in [(1, rip.image.view()), (2, rip.noise.image.view())] {
                 pipelines[4].layout.write_image(
                     ds,
                     0,
@@ -488,7 +488,7 @@ impl Technique for PlanarReflection {
         if let (false, Some(rip)) = (self.noise_assumed, &self.ripple) {
             frame
                 .tracker()
-                .assume_image(&rip._noise.image, Access::FragmentShaderRead);
+                .assume_image(&rip.noise.image, Access::FragmentShaderRead);
             self.noise_assumed = true;
         }
         if let (Some(rip), Some(p)) = (&self.ripple, &self.reflected_offscreen) {
