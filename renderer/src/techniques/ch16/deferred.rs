@@ -256,27 +256,7 @@ struct Deferred {
 }
 
 fn stencil_depth_format(setup: &Setup) -> Result<vk::Format> {
-    for f in [
-        vk::Format::D32_SFLOAT_S8_UINT,
-        vk::Format::D24_UNORM_S8_UINT,
-    ] {
-        // SAFETY: a plain query on a valid physical device.
-        let props = unsafe {
-            setup
-                .ctx
-                .instance()
-                .get_physical_device_format_properties(setup.ctx.physical_device(), f)
-        };
-        if props
-            .optimal_tiling_features
-            .contains(vk::FormatFeatureFlags::DEPTH_STENCIL_ATTACHMENT)
-        {
-            return Ok(f);
-        }
-    }
-    Err(Error::Unsupported(
-        "deferred: lighting=volumes needs a depth/stencil format (D32_SFLOAT_S8_UINT or D24_UNORM_S8_UINT)".into(),
-    ))
+    super::depth_stencil_format(setup, "deferred: lighting=volumes")
 }
 
 fn check_blendable(setup: &Setup, format: vk::Format) -> Result<()> {

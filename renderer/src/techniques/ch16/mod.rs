@@ -32,6 +32,36 @@ pub use planar_reflection::{mirror_camera, MIRROR};
 use crate::kernel::KernelInfo;
 use crate::technique::{ParamKind, ParamSpec, TechniqueInfo};
 
+/// The first depth/stencil format the device can attach (D32_SFLOAT_S8_UINT, else
+/// D24_UNORM_S8_UINT); `Unsupported`, naming `who`, when it has neither.
+fn depth_stencil_format(
+    setup: &crate::technique::Setup,
+    who: &str,
+) -> crate::error::Result<ash::vk::Format> {
+    use ash::vk;
+    for f in [
+        vk::Format::D32_SFLOAT_S8_UINT,
+        vk::Format::D24_UNORM_S8_UINT,
+    ] {
+        // SAFETY: a plain query on a valid physical device.
+        let props = unsafe {
+            setup
+                .ctx
+                .instance()
+                .get_physical_device_format_properties(setup.ctx.physical_device(), f)
+        };
+        if props
+            .optimal_tiling_features
+            .contains(vk::FormatFeatureFlags::DEPTH_STENCIL_ATTACHMENT)
+        {
+            return Ok(f);
+        }
+    }
+    Err(crate::error::Error::Unsupported(format!(
+        "{who} needs a depth/stencil format (D32_SFLOAT_S8_UINT or D24_UNORM_S8_UINT)"
+    )))
+}
+
 /// A number parameter in `min..=max`.
 const fn float(
     name: &'static str,

@@ -1,6 +1,6 @@
 //! `perez-sky` (16.8): the Perez all-weather sky model, (16.12)–(16.19), with the shader's
-//! coefficients, evaluated per texel into a cube map by a compute shader every frame (the sun
-//! moves with `--set hour=`, and with `speed` hours per second of frame time), then seen
+//! coefficients, evaluated per texel into a cube map by a compute shader whenever the sun has moved (`--set hour=`,
+//! and `speed` hours per second of frame time; with speed 0 once), then seen
 //! through a full-screen pass. The sun's direction comes from the time of day, latitude and day
 //! of the year ([`crate::effects::sky::sun_direction`]); below the horizon the sky goes dark as
 //! the book's smoothstep(0, 0.1, cos θ_S) says.
@@ -9,7 +9,7 @@
 //! storage view by ch16/perez-sky.comp (GENERAL), sampled through its CUBE view by
 //! ch16/perez-sky.frag (SHADER_READ_ONLY_OPTIMAL). Both seams are derived by the pass tracker:
 //! compute write → fragment read inside a frame, and fragment read → compute write (a
-//! write-after-read) into the next frame, since every frame rewrites the cube. The check of the
+//! write-after-read) into a later frame that rewrites the cube. The check of the
 //! GLSL against the CPU model is the `effects-check` kernel (`--set function=perez`).
 use super::float;
 use crate::effects::sky::sun_direction;
@@ -49,6 +49,8 @@ struct PerezSky {
     day: f64,
     turbidity: f32,
     clip_to_world_dir: Mat4,
+    /// The hour the cube holds: it is recomputed only when the sun has moved.
+    computed: Option<f64>,
 }
 
 /// The clip-to-world-direction matrix of the camera: at the origin, 90° vertical field, looking along the horizontal azimuth of
@@ -123,12 +125,13 @@ fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
         day,
         turbidity: p.f32("turbidity"),
         clip_to_world_dir: perez_sky_view(look, setup.aspect()),
+        computed: None,
     }))
 }
 
-impl Technique for PerezSky {
-    fn record(&mut self, frame: &mut Frame) -> Result<()> {
-        let hour = (self.hour + self.speed * f64::from(frame.time)).rem_euclid(24.0);
+impl PerezSky {
+    /// The pass `perez`: the sky at `hour` into every texel of the cube.
+    fn compute_sky(&mut self, frame: &mut Frame, hour: f64) -> Result<()> {
         let sun = sun_direction(hour, self.latitude, self.day).as_vec3();
         frame.begin(Pass::new("perez").image(&self.cube, Access::ComputeShaderWrite))?;
         let g = self.size.div_ceil(8);
@@ -143,6 +146,17 @@ impl Technique for PerezSky {
             [g, g, 6],
         )?;
         frame.end_pass();
+        self.computed = Some(hour);
+        Ok(())
+    }
+}
+
+impl Technique for PerezSky {
+    fn record(&mut self, frame: &mut Frame) -> Result<()> {
+        let hour = (self.hour + self.speed * f64::from(frame.time)).rem_euclid(24.0);
+        if self.computed != Some(hour) {
+            self.compute_sky(frame, hour)?;
+        }
         let push = ViewPush {
             clip_to_world_dir: self.clip_to_world_dir.to_cols_array(),
             extent: Vec4::new(
@@ -160,7 +174,7 @@ impl Technique for PerezSky {
 pub(crate) const INFO: TechniqueInfo = TechniqueInfo {
     name: "perez-sky",
     section: "16.8",
-    description: "the Perez all-weather sky (16.12)-(16.19) into a cube map by a compute shader each frame, the sun placed by time of day",
+    description: "the Perez all-weather sky (16.12)-(16.19) into a cube map by a compute shader (again whenever the sun moves), the sun placed by time of day",
     params: &[
         float("hour", 0.0, 24.0, "17.5", "local solar time (12 = noon)"),
         float("speed", 0.0, 24.0, "0", "hours the sun moves per second of frame time"),

@@ -91,31 +91,6 @@ fn stencil(
     }
 }
 
-fn depth_stencil_format(setup: &Setup) -> Result<vk::Format> {
-    for f in [
-        vk::Format::D32_SFLOAT_S8_UINT,
-        vk::Format::D24_UNORM_S8_UINT,
-    ] {
-        // SAFETY: a plain query on a valid physical device.
-        let props = unsafe {
-            setup
-                .ctx
-                .instance()
-                .get_physical_device_format_properties(setup.ctx.physical_device(), f)
-        };
-        if props
-            .optimal_tiling_features
-            .contains(vk::FormatFeatureFlags::DEPTH_STENCIL_ATTACHMENT)
-        {
-            return Ok(f);
-        }
-    }
-    Err(Error::Unsupported(
-        "planar-reflection needs a depth/stencil format (D32_SFLOAT_S8_UINT or D24_UNORM_S8_UINT)"
-            .into(),
-    ))
-}
-
 struct Ripple {
     pass: RenderPass,
     fb: Framebuffer,
@@ -152,7 +127,7 @@ fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
     let name = "planar-reflection";
     let ctx = setup.ctx;
     let ripple_mode = setup.params.text("mode") == "ripple";
-    let ds_format = depth_stencil_format(setup)?;
+    let ds_format = super::depth_stencil_format(setup, "planar-reflection")?;
     let render_pass = RenderPass::new(
         ctx,
         RenderPassDesc::single(
