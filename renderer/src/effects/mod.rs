@@ -3,15 +3,18 @@
 //! checks compare against (the `effects-check` kernel runs the shaders' own GLSL functions on
 //! the same inputs).
 //!
-//! Conventions: the book's, z up (its `v.z` is the height above the horizon), right-handed,
+//! Conventions (but `ssao` and `dof`, which work in eye space: y up, the eye looking down −z):
+//! the book's, z up (its `v.z` is the height above the horizon), right-handed,
 //! vectors to the eye and to the light point away from the surface.
 pub mod bump;
+pub mod dof;
 pub mod fog;
 pub mod mirror;
 pub mod parallax;
 pub mod particles;
 pub mod refraction;
 pub mod sky;
+pub mod ssao;
 pub mod tonemap;
 
 use glam::DVec3;

@@ -261,8 +261,15 @@ pub fn format_texel_size(f: vk::Format) -> Option<u32> {
         | vk::Format::B8G8R8A8_SRGB
         | vk::Format::D32_SFLOAT
         | vk::Format::R32_SFLOAT => 4,
-        vk::Format::R16G16B16A16_SFLOAT => 8,
+        vk::Format::R16G16B16A16_SFLOAT
+        | vk::Format::R32G32_SFLOAT
+        | vk::Format::D32_SFLOAT_S8_UINT => 8,
         vk::Format::R32G32B32A32_SFLOAT => 16,
+        vk::Format::R16_SFLOAT | vk::Format::R8G8_UNORM => 2,
+        vk::Format::R16G16_SFLOAT
+        | vk::Format::A2B10G10R10_UNORM_PACK32
+        | vk::Format::B10G11R11_UFLOAT_PACK32
+        | vk::Format::D24_UNORM_S8_UINT => 4,
         vk::Format::R8_UNORM => 1,
         _ => return None,
     })

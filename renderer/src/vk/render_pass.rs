@@ -393,7 +393,43 @@ impl RenderPassDesc {
                 d.src, d.dst, d.from, d.to
             );
         }
+        let _ = writeln!(out, "  {}", self.bandwidth());
         out
+    }
+
+    /// Attachment memory traffic per pixel: bytes loaded from memory (LOAD), stored to it
+    /// (STORE) and kept on chip (neither: a tiler never writes them out), summed over
+    /// attachments and samples; formats of unknown size are named instead.
+    pub fn bandwidth(&self) -> String {
+        let (mut loaded, mut stored, mut on_chip) = (0u32, 0u32, 0u32);
+        let mut unknown = Vec::new();
+        for a in &self.attachments {
+            let Some(b) = super::image::format_texel_size(a.format) else {
+                unknown.push(format!("{:?}", a.format));
+                continue;
+            };
+            let b = b * a.samples.as_raw();
+            let load = a.load == vk::AttachmentLoadOp::LOAD
+                || a.stencil_load == vk::AttachmentLoadOp::LOAD;
+            let store = a.store == vk::AttachmentStoreOp::STORE
+                || a.stencil_store == vk::AttachmentStoreOp::STORE;
+            if load {
+                loaded += b;
+            }
+            if store {
+                stored += b;
+            }
+            if !load && !store {
+                on_chip += b;
+            }
+        }
+        let mut s = format!(
+            "attachment bytes per pixel: {loaded} loaded, {stored} stored, {on_chip} on chip only"
+        );
+        if !unknown.is_empty() {
+            s.push_str(&format!(" (sizes unknown: {})", unknown.join(", ")));
+        }
+        s
     }
 }
 
@@ -753,6 +789,23 @@ mod tests {
         assert!(!d.depth_read_only(0));
         assert!(d.depth_read_only(1));
         assert!(d.describe().contains("depth Some(1) (read-only)"));
+    }
+
+    #[test]
+    fn bandwidth_counts_loads_stores_and_on_chip_bytes() {
+        // Colour RGBA8 cleared and stored (4 B out); depth D32 cleared and discarded (4 B on
+        // chip); a 4x RGBA16F attachment loaded and stored (32 B in and out).
+        let mut d = two_subpasses(Attachment::depth("d", DEPTH), vec![]);
+        d.attachments.push(
+            Attachment::color("m", vk::Format::R16G16B16A16_SFLOAT, [0.0; 4])
+                .samples(4)
+                .load(vk::AttachmentLoadOp::LOAD),
+        );
+        assert_eq!(
+            d.bandwidth(),
+            "attachment bytes per pixel: 32 loaded, 36 stored, 4 on chip only"
+        );
+        assert!(d.describe().contains("36 stored"));
     }
 
     #[test]

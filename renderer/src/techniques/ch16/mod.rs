@@ -4,6 +4,7 @@
 mod bump_mapping;
 mod cone_map;
 mod deferred;
+mod dof;
 mod effects_check;
 mod env_refraction;
 mod env_sky;
@@ -15,6 +16,7 @@ mod parallax;
 mod perez_sky;
 mod planar_reflection;
 mod soft_particles;
+mod ssao;
 mod water;
 
 pub use bump_mapping::{fieldstone_normal_map, with_book_tangents};
@@ -28,6 +30,7 @@ pub use layered_fog::{fog_camera, FOG_COLOR};
 pub use parallax::{parallax_camera, METHODS as PARALLAX_METHODS};
 pub use perez_sky::perez_sky_view;
 pub use planar_reflection::{mirror_camera, MIRROR};
+pub use ssao::{AMBIENT as SSAO_AMBIENT, AO_FORMAT, LIGHT as SSAO_LIGHT, ROTATE_SEED};
 
 use crate::kernel::KernelInfo;
 use crate::technique::{ParamKind, ParamSpec, TechniqueInfo};
@@ -90,6 +93,8 @@ pub(crate) const TECHNIQUES: &[TechniqueInfo] = &[
     perez_sky::INFO,
     hdr::INFO,
     water::INFO,
+    ssao::INFO,
+    dof::INFO,
     deferred::INFO,
 ];
 

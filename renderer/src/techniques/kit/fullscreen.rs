@@ -163,3 +163,136 @@ impl OutputPass {
         Ok(())
     }
 }
+
+/// A full-screen pass into an image of its own (an intermediate: an AO buffer, a downsampled
+/// copy, a light buffer) of any format and extent: one render pass (the target not loaded:
+/// every pixel is written), one framebuffer, a pipeline of common/fullscreen.vert and `frag`
+/// whose set 0 binding `k` samples input `k` (nearest, clamped). The target is left as a color
+/// attachment write; `read_as` is how its reader declares it (the state the next frame's pass
+/// finds it in), so both seams are derived barriers.
+pub struct ImagePass {
+    pub target: Image,
+    render_pass: RenderPass,
+    framebuffer: Framebuffer,
+    pipeline: Pipeline,
+    sets: DescriptorSets,
+    _sampler: Sampler,
+}
+
+/// What an [`ImagePass`] renders: its target's format and extent, the fragment shader, its
+/// sampled inputs and specialization constants, and how the target is read afterwards.
+pub struct ImagePassDesc<'a> {
+    pub name: &'a str,
+    pub frag: &'a str,
+    pub format: vk::Format,
+    pub extent: vk::Extent2D,
+    pub inputs: &'a [&'a Image],
+    pub specialization: &'a [(u32, u32)],
+    pub read_as: Access,
+}
+
+impl ImagePass {
+    pub fn new(setup: &Setup, desc: &ImagePassDesc) -> Result<ImagePass> {
+        let ctx = setup.ctx;
+        let name = desc.name;
+        let target = Image::new(
+            ctx,
+            crate::vk::ImageDesc::new_2d(
+                desc.extent.width,
+                desc.extent.height,
+                desc.format,
+                vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::SAMPLED,
+            ),
+            &format!("{name}.target"),
+        )?;
+        let render_pass = RenderPass::new(
+            ctx,
+            RenderPassDesc::single(
+                name,
+                vec![
+                    crate::vk::Attachment::color("target", desc.format, [0.0; 4])
+                        .load(vk::AttachmentLoadOp::DONT_CARE)
+                        .before(desc.read_as),
+                ],
+            ),
+        )?;
+        let framebuffer =
+            render_pass.framebuffer(&[target.view()], desc.extent, &format!("{name}.fb"))?;
+        let mut pdesc = GraphicsPipelineDesc::new(name, &["common/fullscreen.vert", desc.frag]);
+        for &(id, value) in desc.specialization {
+            pdesc = pdesc.specialize(id, value);
+        }
+        let pipeline = Pipeline::graphics(ctx, &pdesc, render_pass.raw, 0)?;
+        let sampler = nearest_sampler(ctx, name)?;
+        let sets = pipeline
+            .layout
+            .allocate_sets(0, 1, &format!("{name}.set0"))?;
+        for (k, image) in desc.inputs.iter().enumerate() {
+            pipeline.layout.write_image(
+                sets.first()?,
+                0,
+                k as u32,
+                image.view(),
+                Some(&sampler),
+                vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
+            )?;
+        }
+        Ok(ImagePass {
+            target,
+            render_pass,
+            framebuffer,
+            pipeline,
+            sets,
+            _sampler: sampler,
+        })
+    }
+
+    /// See [`OutputPass::bind_sampled`].
+    pub fn bind_sampled(&self, binding: u32, image: &Image, sampler: &Sampler) -> Result<()> {
+        self.pipeline.layout.write_image(
+            self.sets.first()?,
+            0,
+            binding,
+            image.view(),
+            Some(sampler),
+            vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
+        )
+    }
+
+    /// See [`OutputPass::bind_buffer`].
+    pub fn bind_buffer(&self, binding: u32, buffer: &crate::vk::Buffer) -> Result<()> {
+        self.pipeline
+            .layout
+            .write_buffer(self.sets.first()?, 0, binding, buffer)
+    }
+
+    /// Records the pass `pass` reading `inputs` and `buffers` (declared as fragment-shader
+    /// reads), with `push` as the fragment shader's push constants if any.
+    pub fn record<T: bytemuck::Pod>(
+        &self,
+        frame: &mut Frame,
+        pass: &str,
+        inputs: &[&Image],
+        buffers: &[&crate::vk::Buffer],
+        push: Option<&T>,
+    ) -> Result<()> {
+        let mut p = Pass::new(pass);
+        for &image in inputs {
+            p = p.image(image, Access::FragmentShaderRead);
+        }
+        for &buffer in buffers {
+            p = p.buffer(buffer, Access::FragmentShaderRead);
+        }
+        frame.begin(p.render_pass(&self.render_pass, &[&self.target]))?;
+        self.render_pass.begin(frame.cmd, &self.framebuffer);
+        self.pipeline.bind(frame.cmd, &self.sets.sets);
+        if let Some(v) = push {
+            self.pipeline.push(frame.cmd, v)?;
+        }
+        // SAFETY: inside the render pass; one full-screen triangle, no vertex buffer.
+        unsafe { frame.ctx.device().cmd_draw(frame.cmd, 3, 1, 0, 0) };
+        self.render_pass.end(frame.cmd);
+        frame.end_pass();
+        Ok(())
+    }
+}

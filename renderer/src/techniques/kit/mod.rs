@@ -6,6 +6,7 @@ pub mod environment;
 pub mod filter_chain;
 pub mod fixtures;
 pub mod fullscreen;
+pub mod gbuffer;
 pub mod mesh_pass;
 pub mod targets;
 
@@ -13,7 +14,7 @@ pub use fixtures::{
     book_knot, book_torus, knot_camera, mesh_or_obj, model_at, texture_or_file, torus_camera,
     FRAME_PARAM, MESH_PARAM, MESH_PARAMS, MESH_TEXTURE_PARAMS, TEXTURE_PARAM, UP_PARAM,
 };
-pub use fullscreen::{nearest_sampler, OutputPass};
+pub use fullscreen::{nearest_sampler, ImagePass, ImagePassDesc, OutputPass};
 pub use mesh_pass::{
     index_buffers, lit_material, uniform_buffer, Geometry, LineVertex, MeshBuffers, MeshScene,
     SceneOptions, Transform,

@@ -1,0 +1,267 @@
+//! Chapter 16's G-buffer family on the device, under the validation layer: each technique's
+//! frame against an independent CPU computation of the book's equations over the analytic
+//! corner scene (kit::gbuffer: axis-aligned boxes and a sphere), ray-cast in f64 here.
+use glam::DVec3;
+use renderer::effects::ssao;
+use renderer::techniques::kit::gbuffer::{
+    corner_camera, corner_knot_model, CORNER_BACK, CORNER_BOX, CORNER_FLOOR, CORNER_LEFT,
+    CORNER_SPHERE,
+};
+use renderer::vk::{AllocatorKind, FileFormat};
+use tests::{context, render, rgba32f};
+
+/// The ray through the centre of pixel (x, y) of an n×n frame of the corner camera: world
+/// origin, world direction whose eye-space z is −1 (so the hit's z_eye is −t).
+fn pixel_ray(x: usize, y: usize, n: usize) -> (DVec3, DVec3) {
+    let cam = corner_camera();
+    let t = (f64::from(cam.fovy_degrees).to_radians() * 0.5).tan();
+    let ndc = |i: usize| (i as f64 + 0.5) / n as f64 * 2.0 - 1.0;
+    // Vulkan's window y runs down: eye y = -ndc.y * tan.
+    let eye_dir = DVec3::new(ndc(x) * t, -ndc(y) * t, -1.0);
+    let inv_view = cam.view().as_dmat4().inverse();
+    (cam.eye.as_dvec3(), inv_view.transform_vector3(eye_dir))
+}
+
+fn slab(o: DVec3, d: DVec3, (lo, hi): (glam::Vec3, glam::Vec3)) -> Option<f64> {
+    let (lo, hi) = (lo.as_dvec3(), hi.as_dvec3());
+    let (mut t0, mut t1) = (0.0f64, f64::INFINITY);
+    for k in 0..3 {
+        let inv = 1.0 / d[k];
+        let (a, b) = ((lo[k] - o[k]) * inv, (hi[k] - o[k]) * inv);
+        t0 = t0.max(a.min(b));
+        t1 = t1.min(a.max(b));
+    }
+    (t0 <= t1).then_some(t0)
+}
+
+fn sphere_hit(o: DVec3, d: DVec3, c: DVec3, r: f64) -> bool {
+    let oc = o - c;
+    let (a, b, cc) = (d.dot(d), oc.dot(d), oc.dot(oc) - r * r);
+    b * b - a * cc >= 0.0 && (-b + (b * b - a * cc).sqrt()) > 0.0
+}
+
+/// Per pixel of an n×n frame: the linear eye z of the nearest box (−zFar where the ray meets
+/// nothing, as the cleared depth 1 linearises), and whether the ray may meet a curved object
+/// (the tessellated sphere or the knot's bounding sphere), where the analytic depth is not
+/// the rasterised one.
+fn corner_depths(n: usize) -> (Vec<f64>, Vec<bool>) {
+    let far = f64::from(corner_camera().far);
+    let knot = renderer::mesh::Mesh::knot(1.0, 4.0, 160, 32);
+    let (kc, kr) = knot.bounding_sphere();
+    let km = corner_knot_model(0.0).as_dmat4();
+    let knot_c = km.transform_point3(kc.as_dvec3());
+    let knot_r = f64::from(kr) * 0.22 * 1.01;
+    let (mut z, mut curved) = (vec![-far; n * n], vec![false; n * n]);
+    for y in 0..n {
+        for x in 0..n {
+            let (o, d) = pixel_ray(x, y, n);
+            let t = [CORNER_FLOOR, CORNER_BACK, CORNER_LEFT, CORNER_BOX]
+                .into_iter()
+                .filter_map(|b| slab(o, d, b))
+                .fold(f64::INFINITY, f64::min);
+            if t.is_finite() {
+                z[y * n + x] = -t;
+            }
+            curved[y * n + x] = sphere_hit(
+                o,
+                d,
+                CORNER_SPHERE.0.as_dvec3(),
+                f64::from(CORNER_SPHERE.1) * 1.01,
+            ) || sphere_hit(o, d, knot_c, knot_r);
+        }
+    }
+    (z, curved)
+}
+
+#[test]
+fn ssao_matches_the_books_estimator_on_the_analytic_corner_scene() {
+    let ctx = context(AllocatorKind::Gpu);
+    let n = 128;
+    let gpu = rgba32f(render(
+        &ctx,
+        "ssao",
+        &[("show", "ao"), ("blur", "0")],
+        n as u32,
+        FileFormat::Exr,
+        0.0,
+    ));
+    let (z, curved) = corner_depths(n);
+    let p = ssao::BOOK;
+    let table = ssao::sample_table(8);
+    let tile = ssao::rotate_tile(renderer::techniques::ch16::ROTATE_SEED);
+    let clamp = |v: i64| v.clamp(0, n as i64 - 1) as usize;
+    let (mut checked, mut off, mut worst) = (0usize, 0usize, 0.0f64);
+    let mut crease = Vec::new();
+    for y in 0..n {
+        for x in 0..n {
+            let zc = z[y * n + x];
+            let plane = tile[(y & 3) * 4 + (x & 3)];
+            // Skip pixels where the pixel or one of its samples may see a curved object.
+            let mut touches_curved = curved[y * n + x];
+            let cpu = ssao::ambient(
+                (x as f64 + 0.5, y as f64 + 0.5),
+                zc,
+                plane,
+                &table,
+                &p,
+                |sx, sy| {
+                    let i = clamp(sy) * n + clamp(sx);
+                    touches_curved |= curved[i];
+                    z[i]
+                },
+            );
+            if touches_curved {
+                continue;
+            }
+            let g = f64::from(gpu.get_pixel(x as u32, y as u32)[0]);
+            let e = (g - cpu).abs();
+            checked += 1;
+            worst = worst.max(e);
+            // R16F holds the estimate to 2^-11; a sample whose floor() lands across a box
+            // edge from the CPU's (a depth a few ulps off at the edge) changes one term.
+            if e > 2e-3 {
+                off += 1;
+            }
+            if cpu < 0.99 {
+                crease.push((x, y, cpu, g));
+            }
+        }
+    }
+    eprintln!(
+        "ssao: {checked} pixels checked, {off} off by > 2e-3, worst {worst:.2e}, {} crease pixels",
+        crease.len()
+    );
+    assert!(checked > n * n / 2, "only {checked} pixels checked");
+    assert!(
+        off * 200 <= checked,
+        "{off} of {checked} pixels differ from the CPU estimator by more than 2e-3 (worst {worst})"
+    );
+    // The creases (floor/walls/box) are occluded, and there the GPU agrees.
+    assert!(crease.len() > 100, "{} crease pixels", crease.len());
+    let agree = crease
+        .iter()
+        .filter(|(_, _, c, g)| (c - g).abs() <= 2e-3)
+        .count();
+    assert!(
+        agree * 100 >= crease.len() * 99,
+        "{agree} of {}",
+        crease.len()
+    );
+    // The pixel on the box's front face (z = -0.7) just above the floor: the samples below
+    // it land on the floor in front of it.
+    let (x, y) = pixel_of(DVec3::new(-1.3, 0.02, -0.699), n);
+    let cpu = crease
+        .iter()
+        .find(|c| (c.0, c.1) == (x, y))
+        .unwrap_or_else(|| panic!("pixel ({x}, {y}) at the box's crease is not occluded"));
+    assert!(cpu.2 < 0.98 && (cpu.2 - cpu.3).abs() <= 2e-3, "{cpu:?}");
+}
+
+/// The pixel of an n×n frame of the corner camera that sees world point `w`.
+fn pixel_of(w: DVec3, n: usize) -> (usize, usize) {
+    let cam = corner_camera();
+    let m = (cam.projection_vulkan(1.0) * cam.view()).as_dmat4();
+    let c = m * w.extend(1.0);
+    let f = |v: f64| ((v / c.w * 0.5 + 0.5) * n as f64).floor() as usize;
+    (f(c.x), f(c.y))
+}
+
+#[test]
+fn ssao_blur_is_the_box_mean_of_the_raw_estimate() {
+    let ctx = context(AllocatorKind::Gpu);
+    let n = 64u32;
+    let frame = |blur: &str| {
+        rgba32f(render(
+            &ctx,
+            "ssao",
+            &[("show", "ao"), ("blur", blur)],
+            n,
+            FileFormat::Exr,
+            0.0,
+        ))
+    };
+    let (raw, blurred) = (frame("0"), frame("4"));
+    let at = |x: i64, y: i64| {
+        let c = |v: i64| v.clamp(0, i64::from(n) - 1) as u32;
+        f64::from(raw.get_pixel(c(x), c(y))[0])
+    };
+    let mut worst = 0.0f64;
+    for y in 0..i64::from(n) {
+        for x in 0..i64::from(n) {
+            let mean = (0..16)
+                .map(|k| at(x + k % 4 - 2, y + k / 4 - 2))
+                .sum::<f64>()
+                / 16.0;
+            let g = f64::from(blurred.get_pixel(x as u32, y as u32)[0]);
+            worst = worst.max((g - mean).abs());
+        }
+    }
+    // Both through R16F: the mean of 16 half floats, rounded once more.
+    assert!(
+        worst < 1e-3,
+        "blurred AO differs from the 4x4 box mean by {worst}"
+    );
+}
+
+#[test]
+fn dof_blur_factor_is_the_books_formula_of_the_depth_read_back() {
+    let ctx = context(AllocatorKind::Gpu);
+    let n = 96u32;
+    let (focal, range) = (6.0, 2.0);
+    let info = renderer::techniques::find("dof").unwrap();
+    let params = renderer::technique::Params::new(
+        info,
+        &[
+            ("show".into(), "coc".into()),
+            ("focal".into(), focal.to_string()),
+            ("range".into(), range.to_string()),
+        ],
+    )
+    .unwrap();
+    let mut fl = renderer::frames::FrameLoop::new(
+        &ctx,
+        info,
+        &params,
+        renderer::vk::vk::Extent2D {
+            width: n,
+            height: n,
+        },
+        FileFormat::Exr.color_format(),
+        renderer::frames::Readout::Auto,
+        true,
+    )
+    .unwrap();
+    fl.submit(0.0).unwrap();
+    let r = fl.finish().unwrap().pop().unwrap();
+    drop(fl);
+    tests::assert_clean(&ctx);
+    let Some(renderer::vk::Pixels::Depth { values, .. }) = r.depth else {
+        panic!("no depth came back");
+    };
+    let img = rgba32f(r.image.unwrap().into_pixels().unwrap());
+    let cam = corner_camera();
+    let (near, far) = (f64::from(cam.near), f64::from(cam.far));
+    let (mut worst, mut seen) = (0.0f64, [false; 3]);
+    for y in 0..n {
+        for x in 0..n {
+            let d = f64::from(values[(y * n + x) as usize]);
+            // The cleared depth (1) is the background: infinitely far.
+            let z = (d < 1.0).then(|| renderer::effects::fog::eye_z(d, near, far));
+            let cpu = renderer::effects::dof::blur_factor(focal, z, range);
+            let g = f64::from(img.get_pixel(x, y)[0]);
+            worst = worst.max((g - cpu).abs());
+            // In front of the focal plane, near it, and behind it all occur.
+            seen[if cpu > 0.6 {
+                0
+            } else if cpu > 0.4 {
+                1
+            } else {
+                2
+            }] = true;
+        }
+    }
+    // z_eye passes through the RGBA16F G-buffer (2^-11 relative, /range) and the factor
+    // through the RGBA16F scene image (2^-11): 3e-3 covers both at |z| <= 8.
+    assert!(worst < 3e-3, "blur factor off the CPU formula by {worst}");
+    assert_eq!(seen, [true; 3]);
+}
