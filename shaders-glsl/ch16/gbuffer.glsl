@@ -3,6 +3,7 @@
 // book's transparency trick, drawn after the opaque scene on odd rows only, its alpha kept in
 // the G-buffer (A and B: the normal target's free w; C: the k_s channel as -alpha).
 #include "deferred.glsl"
+#include "ch16/scene-material.glsl"
 #ifdef TRANSPARENT
 #include "ch16/view.glsl"
 #endif
@@ -21,16 +22,7 @@ void material(out vec3 albedo, out float ks, out float power) {
     ks = TRANSPARENT_KS;
     power = TRANSPARENT_POWER;
 #else
-    if (vMaterial == 0u) {
-        albedo = vec3(0.9, 0.82, 0.65);
-        ks = DEFERRED_KS;
-        power = DEFERRED_POWER;
-    } else {
-        ivec2 cell = ivec2(floor(vTex));
-        albedo = ((cell.x + cell.y) & 1) == 0 ? vec3(0.75) : vec3(0.35);
-        ks = 0.3;
-        power = 20.0;
-    }
+    sceneMaterial(vMaterial, vTex, albedo, ks, power);
 #endif
 }
 

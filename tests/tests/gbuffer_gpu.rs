@@ -265,3 +265,56 @@ fn dof_blur_factor_is_the_books_formula_of_the_depth_read_back() {
     assert!(worst < 3e-3, "blur factor off the CPU formula by {worst}");
     assert_eq!(seen, [true; 3]);
 }
+
+/// Per channel of two float frames: the largest difference relative to max(1, b) (half floats
+/// round relative to the value) and the mean absolute one.
+fn frame_difference(a: &image::Rgba32FImage, b: &image::Rgba32FImage) -> (f64, f64) {
+    let (mut worst, mut sum, mut k) = (0.0f64, 0.0f64, 0usize);
+    for (p, q) in a.pixels().zip(b.pixels()) {
+        for c in 0..3 {
+            let e = f64::from((p[c] - q[c]).abs());
+            worst = worst.max(e / f64::from(q[c].abs()).max(1.0));
+            sum += e;
+            k += 1;
+        }
+    }
+    (worst, sum / k as f64)
+}
+
+#[test]
+fn light_prepass_equals_deferred_for_one_light_and_approximates_it_for_many() {
+    let ctx = context(AllocatorKind::Gpu);
+    let n = 96;
+    let frame = |name: &str, sets: &[(&str, &str)]| {
+        rgba32f(render(&ctx, name, sets, n, FileFormat::Exr, 0.4))
+    };
+    // One light, deferred's Blinn-Phong: the chromaticity (16.34) is the light's own colour,
+    // so the image is deferred's up to the RGBA16F light buffer's rounding (2^-11 relative).
+    // Deferred's layout C with light volumes rebuilds the point from the same half-float
+    // z_eye (its full-screen pass reads the D32 depth instead, which moves a power-70
+    // highlight by up to 4e-3).
+    let lpp = frame(
+        "light-prepass",
+        &[("lights", "1"), ("specular", "deferred")],
+    );
+    let def = frame("deferred", &[("lights", "1"), ("lighting", "volumes")]);
+    let (worst, _) = frame_difference(&lpp, &def);
+    eprintln!("light-prepass vs deferred, 1 light: worst {worst:.2e}");
+    assert!(
+        worst < 1.5e-3,
+        "one light: light pre-pass differs from deferred by {worst}"
+    );
+    // 64 coloured lights: the diffuse sum is still exact; the specular's averaged chromaticity
+    // and the book's n.l factor move highlights a little.
+    let lpp = frame("light-prepass", &[]);
+    let def = frame("deferred", &[]);
+    let (worst, mean) = frame_difference(&lpp, &def);
+    eprintln!("light-prepass vs deferred, 64 lights: worst {worst:.4}, mean {mean:.5}");
+    assert!(
+        mean < 5e-3 && worst < 0.25,
+        "64 lights: worst {worst}, mean {mean}"
+    );
+    // The specular term (16.33) is there to differ.
+    let spec = frame("light-prepass", &[("show", "specular")]);
+    assert!(spec.pixels().any(|p| p[0] > 0.05), "no specular highlights");
+}

@@ -3,7 +3,7 @@
 //! checks compare against (the `effects-check` kernel runs the shaders' own GLSL functions on
 //! the same inputs).
 //!
-//! Conventions (but `ssao` and `dof`, which work in eye space: y up, the eye looking down −z):
+//! Conventions (but `ssao`, `dof` and `rsm`, which work in eye or world space: y up, the eye looking down −z):
 //! the book's, z up (its `v.z` is the height above the horizon), right-handed,
 //! vectors to the eye and to the light point away from the surface.
 pub mod bump;
@@ -13,6 +13,7 @@ pub mod mirror;
 pub mod parallax;
 pub mod particles;
 pub mod refraction;
+pub mod rsm;
 pub mod sky;
 pub mod ssao;
 pub mod tonemap;

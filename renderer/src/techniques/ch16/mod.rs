@@ -11,6 +11,7 @@ mod env_sky;
 mod fur;
 mod hdr;
 mod layered_fog;
+mod light_prepass;
 mod overlay;
 mod parallax;
 mod perez_sky;
@@ -96,6 +97,7 @@ pub(crate) const TECHNIQUES: &[TechniqueInfo] = &[
     ssao::INFO,
     dof::INFO,
     deferred::INFO,
+    light_prepass::INFO,
 ];
 
 /// The kernels of chapter 16 (`ashlar compute`).
