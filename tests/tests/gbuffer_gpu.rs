@@ -46,11 +46,7 @@ fn sphere_hit(o: DVec3, d: DVec3, c: DVec3, r: f64) -> bool {
 /// the rasterised one.
 fn corner_depths(n: usize) -> (Vec<f64>, Vec<bool>) {
     let far = f64::from(corner_camera().far);
-    let knot = renderer::mesh::Mesh::knot(1.0, 4.0, 160, 32);
-    let (kc, kr) = knot.bounding_sphere();
-    let km = corner_knot_model(0.0).as_dmat4();
-    let knot_c = km.transform_point3(kc.as_dvec3());
-    let knot_r = f64::from(kr) * 0.22 * 1.01;
+    let (knot_c, knot_r) = knot_bound();
     let (mut z, mut curved) = (vec![-far; n * n], vec![false; n * n]);
     for y in 0..n {
         for x in 0..n {
@@ -317,4 +313,226 @@ fn light_prepass_equals_deferred_for_one_light_and_approximates_it_for_many() {
     // The specular term (16.33) is there to differ.
     let spec = frame("light-prepass", &[("show", "specular")]);
     assert!(spec.pixels().any(|p| p[0] > 0.05), "no specular highlights");
+}
+
+/// The nearest box of the corner scene along the ray: (t, box index, its face normal), and
+/// whether a curved object (sphere, knot) may be nearer.
+fn corner_hit(o: DVec3, d: DVec3) -> Option<(f64, usize, DVec3, bool)> {
+    let boxes = [CORNER_FLOOR, CORNER_BACK, CORNER_LEFT, CORNER_BOX];
+    let mut best: Option<(f64, usize)> = None;
+    for (i, b) in boxes.iter().enumerate() {
+        if let Some(t) = slab(o, d, *b) {
+            if best.is_none_or(|(bt, _)| t < bt) {
+                best = Some((t, i));
+            }
+        }
+    }
+    let (t, i) = best?;
+    let p = o + d * t;
+    let (lo, hi) = (boxes[i].0.as_dvec3(), boxes[i].1.as_dvec3());
+    // The face the point lies on: the coordinate nearest a bound.
+    let mut normal = DVec3::ZERO;
+    let mut gap = f64::INFINITY;
+    for k in 0..3 {
+        for (bound, sign) in [(lo[k], -1.0), (hi[k], 1.0)] {
+            if (p[k] - bound).abs() < gap {
+                gap = (p[k] - bound).abs();
+                normal = DVec3::ZERO;
+                normal[k] = sign;
+            }
+        }
+    }
+    let (knot_c, knot_r) = knot_bound();
+    let curved = sphere_hit(
+        o,
+        d,
+        CORNER_SPHERE.0.as_dvec3(),
+        f64::from(CORNER_SPHERE.1) * 1.01,
+    ) || sphere_hit(o, d, knot_c, knot_r);
+    Some((t, i, normal, curved))
+}
+
+/// The knot's bounding sphere at time 0 (world), 1% larger.
+fn knot_bound() -> (DVec3, f64) {
+    static BOUND: std::sync::OnceLock<(DVec3, f64)> = std::sync::OnceLock::new();
+    *BOUND.get_or_init(|| {
+        let knot = renderer::mesh::Mesh::knot(1.0, 4.0, 160, 32);
+        let (kc, kr) = knot.bounding_sphere();
+        let c = corner_knot_model(0.0)
+            .as_dmat4()
+            .transform_point3(kc.as_dvec3());
+        (c, f64::from(kr) * 0.22 * 1.01)
+    })
+}
+
+#[test]
+fn rsm_gather_is_the_sum_of_1635_over_the_same_texels_of_the_analytic_scene() {
+    use renderer::effects::rsm;
+    let ctx = context(AllocatorKind::Gpu);
+    let (n, map, count) = (40usize, 64u32, 48usize);
+    let radius = 0.15f32;
+    let gpu = rgba32f(render(
+        &ctx,
+        "rsm",
+        &[
+            ("show", "irradiance"),
+            ("map", &map.to_string()),
+            ("samples", &count.to_string()),
+            ("radius", &radius.to_string()),
+        ],
+        n as u32,
+        FileFormat::Exr,
+        0.0,
+    ));
+    let light = renderer::techniques::ch16::rsm_light().unwrap();
+    let gather = renderer::techniques::ch16::RsmGather::new(&light, map, radius);
+    let lvp = light.view_proj().as_dmat4();
+    let inv_lvp = lvp.inverse();
+    let to_light = light.to_light.as_dvec3();
+    let e = f64::from(renderer::techniques::ch16::RSM_LIGHT_E);
+    let area = f64::from(light.texel_area(map));
+    let pattern = rsm::sample_pattern(count, renderer::techniques::ch16::PATTERN_SEED);
+    let materials = renderer::techniques::kit::gbuffer::CORNER_MATERIALS;
+    let eye = corner_camera().eye.as_dvec3();
+    // The CPU gather at pixel (x, y): None where the pixel or one of its texels may see a
+    // curved object (the analytic depth is not the rasterised one there) or sees nothing.
+    let cpu_at = |x: usize, y: usize| -> Option<DVec3> {
+        let (o, d) = pixel_ray(x, y, n);
+        let (t, _, normal, curved) = corner_hit(o, d)?;
+        if curved {
+            return None;
+        }
+        let p = o + d * t;
+        // The G-buffer's normal faces the eye.
+        let nrm = if normal.dot(eye - p) < 0.0 {
+            -normal
+        } else {
+            normal
+        };
+        let c = lvp * p.extend(1.0);
+        let uv = (c.truncate() / c.w).truncate() * 0.5 + 0.5;
+        let mut sum = DVec3::ZERO;
+        for (offset, w) in &pattern {
+            let s = (uv + *offset * f64::from(radius)) * f64::from(map);
+            let (tx, ty) = (s.x.floor(), s.y.floor());
+            if tx < 0.0 || ty < 0.0 || tx >= f64::from(map) || ty >= f64::from(map) {
+                continue;
+            }
+            // The texel's ray from the light's near plane.
+            let tuv = (glam::DVec2::new(tx, ty) + 0.5) / f64::from(map) * 2.0 - 1.0;
+            let near = inv_lvp * glam::DVec4::new(tuv.x, tuv.y, 0.0, 1.0);
+            let origin = near.truncate() / near.w;
+            let Some((tr, box_index, nr, curved_r)) = corner_hit(origin, -to_light) else {
+                continue;
+            };
+            if curved_r {
+                return None;
+            }
+            let pr = origin - to_light * tr;
+            let nr = if nr.dot(to_light) < 0.0 { -nr } else { nr };
+            let albedo = materials[box_index]
+                .albedo_at(pr.x as f32, pr.z as f32)
+                .as_dvec3();
+            let flux = rsm::texel_flux(albedo, e, area);
+            sum += rsm::irradiance_clamped(p, nrm, pr, nr, flux, f64::from(gather.min_d2)) * *w;
+        }
+        Some(sum * f64::from(gather.disc_texels()))
+    };
+    let (mut checked, mut close, mut lit) = (0usize, 0usize, 0usize);
+    let mut worst = 0.0f64;
+    for y in 0..n {
+        for x in 0..n {
+            let Some(cpu) = cpu_at(x, y) else {
+                continue;
+            };
+            let g = gpu.get_pixel(x as u32, y as u32);
+            let g = DVec3::new(f64::from(g[0]), f64::from(g[1]), f64::from(g[2]));
+            let err = (g - cpu).abs().max_element() / cpu.max_element().max(0.05);
+            checked += 1;
+            worst = worst.max(err);
+            if err < 0.05 {
+                close += 1;
+            }
+            if cpu.max_element() > 0.05 {
+                lit += 1;
+            }
+        }
+    }
+    eprintln!("rsm: {checked} pixels checked, {close} within 5%, {lit} lit, worst {worst:.3}");
+    assert!(checked > n * n / 3, "only {checked} pixels checked");
+    assert!(
+        lit > checked / 4,
+        "only {lit} pixels receive indirect light"
+    );
+    assert!(
+        close * 100 >= checked * 95,
+        "{close} of {checked} pixels within 5%"
+    );
+}
+
+#[test]
+fn rsm_direct_light_is_lambert_outside_the_analytic_shadow_and_dark_inside() {
+    let ctx = context(AllocatorKind::Gpu);
+    let n = 64usize;
+    let gpu = rgba32f(render(
+        &ctx,
+        "rsm",
+        &[("show", "direct"), ("samples", "1")],
+        n as u32,
+        FileFormat::Exr,
+        0.0,
+    ));
+    let light = renderer::techniques::ch16::rsm_light().unwrap();
+    let l = light.to_light.as_dvec3();
+    let e = f64::from(renderer::techniques::ch16::RSM_LIGHT_E);
+    let floor = renderer::techniques::kit::gbuffer::CORNER_MATERIALS[0];
+    let (sc, sr) = (CORNER_SPHERE.0.as_dvec3(), f64::from(CORNER_SPHERE.1));
+    let (kc, kr) = knot_bound();
+    let (mut inside, mut outside) = (0, 0);
+    for y in 0..n {
+        for x in 0..n {
+            let (o, d) = pixel_ray(x, y, n);
+            // The floor's top face only.
+            let Some((t, 0, normal, false)) = corner_hit(o, d) else {
+                continue;
+            };
+            if normal.y < 0.5 {
+                continue;
+            }
+            let p = o + d * t;
+            // Towards the light: the sphere well inside or well outside its silhouette, away
+            // from the knot and the boxes (a PCF kernel straddles edges).
+            let blocked = |r: f64| sphere_hit(p, l, sc, r);
+            // Within 0.2 of the walls or the box the kernel reaches their texels: skipped.
+            let (bl, bh) = (CORNER_BOX.0.as_dvec3(), CORNER_BOX.1.as_dvec3());
+            let near_box =
+                p.x > bl.x - 0.2 && p.x < bh.x + 0.2 && p.z > bl.z - 0.2 && p.z < bh.z + 0.2;
+            // Nor at the edge of the box's shadow: the ray must clear the box grown by 0.2.
+            let grown = ((bl - 0.2).as_vec3(), (bh + 0.2).as_vec3());
+            let near_box = near_box || slab(p, l, grown).is_some();
+            let clear = !blocked(sr * 1.2)
+                && !near_box
+                && p.x > -2.8
+                && p.z > -2.8
+                && !sphere_hit(p, l, kc, kr * 1.2)
+                && corner_hit(p + l * 0.05, l).is_none();
+            let g = f64::from(gpu.get_pixel(x as u32, y as u32)[0]);
+            if blocked(sr * 0.8) {
+                inside += 1;
+                assert!(g < 1e-3, "pixel ({x}, {y}) in the sphere's shadow: {g}");
+            } else if clear {
+                outside += 1;
+                let want = f64::from(floor.albedo_at(p.x as f32, p.z as f32).x) * e * l.y;
+                // The albedo passes through the RGBA8 G-buffer.
+                assert!(
+                    (g - want).abs() < 3e-3,
+                    "pixel ({x}, {y}) at {p} lit: {g} vs {want}"
+                );
+            }
+        }
+    }
+    assert!(
+        inside > 10 && outside > 200,
+        "{inside} shadowed, {outside} lit pixels"
+    );
 }

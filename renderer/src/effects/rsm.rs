@@ -20,6 +20,24 @@ pub fn irradiance(p: DVec3, n: DVec3, p_r: DVec3, n_r: DVec3, flux: DVec3) -> DV
     flux * (d.dot(n_r).max(0.0) * (-d).dot(n).max(0.0) / (d2 * d2))
 }
 
+/// [`irradiance`] with ‖p − p_r‖² clamped below at `min_d2` in the denominator (a texel is a
+/// disc of that area, not a point), as the technique's gather computes it.
+pub fn irradiance_clamped(
+    p: DVec3,
+    n: DVec3,
+    p_r: DVec3,
+    n_r: DVec3,
+    flux: DVec3,
+    min_d2: f64,
+) -> DVec3 {
+    let d = p - p_r;
+    let d2 = d.length_squared().max(min_d2);
+    if d2 <= 0.0 {
+        return DVec3::ZERO;
+    }
+    flux * (d.dot(n_r).max(0.0) * (-d).dot(n).max(0.0) / (d2 * d2))
+}
+
 /// The flux a texel reflects: albedo·e·texel_area (per channel).
 pub fn texel_flux(albedo: DVec3, e: f64, texel_area: f64) -> DVec3 {
     albedo * (e * texel_area)

@@ -16,6 +16,7 @@ mod overlay;
 mod parallax;
 mod perez_sky;
 mod planar_reflection;
+mod rsm;
 mod soft_particles;
 mod ssao;
 mod water;
@@ -31,6 +32,7 @@ pub use layered_fog::{fog_camera, FOG_COLOR};
 pub use parallax::{parallax_camera, METHODS as PARALLAX_METHODS};
 pub use perez_sky::perez_sky_view;
 pub use planar_reflection::{mirror_camera, MIRROR};
+pub use rsm::{rsm_light, Gather as RsmGather, LIGHT_E as RSM_LIGHT_E, PATTERN_SEED};
 pub use ssao::{AMBIENT as SSAO_AMBIENT, AO_FORMAT, LIGHT as SSAO_LIGHT, ROTATE_SEED};
 
 use crate::kernel::KernelInfo;
@@ -98,6 +100,7 @@ pub(crate) const TECHNIQUES: &[TechniqueInfo] = &[
     dof::INFO,
     deferred::INFO,
     light_prepass::INFO,
+    rsm::INFO,
 ];
 
 /// The kernels of chapter 16 (`ashlar compute`).

@@ -152,7 +152,7 @@ pub fn corner_scene(ctx: &crate::vk::Context, name: &str) -> Result<Vec<SceneObj
 }
 
 /// The Materials block of common/gbuffer.frag.
-fn material_block(materials: &[Material]) -> Vec<f32> {
+pub fn material_block(materials: &[Material]) -> Vec<f32> {
     let mut albedo = vec![0.0f32; 4 * MAX_MATERIALS];
     let mut second = vec![0.0f32; 4 * MAX_MATERIALS];
     for (i, m) in materials.iter().enumerate() {

@@ -8,6 +8,7 @@ pub mod fixtures;
 pub mod fullscreen;
 pub mod gbuffer;
 pub mod mesh_pass;
+pub mod shadow;
 pub mod targets;
 
 pub use fixtures::{
