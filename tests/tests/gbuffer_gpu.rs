@@ -536,3 +536,155 @@ fn rsm_direct_light_is_lambert_outside_the_analytic_shadow_and_dark_inside() {
         "{inside} shadowed, {outside} lit pixels"
     );
 }
+
+#[test]
+fn splatting_adds_each_lights_1635_within_its_splat_and_picks_lights_on_the_surfaces() {
+    use renderer::effects::rsm;
+    let ctx = context(AllocatorKind::Gpu);
+    let n = 48usize;
+    let (eps, map) = (0.01f64, 256u32);
+    let info = renderer::techniques::find("splatting").unwrap();
+    let params = renderer::technique::Params::new(
+        info,
+        &[
+            ("show".into(), "irradiance".into()),
+            ("epsilon".into(), eps.to_string()),
+        ],
+    )
+    .unwrap();
+    let mut fl = renderer::frames::FrameLoop::new(
+        &ctx,
+        info,
+        &params,
+        renderer::vk::vk::Extent2D {
+            width: n as u32,
+            height: n as u32,
+        },
+        FileFormat::Exr.color_format(),
+        renderer::frames::Readout::Auto,
+        false,
+    )
+    .unwrap();
+    fl.submit(0.0).unwrap();
+    let r = fl.finish().unwrap().pop().unwrap();
+    let results = fl.results().unwrap();
+    drop(fl);
+    tests::assert_clean(&ctx);
+    let gpu = rgba32f(r.image.unwrap().into_pixels().unwrap());
+    let v3 = |j: &serde_json::Value| {
+        DVec3::new(
+            j[0].as_f64().unwrap(),
+            j[1].as_f64().unwrap(),
+            j[2].as_f64().unwrap(),
+        )
+    };
+    let lights: Vec<(DVec3, f64, DVec3, DVec3)> = results["lights"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|l| {
+            (
+                v3(&l["position"]),
+                l["radius"].as_f64().unwrap(),
+                v3(&l["normal"]),
+                v3(&l["flux"]),
+            )
+        })
+        .collect();
+    assert_eq!(lights.len(), 64);
+    let min_d2 = results["min_d2"].as_f64().unwrap();
+
+    // Each light is its stratum's centre texel, ray-cast from the light onto the analytic
+    // scene, with the stratum's flux.
+    let light = renderer::techniques::ch16::rsm_light().unwrap();
+    let inv_lvp = light.view_proj().as_dmat4().inverse();
+    let to_light = light.to_light.as_dvec3();
+    let stratum = map / 8;
+    let texel_flux = f64::from(renderer::techniques::ch16::RSM_LIGHT_E)
+        * f64::from(light.texel_area(map))
+        * f64::from(stratum * stratum);
+    let materials = renderer::techniques::kit::gbuffer::CORNER_MATERIALS;
+    let mut on_boxes = 0;
+    for (i, (pos, radius, normal, flux)) in lights.iter().enumerate() {
+        let (sx, sy) = ((i % 8) as u32, (i / 8) as u32);
+        let t = glam::DVec2::new(
+            f64::from(sx * stratum + stratum / 2),
+            f64::from(sy * stratum + stratum / 2),
+        );
+        let tuv = (t + 0.5) / f64::from(map) * 2.0 - 1.0;
+        let near = inv_lvp * glam::DVec4::new(tuv.x, tuv.y, 0.0, 1.0);
+        let origin = near.truncate() / near.w;
+        let Some((tr, b, nr, false)) = corner_hit(origin, -to_light) else {
+            continue;
+        };
+        let pr = origin - to_light * tr;
+        let nr = if nr.dot(to_light) < 0.0 { -nr } else { nr };
+        let want = materials[b].albedo_at(pr.x as f32, pr.z as f32).as_dvec3() * texel_flux;
+        assert!(
+            (*pos - pr).length() < 0.01,
+            "light {i} at {pos}, texel's ray hits {pr}"
+        );
+        assert!(
+            (*normal - nr).length() < 1e-2,
+            "light {i} normal {normal} vs {nr}"
+        );
+        assert!(
+            (*flux - want).abs().max_element() < 0.01 * want.max_element(),
+            "light {i} flux {flux} vs {want}"
+        );
+        // Its radius: where max(flux)/(pi d^2) = epsilon.
+        let r = (flux.max_element() / std::f64::consts::PI / eps).sqrt();
+        assert!(
+            (radius - r).abs() < 1e-3 * r,
+            "light {i} radius {radius} vs {r}"
+        );
+        on_boxes += 1;
+    }
+    // The map's outer strata see nothing, some see the sphere or the knot.
+    assert!(on_boxes > 16, "only {on_boxes} lights checked");
+
+    // At each analytic pixel: every light within its sphere is in, every light outside its
+    // splat's rectangle is out, and the lights between contribute under epsilon*pi each.
+    let eye = corner_camera().eye.as_dvec3();
+    let (mut checked, mut close) = (0usize, 0usize);
+    for y in 0..n {
+        for x in 0..n {
+            let (o, d) = pixel_ray(x, y, n);
+            let Some((t, _, normal, false)) = corner_hit(o, d) else {
+                continue;
+            };
+            let p = o + d * t;
+            let nrm = if normal.dot(eye - p) < 0.0 {
+                -normal
+            } else {
+                normal
+            };
+            let (mut inside, mut all) = (DVec3::ZERO, DVec3::ZERO);
+            for (pos, radius, nl, flux) in &lights {
+                if *radius <= 0.0 {
+                    continue;
+                }
+                let e = rsm::irradiance_clamped(p, nrm, *pos, *nl, *flux, min_d2);
+                all += e;
+                if (p - *pos).length() <= *radius {
+                    inside += e;
+                } else {
+                    assert!(e.max_element() <= eps * std::f64::consts::PI * 1.001);
+                }
+            }
+            let g = gpu.get_pixel(x as u32, y as u32);
+            let g = DVec3::new(f64::from(g[0]), f64::from(g[1]), f64::from(g[2]));
+            let tol = 0.03 * all.max_element() + 2e-3;
+            checked += 1;
+            if (0..3).all(|k| g[k] >= inside[k] - tol && g[k] <= all[k] + tol) {
+                close += 1;
+            }
+        }
+    }
+    eprintln!("splatting: {on_boxes} lights checked, {close} of {checked} pixels in bounds");
+    assert!(checked > n * n / 3, "only {checked} pixels checked");
+    assert!(
+        close * 100 >= checked * 97,
+        "{close} of {checked} pixels in bounds"
+    );
+}

@@ -18,6 +18,7 @@ mod perez_sky;
 mod planar_reflection;
 mod rsm;
 mod soft_particles;
+mod splatting;
 mod ssao;
 mod water;
 
@@ -101,6 +102,7 @@ pub(crate) const TECHNIQUES: &[TechniqueInfo] = &[
     deferred::INFO,
     light_prepass::INFO,
     rsm::INFO,
+    splatting::INFO,
 ];
 
 /// The kernels of chapter 16 (`ashlar compute`).

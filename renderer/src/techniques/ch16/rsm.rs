@@ -141,6 +141,7 @@ fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
             frag: "common/rsm.frag",
             color_formats: &RSM_FORMATS,
             read_as: Access::FragmentShaderRead,
+            depth_read_as: Access::FragmentShaderRead,
         },
     )?;
     let materials = uniform_buffer(

@@ -79,14 +79,17 @@ impl LightView {
 /// A shadow map's pass: its square size, its shaders (the vertex stage gets
 /// mvp = light view-projection · model and mv = model, i.e. world space), the formats of the
 /// colour targets the fragment stage writes (none for plain depth), and how its images are
-/// read afterwards.
+/// last read in a frame (the state the next frame's pass finds them in).
 pub struct ShadowDesc<'a> {
     pub name: &'a str,
     pub size: u32,
     pub vert: &'a str,
     pub frag: &'a str,
     pub color_formats: &'a [vk::Format],
+    /// How the colour targets are last read in a frame.
     pub read_as: Access,
+    /// How the depth is last read in a frame.
+    pub depth_read_as: Access,
 }
 
 pub struct ShadowMap {
@@ -137,7 +140,7 @@ impl ShadowMap {
         attachments.push(
             Attachment::depth("depth", SHADOW_FORMAT)
                 .store(vk::AttachmentStoreOp::STORE)
-                .before(desc.read_as),
+                .before(desc.depth_read_as),
         );
         let render_pass = RenderPass::new(ctx, RenderPassDesc::single(name, attachments))?;
         let mut views: Vec<vk::ImageView> = targets.iter().map(|t| t.view()).collect();
