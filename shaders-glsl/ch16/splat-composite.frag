@@ -26,7 +26,13 @@ void main() {
     }
     vec3 p, n;
     if (!worldAt(px, p, n)) {
-        outColor = vec4(SHOW == 2 ? vec3(0.0) : BACKGROUND, 1.0);
+        // Not `SHOW == 2 ? vec3(0.0) : BACKGROUND`: with a specialization constant and two
+        // constants glslang folds that into a spec-constant OpSelect of a scalar condition on
+        // vectors, which Mesa applies to the first component only.
+        outColor = vec4(BACKGROUND, 1.0);
+        if (SHOW == 2) {
+            outColor = vec4(0.0, 0.0, 0.0, 1.0);
+        }
         return;
     }
     if (SHOW == 2) {

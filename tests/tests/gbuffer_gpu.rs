@@ -688,3 +688,151 @@ fn splatting_adds_each_lights_1635_within_its_splat_and_picks_lights_on_the_surf
         "{close} of {checked} pixels in bounds"
     );
 }
+
+#[test]
+fn ambient_cubes_project_their_faces_as_the_cpu_does_and_are_looked_up_trilinearly() {
+    use renderer::lighting::env::{texel_dir, texel_solid_angle, AmbientCube, CubeFace};
+    let ctx = context(AllocatorKind::Gpu);
+    let (n, size) = (48usize, 8usize);
+    let info = renderer::techniques::find("ambient-cubes").unwrap();
+    let params = renderer::technique::Params::new(
+        info,
+        &[
+            ("show".into(), "ambient".into()),
+            ("grid".into(), "2".into()),
+            ("size".into(), size.to_string()),
+            ("verify".into(), "on".into()),
+        ],
+    )
+    .unwrap();
+    let mut fl = renderer::frames::FrameLoop::new(
+        &ctx,
+        info,
+        &params,
+        renderer::vk::vk::Extent2D {
+            width: n as u32,
+            height: n as u32,
+        },
+        FileFormat::Exr.color_format(),
+        renderer::frames::Readout::Auto,
+        false,
+    )
+    .unwrap();
+    fl.submit(0.0).unwrap();
+    let r = fl.finish().unwrap().pop().unwrap();
+    let results = fl.results().unwrap();
+    drop(fl);
+    tests::assert_clean(&ctx);
+    let gpu = rgba32f(r.image.unwrap().into_pixels().unwrap());
+    let radiance: Vec<f64> = results["radiance"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
+    let faces: Vec<DVec3> = results["faces"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|f| {
+            DVec3::new(
+                f[0].as_f64().unwrap(),
+                f[1].as_f64().unwrap(),
+                f[2].as_f64().unwrap(),
+            )
+        })
+        .collect();
+    let centres = renderer::techniques::ch16::cube_centres(2);
+    assert_eq!(faces.len(), centres.len() * 6);
+    let texel = |layer: usize, i: usize, j: usize| {
+        let k = ((layer * size + j) * size + i) * 4;
+        DVec3::new(radiance[k], radiance[k + 1], radiance[k + 2])
+    };
+    let sky = DVec3::from(renderer::techniques::ch16::CUBES_SKY.map(f64::from));
+    let (mut sky_texels, mut sky_wrong) = (0, 0);
+    for (c, centre) in centres.iter().enumerate() {
+        // The CPU projection of the GPU's own faces: (1/pi) sum L max(d.axis, 0) dOmega.
+        for k in CubeFace::ALL {
+            let mut sum = DVec3::ZERO;
+            for f in CubeFace::ALL {
+                for j in 0..size {
+                    for i in 0..size {
+                        let d = texel_dir(f, i, j, size).unwrap();
+                        let w = d.dot(k.axis()).max(0.0) * texel_solid_angle(i, j, size).unwrap();
+                        sum += texel(c * 6 + f.index(), i, j) * w;
+                    }
+                }
+            }
+            let cpu = sum / std::f64::consts::PI;
+            let g = faces[c * 6 + k.index()];
+            assert!(
+                (g - cpu).abs().max_element() < 1e-4 * cpu.max_element().max(1.0),
+                "cube {c} face {k:?}: GPU {g} vs CPU {cpu}"
+            );
+        }
+        // Each face texel sees along texel_dir: the sky where that ray meets nothing.
+        for f in CubeFace::ALL {
+            for j in 0..size {
+                for i in 0..size {
+                    let d = texel_dir(f, i, j, size).unwrap();
+                    if corner_hit(centre.as_dvec3(), d).is_none() {
+                        sky_texels += 1;
+                        if (texel(c * 6 + f.index(), i, j) - sky).abs().max_element() > 1e-6 {
+                            sky_wrong += 1;
+                        }
+                    }
+                }
+            }
+        }
+    }
+    assert!(
+        sky_texels > 20 && sky_wrong * 50 <= sky_texels,
+        "{sky_wrong} of {sky_texels} sky texels"
+    );
+    // The cube nearest the red wall sees it on its -X face.
+    let red = faces[CubeFace::NegX.index()];
+    assert!(red.x > 1.3 * red.y, "-X face of cube 0: {red}");
+
+    // The lookup: trilinear among the 8 cubes of the 2x2x2 grid, each AmbientCube::eval(n).
+    let lo = renderer::techniques::ch16::CUBES_GRID.0.as_dvec3();
+    let hi = renderer::techniques::ch16::CUBES_GRID.1.as_dvec3();
+    let eye = corner_camera().eye.as_dvec3();
+    let (mut checked, mut worst) = (0, 0.0f64);
+    for y in 0..n {
+        for x in 0..n {
+            let (o, d) = pixel_ray(x, y, n);
+            let Some((t, _, normal, false)) = corner_hit(o, d) else {
+                continue;
+            };
+            let p = o + d * t;
+            let nrm = if normal.dot(eye - p) < 0.0 {
+                -normal
+            } else {
+                normal
+            };
+            let f = ((p - lo) / (hi - lo)).clamp(DVec3::ZERO, DVec3::ONE);
+            let mut cpu = DVec3::ZERO;
+            for (c, _) in centres.iter().enumerate() {
+                let (cx, cy, cz) = (c % 2, (c / 2) % 2, c / 4);
+                let w = |b: usize, t: f64| if b == 1 { t } else { 1.0 - t };
+                let weight = w(cx, f.x) * w(cy, f.y) * w(cz, f.z);
+                let mut colors = [glam::Vec3::ZERO; 6];
+                for k in 0..6 {
+                    colors[k] = faces[c * 6 + k].as_vec3();
+                }
+                cpu += (AmbientCube { colors }.eval(nrm.as_vec3())).as_dvec3() * weight;
+            }
+            let g = gpu.get_pixel(x as u32, y as u32);
+            let g = DVec3::new(f64::from(g[0]), f64::from(g[1]), f64::from(g[2]));
+            worst = worst.max((g - cpu).abs().max_element());
+            checked += 1;
+        }
+    }
+    eprintln!("ambient-cubes: {sky_texels} sky texels ({sky_wrong} off), lookup at {checked} pixels, worst {worst:.2e}");
+    assert!(checked > n * n / 3);
+    // The point comes from the RGBA16F G-buffer's z_eye: trilinear weights move by ~1e-3.
+    assert!(
+        worst < 2e-3,
+        "lookup off the CPU trilinear blend by {worst}"
+    );
+}

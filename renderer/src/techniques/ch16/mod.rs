@@ -1,6 +1,7 @@
 //! Chapter 16, special effects, on the GPU: one file per technique, and the `effects-check`
 //! kernel that runs the techniques' shader functions against their CPU twins
 //! (`renderer::effects`).
+mod ambient_cubes;
 mod bump_mapping;
 mod cone_map;
 mod deferred;
@@ -22,6 +23,11 @@ mod splatting;
 mod ssao;
 mod water;
 
+pub use ambient_cubes::{
+    cube_centres, face_view, GRID_HI, GRID_LO, LIGHT_E as CUBES_LIGHT_E, SKY as CUBES_SKY,
+};
+/// The ambient-cube grid's first and last centres.
+pub const CUBES_GRID: (glam::Vec3, glam::Vec3) = (GRID_LO, GRID_HI);
 pub use bump_mapping::{fieldstone_normal_map, with_book_tangents};
 pub use deferred::{
     deferred_camera, ground_albedo, ground_mesh, knot_model, GROUND_SPECULAR, GROUND_Y, LIGHT_SEED,
@@ -101,6 +107,7 @@ pub(crate) const TECHNIQUES: &[TechniqueInfo] = &[
     dof::INFO,
     deferred::INFO,
     light_prepass::INFO,
+    ambient_cubes::INFO,
     rsm::INFO,
     splatting::INFO,
 ];
