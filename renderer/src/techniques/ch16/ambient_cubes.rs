@@ -101,6 +101,8 @@ struct AmbientCubes {
     objects: Vec<SceneObject>,
     centres: Vec<Vec3>,
     radiance: Image,
+    /// The faces' shared depth buffer (owned here: the framebuffers use its view).
+    _cube_depth: Image,
     cube_pass: RenderPass,
     cube_fbs: Vec<Framebuffer>,
     cube_pipeline: Pipeline,
@@ -337,6 +339,7 @@ fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
         objects: corner_scene(ctx, name)?,
         centres,
         radiance,
+        _cube_depth: cube_depth,
         cube_pass,
         cube_fbs,
         cube_pipeline,
