@@ -109,6 +109,46 @@ struct Rsm {
     _sampler: Sampler,
 }
 
+/// The reflective shadow map of the corner scene from `light` (world normal and reflected
+/// flux albedo·E·texel area beside the D32 depth), its colour targets read later as
+/// `read_as`, its depth by fragment shaders; with the two uniform buffers it reads
+/// (materials, light), which the caller keeps alive. `rsm` and `splatting` share it.
+pub(super) fn reflective_map(
+    setup: &Setup,
+    name: &str,
+    light: &LightView,
+    map_size: u32,
+    read_as: Access,
+) -> Result<(ShadowMap, [Buffer; 2])> {
+    let ctx = setup.ctx;
+    let map = ShadowMap::new(
+        setup,
+        &ShadowDesc {
+            name: &format!("{name}.map"),
+            size: map_size,
+            vert: "common/rsm.vert",
+            frag: "common/rsm.frag",
+            color_formats: &RSM_FORMATS,
+            read_as,
+            depth_read_as: Access::FragmentShaderRead,
+        },
+    )?;
+    let materials = uniform_buffer(
+        ctx,
+        &material_block(&CORNER_MATERIALS),
+        &format!("{name}.map.materials"),
+    )?;
+    map.bind_buffer(0, &materials)?;
+    let t = light.to_light;
+    let map_light = uniform_buffer(
+        ctx,
+        &[t.x, t.y, t.z, LIGHT_E * light.texel_area(map_size)],
+        &format!("{name}.map.light"),
+    )?;
+    map.bind_buffer(1, &map_light)?;
+    Ok((map, [materials, map_light]))
+}
+
 fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
     let name = "rsm";
     let ctx = setup.ctx;
@@ -132,31 +172,8 @@ fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
     let gather = Gather::new(&light, map_size, p.f32("radius"));
 
     // --- The reflective shadow map: normal and flux beside the depth, all sampled later.
-    let map = ShadowMap::new(
-        setup,
-        &ShadowDesc {
-            name: &format!("{name}.map"),
-            size: map_size,
-            vert: "common/rsm.vert",
-            frag: "common/rsm.frag",
-            color_formats: &RSM_FORMATS,
-            read_as: Access::FragmentShaderRead,
-            depth_read_as: Access::FragmentShaderRead,
-        },
-    )?;
-    let materials = uniform_buffer(
-        ctx,
-        &material_block(&CORNER_MATERIALS),
-        &format!("{name}.map.materials"),
-    )?;
-    map.bind_buffer(0, &materials)?;
-    let t = light.to_light;
-    let map_light = uniform_buffer(
-        ctx,
-        &[t.x, t.y, t.z, LIGHT_E * light.texel_area(map_size)],
-        &format!("{name}.map.light"),
-    )?;
-    map.bind_buffer(1, &map_light)?;
+    let (map, [materials, map_light]) =
+        reflective_map(setup, name, &light, map_size, Access::FragmentShaderRead)?;
 
     // --- The G-buffer: colour read by both later passes; its depth by nothing.
     let gbuffer = GBuffer::new(
@@ -182,7 +199,12 @@ fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
             setup.extent.width as f32,
             setup.extent.height as f32,
         ],
-        light: [t.x, t.y, t.z, LIGHT_E],
+        light: [
+            light.to_light.x,
+            light.to_light.y,
+            light.to_light.z,
+            LIGHT_E,
+        ],
         gather: [
             gather.radius,
             count as f32,

@@ -15,16 +15,15 @@
 //! buffer), the splat pass (one instanced draw of 4-vertex triangle strips, blend ONE + ONE
 //! into RGBA16F, no depth), and the composite. The buffer is host-visible; its host read after
 //! the frame is declared too.
-use super::rsm::{rsm_light, RSM_FORMATS};
+use super::rsm::rsm_light;
 use crate::error::{Error, Result};
 use crate::scene::Camera;
 use crate::technique::{Frame, Msaa, ParamKind, ParamSpec, Setup, Technique, TechniqueInfo};
 use crate::techniques::kit::gbuffer::{
-    corner_camera, corner_scene, material_block, tan_half, GBuffer, GReads, SceneObject,
-    CORNER_MATERIALS,
+    corner_camera, corner_scene, tan_half, GBuffer, GReads, SceneObject, CORNER_MATERIALS,
 };
-use crate::techniques::kit::shadow::{LightView, ShadowDesc, ShadowMap};
-use crate::techniques::kit::{nearest_sampler, uniform_buffer, OutputPass};
+use crate::techniques::kit::shadow::{LightView, ShadowMap};
+use crate::techniques::kit::{nearest_sampler, OutputPass};
 use crate::vk::pipeline::DescriptorSets;
 use crate::vk::{
     Access, Attachment, Blend, Buffer, BufferDesc, Framebuffer, GraphicsPipelineDesc, Image,
@@ -113,31 +112,8 @@ fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
     let light = rsm_light()?;
 
     // --- The reflective shadow map and the G-buffer, as `rsm` renders them.
-    let map = ShadowMap::new(
-        setup,
-        &ShadowDesc {
-            name: &format!("{name}.map"),
-            size: map_size,
-            vert: "common/rsm.vert",
-            frag: "common/rsm.frag",
-            color_formats: &RSM_FORMATS,
-            read_as: Access::ComputeShaderRead,
-            depth_read_as: Access::FragmentShaderRead,
-        },
-    )?;
-    let materials = uniform_buffer(
-        ctx,
-        &material_block(&CORNER_MATERIALS),
-        &format!("{name}.map.materials"),
-    )?;
-    map.bind_buffer(0, &materials)?;
-    let t = light.to_light;
-    let map_light = uniform_buffer(
-        ctx,
-        &[t.x, t.y, t.z, LIGHT_E * light.texel_area(map_size)],
-        &format!("{name}.map.light"),
-    )?;
-    map.bind_buffer(1, &map_light)?;
+    let (map, [materials, map_light]) =
+        super::rsm::reflective_map(setup, name, &light, map_size, Access::ComputeShaderRead)?;
     let gbuffer = GBuffer::new(
         setup,
         name,
@@ -164,7 +140,12 @@ fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
             setup.extent.width as f32,
             setup.extent.height as f32,
         ],
-        light: [t.x, t.y, t.z, LIGHT_E],
+        light: [
+            light.to_light.x,
+            light.to_light.y,
+            light.to_light.z,
+            LIGHT_E,
+        ],
         params: [p.f32("indirect"), min_d2, epsilon, strata as f32],
         shading: [0.002, 1.0, AMBIENT, 1.5 * light.texel_area(map_size).sqrt()],
     };
