@@ -170,6 +170,14 @@ impl Params {
             _ => 0.0,
         }
     }
+    /// A number parameter at full precision (a deep zoom's centre needs all 53 bits).
+    pub fn f64(&self, name: &str) -> f64 {
+        match self.values.get(name) {
+            Some(Value::Float(v)) => *v,
+            Some(Value::Int(v)) => *v as f64,
+            _ => 0.0,
+        }
+    }
     pub fn int(&self, name: &str) -> i64 {
         match self.values.get(name) {
             Some(Value::Int(v)) => *v,

@@ -97,7 +97,43 @@ pub struct PlaneView {
     pub span: f64,
 }
 
+/// `v` as a float pair hi + lo (hi = v rounded to f32, lo = the rest rounded): how a double
+/// reaches a shader through a float uniform block; hi + lo keeps about 48 bits.
+pub fn split(v: f64) -> (f32, f32) {
+    let hi = v as f32;
+    (hi, (v - hi as f64) as f32)
+}
+
 impl PlaneView {
+    /// The plane units per pixel of an image `h` pixels high.
+    pub fn scale(&self, h: u32) -> f64 {
+        self.span / h as f64
+    }
+
+    /// The point under pixel (x, y) as the float shader computes it: from the high float
+    /// parts of the centre and scale, in f32, no fused multiply-add.
+    pub fn point_f32(&self, x: u32, y: u32, w: u32, h: u32) -> (f32, f32) {
+        let s = split(self.scale(h)).0;
+        let (cx, cy) = (split(self.centre.0).0, split(self.centre.1).0);
+        let ox = (x as f32 + 0.5) - 0.5 * w as f32;
+        let oy = (y as f32 + 0.5) - 0.5 * h as f32;
+        (cx + ox * s, cy - oy * s)
+    }
+
+    /// The point under pixel (x, y) as the double shader computes it: centre and scale
+    /// rebuilt from their float pairs, then in f64.
+    pub fn point_f64(&self, x: u32, y: u32, w: u32, h: u32) -> (f64, f64) {
+        let pair = |v: f64| {
+            let (hi, lo) = split(v);
+            hi as f64 + lo as f64
+        };
+        let s = pair(self.scale(h));
+        let (cx, cy) = (pair(self.centre.0), pair(self.centre.1));
+        let ox = (x as f64 + 0.5) - 0.5 * w as f64;
+        let oy = (y as f64 + 0.5) - 0.5 * h as f64;
+        (cx + ox * s, cy - oy * s)
+    }
+
     /// The point under pixel (x, y) of a w×h image (row 0 at the top, imaginary axis up).
     pub fn point(&self, x: u32, y: u32, w: u32, h: u32) -> (f64, f64) {
         let s = self.span / h as f64;

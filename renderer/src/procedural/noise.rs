@@ -123,6 +123,23 @@ impl Perlin {
         sum
     }
 
+    /// 2D noise with period `period` (1..=256) on both axes: the lattice indices wrap before
+    /// the hash, so a texture of it tiles.
+    pub fn noise2_tiled(&self, p: Vec2, period: i32) -> f32 {
+        let period = period.clamp(1, TABLE as i32);
+        let b = p.floor();
+        let (i0, j0) = (b.x as i32, b.y as i32);
+        let mut sum = 0.0;
+        for dj in 0..2 {
+            for di in 0..2 {
+                let d = p - (b + Vec2::new(di as f32, dj as f32));
+                let h = self.fold(&[(i0 + di).rem_euclid(period), (j0 + dj).rem_euclid(period)]);
+                sum += self.g2[h].dot(d) * drop(d.x) * drop(d.y);
+            }
+        }
+        sum
+    }
+
     /// 3D noise: the book's `noise(p)`.
     pub fn noise(&self, p: Vec3) -> f32 {
         let b = p.floor();
@@ -394,6 +411,21 @@ mod tests {
             m4 = m4.max(n.noise4(p.extend(p.x - p.y)).abs());
         }
         assert!(m2 <= 1.0 && m2 > 0.3 && m4 <= 1.0 && m4 > 0.2, "{m2} {m4}");
+    }
+
+    #[test]
+    fn tiled_noise_tiles_and_equals_noise_for_the_full_period() {
+        let n = Perlin::book();
+        for p in samples(500, 6, 40.0) {
+            let q = p.truncate();
+            for period in [1, 5, 8, 64] {
+                let a = n.noise2_tiled(q, period);
+                let b = n.noise2_tiled(q + Vec2::new(period as f32, -2.0 * period as f32), period);
+                assert!((a - b).abs() < 1e-4, "{q} {period}");
+            }
+            let r = q.rem_euclid(Vec2::splat(256.0));
+            assert!((n.noise2_tiled(r, 256) - n.noise2(r)).abs() < 1e-6);
+        }
     }
 
     #[test]

@@ -15,6 +15,8 @@ pub mod ch14;
 pub mod ch15;
 pub mod ch16;
 pub mod ch17;
+pub mod ch18;
+pub mod ch19;
 pub mod kit;
 pub mod vkmark;
 
@@ -38,6 +40,8 @@ const CHAPTERS: &[&[TechniqueInfo]] = &[
     ch15::TECHNIQUES,
     ch16::TECHNIQUES,
     ch17::TECHNIQUES,
+    ch18::TECHNIQUES,
+    ch19::TECHNIQUES,
     // vkmark's scenes (`bench --suite vkmark`), after the book's.
     vkmark::TECHNIQUES,
 ];

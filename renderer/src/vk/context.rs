@@ -59,6 +59,8 @@ pub struct Features {
     /// `vkCmdDrawIndexedIndirectCount` (Vulkan 1.2 drawIndirectCount): the draw count read
     /// from a buffer a compute shader wrote.
     pub draw_indirect_count: bool,
+    /// 64-bit floats in shaders (shaderFloat64): the fractals' `precision=double`.
+    pub shader_float64: bool,
 }
 
 /// What a device's subgroups can do (VkPhysicalDeviceSubgroupProperties).
@@ -99,6 +101,7 @@ pub enum Feature {
     LargePoints,
     OcclusionQueryPrecise,
     DrawIndirectCount,
+    ShaderFloat64,
 }
 
 impl Feature {
@@ -120,6 +123,7 @@ impl Feature {
             Feature::LargePoints => "largePoints",
             Feature::OcclusionQueryPrecise => "occlusionQueryPrecise",
             Feature::DrawIndirectCount => "drawIndirectCount",
+            Feature::ShaderFloat64 => "shaderFloat64",
         }
     }
 }
@@ -143,6 +147,7 @@ impl Features {
             Feature::LargePoints => self.large_points,
             Feature::OcclusionQueryPrecise => self.occlusion_query_precise,
             Feature::DrawIndirectCount => self.draw_indirect_count,
+            Feature::ShaderFloat64 => self.shader_float64,
         }
     }
 
@@ -454,6 +459,7 @@ fn query_features(instance: &ash::Instance, physical: vk::PhysicalDevice) -> (Fe
             large_points: base.large_points == vk::TRUE,
             occlusion_query_precise: base.occlusion_query_precise == vk::TRUE,
             draw_indirect_count: v12.draw_indirect_count == vk::TRUE,
+            shader_float64: base.shader_float64 == vk::TRUE,
         },
         v12.timeline_semaphore == vk::TRUE,
     )
@@ -775,7 +781,8 @@ impl Context {
             .large_points(features.large_points)
             .occlusion_query_precise(features.occlusion_query_precise)
             .vertex_pipeline_stores_and_atomics(features.vertex_pipeline_stores)
-            .fragment_stores_and_atomics(features.fragment_stores);
+            .fragment_stores_and_atomics(features.fragment_stores)
+            .shader_float64(features.shader_float64);
         let mut v12 = vk::PhysicalDeviceVulkan12Features::default()
             .timeline_semaphore(true)
             .draw_indirect_count(features.draw_indirect_count);
