@@ -45,7 +45,9 @@ vec3 cellular(vec2 p, int metric, float s) {
                     continue;
                 }
                 ivec2 ij = c + ivec2(di, dj);
-                ivec2 w = ((ij % n) + n) % n;
+                // ij >= -8: offset to non-negative before the modulo (% of negatives is
+                // undefined in GLSL).
+                ivec2 w = (ij + ivec2(16 * n)) % n;
                 vec2 img = cellPoints.points[w.y * n + w.x] * float(n) + vec2(ij - w);
                 cellInsert(best, cellDistance(img - q, metric, s) / float(n));
             }

@@ -507,8 +507,9 @@ fn shader_dir_compiles_edited_glsl_at_run_time() {
 }
 
 /// A capture the validation layer objected to is not left on disk: here the triangle's shader
-/// uses doubles without the device feature (VUID-VkShaderModuleCreateInfo-pCode-01091). The
-/// technique before it, validated clean, keeps its file; the run exits 1.
+/// uses 64-bit integers without the device feature (shaderInt64, never enabled;
+/// VUID-VkShaderModuleCreateInfo-pCode-01091). The technique before it, validated clean,
+/// keeps its file; the run exits 1.
 #[test]
 fn failed_validation_removes_that_techniques_files() {
     let d = scratch("validation-fails");
@@ -523,7 +524,7 @@ fn failed_validation_removes_that_techniques_files() {
     }
     std::fs::write(
         dst.join("ch09/triangle.frag"),
-        "#version 450\nlayout(location = 0) out vec4 c;\nvoid main() {\n  double d = double(gl_FragCoord.x);\n  c = vec4(float(d) * 0.0 + 1.0);\n}\n",
+        "#version 450\n#extension GL_ARB_gpu_shader_int64 : require\nlayout(location = 0) out vec4 c;\nvoid main() {\n  int64_t d = int64_t(gl_FragCoord.x);\n  c = vec4(float(d) * 0.0 + 1.0);\n}\n",
     )
     .unwrap();
     let out = d.join("out");

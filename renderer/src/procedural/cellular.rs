@@ -97,6 +97,16 @@ impl Cellular {
         best
     }
 
+    /// The points as the GLSL twin reads them (std430): the cells per side, a pad word, then
+    /// each point's x, y.
+    pub fn buffer_words(&self) -> Vec<u32> {
+        let mut w = vec![self.cells, 0];
+        for p in &self.points {
+            w.extend([p.x.to_bits(), p.y.to_bits()]);
+        }
+        w
+    }
+
     /// (F1, F2, F3) by brute force: every point and its eight torus images.
     pub fn f123_brute(&self, p: Vec2, metric: Metric) -> [f32; 3] {
         let q = p - p.floor();
