@@ -87,3 +87,28 @@ float turbulence3(vec3 p, int octaves) {
     }
     return sum;
 }
+
+// 3D noise with period `period` on every axis (lattice indices wrap before the hash), as
+// Perlin::noise_tiled: the content of the periodic noise volumes.
+float noise3Tiled(vec3 p, int period) {
+    vec3 b = floor(p);
+    ivec3 i0 = ivec3(b);
+    float sum = 0.0;
+    for (int dk = 0; dk < 2; dk++) {
+        for (int dj = 0; dj < 2; dj++) {
+            for (int di = 0; di < 2; di++) {
+                vec3 d = p - (b + vec3(di, dj, dk));
+                // Offset to non-negative before the modulo (% of negatives is undefined).
+                ivec3 w = (i0 + ivec3(di, dj, dk) + 4096 * period) % period;
+                int h = noiseP(noiseP(noiseP(w.x) + w.y) + w.z);
+                sum += dot(noiseTables.g3[h].xyz, d) * noiseDrop(d.x) * noiseDrop(d.y) * noiseDrop(d.z);
+            }
+        }
+    }
+    return sum;
+}
+
+vec4 noise4cTiled(vec3 p, int period) {
+    return vec4(noise3Tiled(p - NOISE_LARGE, period), noise3Tiled(p, period),
+                noise3Tiled(p + NOISE_LARGE, period), noise3Tiled(p + 2.0 * NOISE_LARGE, period));
+}

@@ -397,3 +397,66 @@ fn organic_shaders_mix_the_books_colours() {
         );
     }
 }
+
+#[test]
+fn solid_textures_from_the_compute_volume_match_the_analytic_noise() {
+    let ctx = context(AllocatorKind::Gpu);
+    let bg = renderer::techniques::ch18::PAPER_GREY;
+    for name in ["marble", "wood", "erosion"] {
+        let tex = rgba32f(render(
+            &ctx,
+            name,
+            &[("source", "texture")],
+            N,
+            FileFormat::Exr,
+            0.4,
+        ));
+        let ana = rgba32f(render(
+            &ctx,
+            name,
+            &[("source", "analytic")],
+            N,
+            FileFormat::Exr,
+            0.4,
+        ));
+        let (mut sum, mut count, mut worst, mut coverage_differs) =
+            (0.0f64, 0usize, 0.0f32, 0usize);
+        for (a, b) in tex.pixels().zip(ana.pixels()) {
+            let is_bg = |p: &image::Rgba<f32>| (0..3).all(|c| (p[c] - bg[c]).abs() < 1e-5);
+            if is_bg(a) != is_bg(b) {
+                coverage_differs += 1;
+                continue;
+            }
+            if is_bg(a) {
+                continue;
+            }
+            if name == "erosion" {
+                // f·(diff·(0.5, 0, 0) + spec·(0.7, 0.7, 0)): no blue, red ≥ green.
+                for p in [a, b] {
+                    assert!(p[2].abs() < 1e-6 && p[0] + 1e-6 >= p[1], "{name}: {p:?}");
+                }
+            }
+            let d = (0..3).map(|c| (a[c] - b[c]).abs()).fold(0.0f32, f32::max);
+            sum += d as f64;
+            count += 1;
+            worst = worst.max(d);
+        }
+        let mean = sum / count.max(1) as f64;
+        eprintln!("{name}: texture vs analytic over {count} pixels: mean {mean:.4}, worst {worst:.4}, coverage differs at {coverage_differs}");
+        assert!(count > 500, "{name}: {count} object pixels");
+        // The volume's trilinear interpolation of the noise is the only difference. Erosion's
+        // cut and its 0.3-wide smoothstep amplify it near the threshold (and a pixel cut in
+        // one image shows the inside in the other), so only its coverage is compared.
+        if name == "erosion" {
+            assert!(
+                coverage_differs * 10 < count,
+                "{name}: coverage differs at {coverage_differs}"
+            );
+        } else {
+            assert!(
+                mean < 0.01 && worst < 0.1 && coverage_differs == 0,
+                "{name}: mean {mean}, worst {worst}"
+            );
+        }
+    }
+}

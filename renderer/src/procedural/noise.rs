@@ -157,6 +157,40 @@ impl Perlin {
         sum
     }
 
+    /// 3D noise with period `period` (1..=256) on every axis (lattice indices wrap before the
+    /// hash): the content of the periodic noise volumes the 18.5 shaders sample.
+    pub fn noise_tiled(&self, p: Vec3, period: i32) -> f32 {
+        let period = period.clamp(1, TABLE as i32);
+        let b = p.floor();
+        let (i0, j0, k0) = (b.x as i32, b.y as i32, b.z as i32);
+        let mut sum = 0.0;
+        for dk in 0..2 {
+            for dj in 0..2 {
+                for di in 0..2 {
+                    let d = p - (b + Vec3::new(di as f32, dj as f32, dk as f32));
+                    let h = self.fold(&[
+                        (i0 + di).rem_euclid(period),
+                        (j0 + dj).rem_euclid(period),
+                        (k0 + dk).rem_euclid(period),
+                    ]);
+                    sum += self.g3[h].dot(d) * drop(d.x) * drop(d.y) * drop(d.z);
+                }
+            }
+        }
+        sum
+    }
+
+    /// [`Self::noise4c`] of the tiled noise: the four components of a periodic noise volume
+    /// (each component is the tiled noise at a shifted point, so each tiles too).
+    pub fn noise4c_tiled(&self, p: Vec3, period: i32) -> Vec4 {
+        Vec4::new(
+            self.noise_tiled(p - LARGE, period),
+            self.noise_tiled(p, period),
+            self.noise_tiled(p + LARGE, period),
+            self.noise_tiled(p + 2.0 * LARGE, period),
+        )
+    }
+
     /// 4D noise (p, t): animated 3D noise.
     pub fn noise4(&self, p: Vec4) -> f32 {
         let b = p.floor();
@@ -425,6 +459,19 @@ mod tests {
             }
             let r = q.rem_euclid(Vec2::splat(256.0));
             assert!((n.noise2_tiled(r, 256) - n.noise2(r)).abs() < 1e-6);
+        }
+    }
+
+    #[test]
+    fn tiled_3d_noise_tiles() {
+        let n = Perlin::book();
+        for p in samples(300, 8, 20.0) {
+            for period in [3, 8] {
+                let a = n.noise4c_tiled(p, period);
+                let b =
+                    n.noise4c_tiled(p + Vec3::new(period as f32, 0.0, -(period as f32)), period);
+                assert!((a - b).abs().max_element() < 1e-4);
+            }
         }
     }
 

@@ -3,8 +3,13 @@
 mod cellular;
 mod fractal;
 mod noise;
+mod solid;
 
 pub use fractal::{palette, DEFAULT_JULIA_C};
+pub use solid::VOLUME_PERIOD;
+
+/// The background of the lit ch. 18 techniques.
+pub const PAPER_GREY: [f32; 4] = [0.9, 0.9, 0.88, 1.0];
 
 use crate::error::Result;
 use crate::procedural::cellular::Cellular;
@@ -71,6 +76,9 @@ pub(crate) const TECHNIQUES: &[TechniqueInfo] = &[
     fractal::MANDELBROT,
     fractal::JULIA,
     noise::INFO,
+    solid::MARBLE,
+    solid::WOOD,
+    solid::EROSION,
     cellular::CELLULAR,
     cellular::ORGANIC,
 ];

@@ -512,6 +512,18 @@ impl MeshScene {
     }
 }
 
+impl MeshScene {
+    /// Binds the storage (or uniform) buffer `buffer` at set 0 `binding` of every slot's set
+    /// (a lookup table the fragment shader indexes); the caller keeps it alive. For buffers
+    /// filled at creation: a pass does not declare them.
+    pub fn bind_buffer(&self, binding: u32, buffer: &Buffer) -> Result<()> {
+        for &ds in &self.sets.sets {
+            self.pipeline.layout.write_buffer(ds, 0, binding, buffer)?;
+        }
+        Ok(())
+    }
+}
+
 impl Technique for MeshScene {
     fn record(&mut self, frame: &mut Frame) -> Result<()> {
         MeshScene::record(self, frame)
