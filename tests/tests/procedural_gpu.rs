@@ -460,3 +460,24 @@ fn solid_textures_from_the_compute_volume_match_the_analytic_noise() {
         }
     }
 }
+
+#[test]
+fn lsystem_figures_have_the_closed_form_segment_counts_and_fit_the_frame() {
+    use renderer::techniques::ch18::lsystem_segments;
+    for (system, n, count) in [
+        ("koch-island", 2, 4 * 64),
+        ("dragon", 10, 1024),
+        ("tree", 4, 625),
+        ("tree-3d", 3, 125),
+    ] {
+        let (segs, _) = lsystem_segments(system, Some(n)).unwrap();
+        assert_eq!(segs.len(), count, "{system}");
+        for s in &segs {
+            assert!(
+                s.a.length() <= 1.0 + 1e-4 && s.b.length() <= 1.0 + 1e-4,
+                "{system}: framed"
+            );
+        }
+    }
+    assert!(lsystem_segments("no-such", None).is_err());
+}

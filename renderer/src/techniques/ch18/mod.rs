@@ -2,10 +2,14 @@
 //! the CPU references of [`crate::procedural`].
 mod cellular;
 mod fractal;
+mod lsystem;
+mod mountains;
 mod noise;
 mod solid;
 
 pub use fractal::{palette, DEFAULT_JULIA_C};
+pub use lsystem::lsystem_segments;
+pub use mountains::terrain_mesh;
 pub use solid::VOLUME_PERIOD;
 
 /// The background of the lit ch. 18 techniques.
@@ -75,6 +79,8 @@ const fn float(
 pub(crate) const TECHNIQUES: &[TechniqueInfo] = &[
     fractal::MANDELBROT,
     fractal::JULIA,
+    mountains::INFO,
+    lsystem::INFO,
     noise::INFO,
     solid::MARBLE,
     solid::WOOD,
