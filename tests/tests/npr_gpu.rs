@@ -246,3 +246,70 @@ fn toon_ramp_looks_up_offset_diffuse_and_the_depth_range() {
         "v range {gmin}..{gmax}"
     );
 }
+
+#[test]
+fn outlines_separate_the_toon_knot_from_the_paper_with_ink() {
+    let ctx = context(AllocatorKind::Gpu);
+    let paper = Vec3::new(PAPER[0], PAPER[1], PAPER[2]);
+    let ink = Vec3::new(0.05, 0.04, 0.04);
+    let toon: Vec<Vec3> = [0.2, 0.5, 0.8, 1.0]
+        .iter()
+        .flat_map(|&q| [0.0, 1.0].map(|s| q * npr::TOON_DIFFUSE + s * npr::TOON_SPECULAR))
+        .collect();
+    for method in ["screen", "fins"] {
+        let img = rgba32f(render(
+            &ctx,
+            "outlines",
+            &[("method", method)],
+            96,
+            FileFormat::Exr,
+            0.7,
+        ));
+        let (w, h) = img.dimensions();
+        let at = |x: u32, y: u32| {
+            let p = img.get_pixel(x, y);
+            Vec3::new(p[0], p[1], p[2])
+        };
+        // The screen method's shaded target is RGBA8: its toon colours are 8-bit.
+        let tol = if method == "screen" {
+            1.5 / 255.0
+        } else {
+            1e-5
+        };
+        let kind = |c: Vec3| {
+            if (c - paper).abs().max_element() <= tol {
+                0
+            } else if (c - ink).abs().max_element() <= tol {
+                1
+            } else if toon.iter().any(|q| {
+                (q.min(Vec3::ONE) - c).abs().max_element() <= tol
+                    || (*q - c).abs().max_element() <= tol
+            }) {
+                2
+            } else {
+                panic!("{method}: pixel {c} is neither paper, ink nor a toon colour")
+            }
+        };
+        let mut inked = 0;
+        for y in 0..h {
+            for x in 0..w {
+                let k = kind(at(x, y));
+                inked += (k == 1) as u32;
+                if method == "screen" && k == 0 {
+                    // Paper never touches the shaded knot: ink lies between.
+                    for (dx, dy) in [(-1i32, 0i32), (1, 0), (0, -1), (0, 1)] {
+                        let (nx, ny) = (x as i32 + dx, y as i32 + dy);
+                        if nx >= 0 && ny >= 0 && (nx as u32) < w && (ny as u32) < h {
+                            assert_ne!(
+                                kind(at(nx as u32, ny as u32)),
+                                2,
+                                "{method}: paper at ({x}, {y}) touches the knot"
+                            );
+                        }
+                    }
+                }
+            }
+        }
+        assert!(inked > 100, "{method}: only {inked} ink pixels");
+    }
+}

@@ -4,6 +4,7 @@
 //! (shaders-glsl/common/npr.glsl) and, where the book samples one, a lookup texture built on
 //! the CPU and uploaded. The book names no mesh for Figs. 19.1–19.2.
 mod gooch;
+mod outlines;
 mod toon;
 mod toon_ramp;
 mod watercolor;
@@ -50,5 +51,10 @@ const fn float(
 }
 
 /// The techniques of chapter 19, in book order.
-pub(crate) const TECHNIQUES: &[TechniqueInfo] =
-    &[toon::INFO, toon_ramp::INFO, gooch::INFO, watercolor::INFO];
+pub(crate) const TECHNIQUES: &[TechniqueInfo] = &[
+    toon::INFO,
+    toon_ramp::INFO,
+    gooch::INFO,
+    watercolor::INFO,
+    outlines::INFO,
+];
