@@ -34,17 +34,8 @@ layout(location = 2) in vec3 vNormalEye;
 layout(location = 3) in vec3 vObject;
 layout(location = 0) out vec4 color;
 
-vec4 N(vec3 t) {
-    if (SOURCE == 0) {
-        return texture(noiseVolume, t);
-    }
-    int period = int(material.params.w);
-    return 0.5 + 0.5 * noise4cTiled(t * float(period), period);
-}
-
-vec4 turbulence(vec3 t) {
-    return 2.0 * abs(N(t) - 0.5) + abs(N(2.0 * t) - 0.5) + 0.5 * abs(N(4.0 * t) - 0.5);
-}
+#define NOISE_PERIOD int(material.params.w)
+#include "ch18/noise-volume.glsl"
 
 void main() {
     vec3 n = normalize(vNormalEye);

@@ -402,7 +402,7 @@ fn organic_shaders_mix_the_books_colours() {
 fn solid_textures_from_the_compute_volume_match_the_analytic_noise() {
     let ctx = context(AllocatorKind::Gpu);
     let bg = renderer::techniques::ch18::PAPER_GREY;
-    for name in ["marble", "wood", "erosion"] {
+    for name in ["marble", "wood", "erosion", "clouds", "procedural-water"] {
         let tex = rgba32f(render(
             &ctx,
             name,
@@ -452,6 +452,9 @@ fn solid_textures_from_the_compute_volume_match_the_analytic_noise() {
                 coverage_differs * 10 < count,
                 "{name}: coverage differs at {coverage_differs}"
             );
+        } else if name == "procedural-water" {
+            // A displaced silhouette pixel may flip between water and sky.
+            assert!(mean < 0.01, "{name}: mean {mean}");
         } else {
             assert!(
                 mean < 0.01 && worst < 0.1 && coverage_differs == 0,

@@ -1,11 +1,13 @@
 //! Chapter 18, procedural texturing and modelling, on the GPU: one file per technique over
 //! the CPU references of [`crate::procedural`].
 mod cellular;
+mod clouds;
 mod fractal;
 mod lsystem;
 mod mountains;
 mod noise;
 mod solid;
+mod water;
 
 pub use fractal::{palette, DEFAULT_JULIA_C};
 pub use lsystem::lsystem_segments;
@@ -85,6 +87,8 @@ pub(crate) const TECHNIQUES: &[TechniqueInfo] = &[
     solid::MARBLE,
     solid::WOOD,
     solid::EROSION,
+    clouds::INFO,
+    water::INFO,
     cellular::CELLULAR,
     cellular::ORGANIC,
 ];

@@ -48,7 +48,7 @@ impl Technique for Solid {
 
 /// Fills a size³ RGBA16F volume with N by a compute dispatch (one-shot at set-up) and leaves
 /// it SHADER_READ_ONLY for sampling.
-fn noise_volume(
+pub(super) fn noise_volume(
     setup: &Setup,
     name: &str,
     buffers: &ProceduralBuffers,
@@ -161,13 +161,13 @@ fn create(setup: &Setup, material: u32, name: &'static str) -> Result<Box<dyn Te
     }))
 }
 
-const SOURCE: ParamSpec = ParamSpec {
+pub(super) const SOURCE: ParamSpec = ParamSpec {
     name: "source",
     kind: ParamKind::Choice(&["texture", "analytic"]),
     default: "texture",
     help: "texture: the compute-generated noise volume, sampled trilinearly; analytic: the same noise computed in the shader",
 };
-const VOLUME: ParamSpec = ParamSpec {
+pub(super) const VOLUME: ParamSpec = ParamSpec {
     name: "volume",
     kind: ParamKind::Int { min: 8, max: 256 },
     default: "64",
