@@ -253,7 +253,7 @@ const COMMON: [ParamSpec; 6] = [
         help: "the most iterations (the book's 100)",
     },
     float("bound", 1.0, 1e6, "2", "escape when |z| reaches it (the book's 2)"),
-    float("span", 1e-300, 100.0, "2.6", "the height of the window in the plane (zoom)"),
+    float("span", 1e-15, 100.0, "2.6", "the height of the window in the plane (zoom; double resolves to about 1e-13)"),
 ];
 
 pub(crate) const MANDELBROT: TechniqueInfo = TechniqueInfo {

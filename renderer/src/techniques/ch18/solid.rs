@@ -174,20 +174,41 @@ pub(super) const VOLUME: ParamSpec = ParamSpec {
     help: "texels per side of the noise volume (8 lattice cells across it)",
 };
 
-pub(crate) const MARBLE: TechniqueInfo = TechniqueInfo {
-    name: "marble",
-    section: "18.5",
-    description: "the book's marble (18.5): 0.5(1 + sin(pp.x + scale turbulence)), grey to blue by f^3, the highlight weighted by 1 - f; turbulence from a compute-generated noise volume or computed in the shader",
-    params: &[
+/// The parameters the three solid textures share, with each one's defaults and the help
+/// for the two it may not use.
+const fn solid_params(
+    frequency: &'static str,
+    scale: &'static str,
+    scale_help: &'static str,
+    threshold: &'static str,
+    threshold_help: &'static str,
+) -> [ParamSpec; 8] {
+    [
         MESH_PARAMS[0],
         MESH_PARAMS[1],
         MESH_PARAMS[2],
         SOURCE,
         VOLUME,
-        super::float("frequency", 0.01, 100.0, "2", "pp = object position * frequency"),
-        super::float("scale", 0.0, 100.0, "5", "the turbulence's weight in the sine"),
-        super::float("threshold", 0.0, 8.0, "1.2", "unused (erosion's)"),
-    ],
+        super::float(
+            "frequency",
+            0.01,
+            100.0,
+            frequency,
+            "pp = object position * frequency",
+        ),
+        super::float("scale", 0.0, 100.0, scale, scale_help),
+        super::float("threshold", 0.0, 8.0, threshold, threshold_help),
+    ]
+}
+
+const TURBULENCE_WEIGHT: &str = "the turbulence's weight in the sine";
+const UNUSED_THRESHOLD: &str = "unused (erosion's)";
+
+pub(crate) const MARBLE: TechniqueInfo = TechniqueInfo {
+    name: "marble",
+    section: "18.5",
+    description: "the book's marble (18.5): 0.5(1 + sin(pp.x + scale turbulence)), grey to blue by f^3, the highlight weighted by 1 - f; turbulence from a compute-generated noise volume or computed in the shader",
+    params: &solid_params("2", "5", TURBULENCE_WEIGHT, "1.2", UNUSED_THRESHOLD),
     msaa: Msaa::Yes,
     features: &[],
     create: |s| create(s, 0, "marble"),
@@ -197,16 +218,7 @@ pub(crate) const WOOD: TechniqueInfo = TechniqueInfo {
     name: "wood",
     section: "18.5",
     description: "the book's wood (18.6): rings 0.5(1 + sin(12 sqrt(x^2 + z^2) + scale turbulence)) in the x-z plane, two browns by f^2; turbulence from a compute-generated noise volume or computed in the shader",
-    params: &[
-        MESH_PARAMS[0],
-        MESH_PARAMS[1],
-        MESH_PARAMS[2],
-        SOURCE,
-        VOLUME,
-        super::float("frequency", 0.01, 100.0, "0.5", "pp = object position * frequency"),
-        super::float("scale", 0.0, 100.0, "4", "the turbulence's weight in the sine"),
-        super::float("threshold", 0.0, 8.0, "1.2", "unused (erosion's)"),
-    ],
+    params: &solid_params("0.5", "4", TURBULENCE_WEIGHT, "1.2", UNUSED_THRESHOLD),
     msaa: Msaa::Yes,
     features: &[],
     create: |s| create(s, 1, "wood"),
@@ -216,16 +228,13 @@ pub(crate) const EROSION: TechniqueInfo = TechniqueInfo {
     name: "erosion",
     section: "18.5",
     description: "the book's erosion (rust): the four turbulence components summed, discarded below threshold, the dark red rust faded in over 0.3 above it",
-    params: &[
-        MESH_PARAMS[0],
-        MESH_PARAMS[1],
-        MESH_PARAMS[2],
-        SOURCE,
-        VOLUME,
-        super::float("frequency", 0.01, 100.0, "2", "pp = object position * frequency"),
-        super::float("scale", 0.0, 100.0, "0", "unused (marble's and wood's)"),
-        super::float("threshold", 0.0, 8.0, "1.0", "the sum of the four turbulence components below which the surface is eaten away"),
-    ],
+    params: &solid_params(
+        "2",
+        "0",
+        "unused (marble's and wood's)",
+        "1.0",
+        "the sum of the four turbulence components below which the surface is eaten away",
+    ),
     msaa: Msaa::Yes,
     features: &[],
     create: |s| create(s, 2, "erosion"),
