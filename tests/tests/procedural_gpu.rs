@@ -473,7 +473,7 @@ fn lsystem_figures_have_the_closed_form_segment_counts_and_fit_the_frame() {
         ("tree", 4, 625),
         ("tree-3d", 3, 125),
     ] {
-        let (segs, _) = lsystem_segments(system, Some(n)).unwrap();
+        let (segs, _) = lsystem_segments(system, Some(n), 0.0, 1).unwrap();
         assert_eq!(segs.len(), count, "{system}");
         for s in &segs {
             assert!(
@@ -482,5 +482,9 @@ fn lsystem_figures_have_the_closed_form_segment_counts_and_fit_the_frame() {
             );
         }
     }
-    assert!(lsystem_segments("no-such", None).is_err());
+    assert!(lsystem_segments("no-such", None, 0.0, 1).is_err());
+    assert!(!lsystem_segments("stochastic-plant", Some(4), 0.1, 3)
+        .unwrap()
+        .0
+        .is_empty());
 }

@@ -48,6 +48,27 @@ pub const SYSTEMS: &[LSystem] = &[
         three_d: false,
         iterations: 0,
     },
+    // The self-similar curves of Figs. 18.1-18.2 as L-systems (the book draws them without
+    // grammars; these are the standard ones): Peano (two iterations), Hilbert (three).
+    LSystem {
+        name: "peano",
+        axiom: "X",
+        rules: &[
+            ('X', "XFYFX+F+YFXFY-F-XFYFX"),
+            ('Y', "YFXFY-F-XFYFX+F+YFXFY"),
+        ],
+        angle: 90.0,
+        three_d: false,
+        iterations: 2,
+    },
+    LSystem {
+        name: "hilbert",
+        axiom: "A",
+        rules: &[('A', "+BF-AFA-FB+"), ('B', "-AF+BFB+FA-")],
+        angle: 90.0,
+        three_d: false,
+        iterations: 3,
+    },
     // Fig. 18.9.
     LSystem {
         name: "koch-island",
@@ -183,6 +204,69 @@ impl LSystem {
     }
 }
 
+/// A stochastic L-system (18.3's "several rules per symbol, each with a probability"): each
+/// occurrence of a symbol picks one of its replacements with its probability, from a seeded
+/// sequence, so a seed fixes the plant.
+#[derive(Clone, Copy, Debug)]
+pub struct Stochastic {
+    pub name: &'static str,
+    pub axiom: &'static str,
+    /// Symbol → (replacement, probability); a symbol's probabilities sum to 1.
+    pub rules: &'static [(char, &'static [(&'static str, f32)])],
+    pub angle: f32,
+    pub iterations: u32,
+}
+
+/// Prusinkiewicz & Lindenmayer's stochastic plant (ABOP Fig. 1.27; the book gives no
+/// grammar): F → F[+F]F[−F]F | F[+F]F | F[−F]F with probabilities 0.33, 0.33, 0.34, 25.7°.
+pub const STOCHASTIC_PLANT: Stochastic = Stochastic {
+    name: "stochastic-plant",
+    axiom: "F",
+    rules: &[(
+        'F',
+        &[("F[+F]F[-F]F", 0.33), ("F[+F]F", 0.33), ("F[-F]F", 0.34)],
+    )],
+    angle: 25.7,
+    iterations: 5,
+};
+
+impl Stochastic {
+    /// The string after `n` parallel rewrites, choices drawn from `seed`.
+    pub fn expand(&self, n: u32, seed: u64) -> Result<String, LError> {
+        let mut rng = crate::util::SplitMix64::new(seed);
+        let mut s = self.axiom.to_string();
+        for it in 0..n.min(MAX_ITERATIONS) {
+            let mut next = String::new();
+            for c in s.chars() {
+                match self.rules.iter().find(|r| r.0 == c) {
+                    Some((_, choices)) => {
+                        let u = rng.unit();
+                        let mut acc = 0.0;
+                        let mut pick = choices.last().map_or("", |c| c.0);
+                        for (rep, p) in choices.iter() {
+                            acc += p;
+                            if u < acc {
+                                pick = rep;
+                                break;
+                            }
+                        }
+                        next.push_str(pick);
+                    }
+                    None => next.push(c),
+                }
+                if next.len() > MAX_SYMBOLS {
+                    return Err(LError::TooLong {
+                        iterations: it + 1,
+                        length: next.len(),
+                    });
+                }
+            }
+            s = next;
+        }
+        Ok(s)
+    }
+}
+
 /// The 2D turtle's state.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Turtle2 {
@@ -203,6 +287,18 @@ pub struct Drawing2 {
 /// Runs Table 18.1's turtle over `s` from the origin heading +y (up), unit steps,
 /// `angle_deg` turns.
 pub fn turtle2(s: &str, angle_deg: f32) -> Result<Drawing2, LError> {
+    turtle2_jittered(s, angle_deg, 0.0, 0)
+}
+
+/// [`turtle2`] with 18.3's random variation: every F and f step is 1 + `jitter`·rand long,
+/// rand uniform in [−1, 1) from `seed`.
+pub fn turtle2_jittered(
+    s: &str,
+    angle_deg: f32,
+    jitter: f32,
+    seed: u64,
+) -> Result<Drawing2, LError> {
+    let mut rng = crate::util::SplitMix64::new(seed);
     let a = angle_deg.to_radians();
     let mut t = Turtle2 {
         pos: Vec2::ZERO,
@@ -214,7 +310,12 @@ pub fn turtle2(s: &str, angle_deg: f32) -> Result<Drawing2, LError> {
     for (i, c) in s.chars().enumerate() {
         match c {
             'F' | 'f' => {
-                let next = t.pos + Vec2::new(t.heading.cos(), t.heading.sin());
+                let step = if jitter == 0.0 {
+                    1.0
+                } else {
+                    1.0 + jitter * rng.range(-1.0, 1.0)
+                };
+                let next = t.pos + step * Vec2::new(t.heading.cos(), t.heading.sin());
                 if c == 'F' {
                     segments.push([t.pos, next]);
                 }
@@ -431,6 +532,79 @@ mod tests {
             turtle2("F]", 90.0).unwrap_err(),
             LError::UnbalancedPop { at: 1 }
         );
+    }
+
+    #[test]
+    fn the_self_similar_curves_have_their_segment_counts() {
+        for n in 0..5 {
+            let p = find("peano").unwrap().expand(n).unwrap();
+            assert_eq!(count(&p, 'F'), 9usize.pow(n) - 1, "Peano n = {n}");
+            let h = find("hilbert").unwrap().expand(n).unwrap();
+            assert_eq!(count(&h, 'F'), 4usize.pow(n) - 1, "Hilbert n = {n}");
+        }
+        // The Hilbert curve visits every cell of a 2^n grid once: its 4^n − 1 unit segments
+        // join 4^n distinct points.
+        let s = find("hilbert").unwrap().expand(4).unwrap();
+        let d = turtle2(&s, 90.0).unwrap();
+        let mut pts: Vec<(i32, i32)> = d
+            .segments
+            .iter()
+            .flat_map(|[a, b]| [a, b])
+            .map(|p| (p.x.round() as i32, p.y.round() as i32))
+            .collect();
+        pts.sort_unstable();
+        pts.dedup();
+        assert_eq!(pts.len(), 256);
+    }
+
+    #[test]
+    fn stochastic_rules_follow_their_probabilities_and_the_seed() {
+        let p = STOCHASTIC_PLANT;
+        assert_eq!(
+            p.expand(4, 9).unwrap(),
+            p.expand(4, 9).unwrap(),
+            "a seed fixes the plant"
+        );
+        assert_ne!(p.expand(4, 9).unwrap(), p.expand(4, 10).unwrap());
+        // One rewrite of a long row of F's: each choice's share within 4 standard deviations.
+        let row = Stochastic { axiom: "FFFFFFFFFFFFFFFFFFFFFFFFFFFFFFFFFFFFFFFFFFFFFFFFFFFFFFFFFFFFFFFFFFFFFFFFFFFFFFFFFFFFFFFFFFFFFFFFFFFF", ..p };
+        let mut counts = [0usize; 3];
+        for seed in 0..60 {
+            let s = row.expand(1, seed).unwrap();
+            // Choices are told apart by their brackets: both pairs, + only, − only.
+            counts[0] += s.matches("F[+F]F[-F]F").count();
+            let plus = s.matches("[+F]").count() - s.matches("F[+F]F[-F]F").count();
+            let minus = s.matches("[-F]").count() - s.matches("F[+F]F[-F]F").count();
+            counts[1] += plus;
+            counts[2] += minus;
+        }
+        let n = 6000.0;
+        for (k, pk) in [0.33f64, 0.33, 0.34].iter().enumerate() {
+            let sd = (n * pk * (1.0 - pk)).sqrt();
+            assert!((counts[k] as f64 - n * pk).abs() < 4.0 * sd, "{counts:?}");
+        }
+        let s = p.expand(5, 1).unwrap();
+        assert_eq!(count(&s, '['), count(&s, ']'));
+        assert_eq!(turtle2(&s, p.angle).unwrap().stack_left, 0);
+    }
+
+    #[test]
+    fn jittered_steps_stay_within_their_bound() {
+        let s = find("koch-island").unwrap().expand(2).unwrap();
+        let plain = turtle2(&s, 90.0).unwrap();
+        assert_eq!(
+            turtle2_jittered(&s, 90.0, 0.0, 5).unwrap().segments,
+            plain.segments
+        );
+        let j = turtle2_jittered(&s, 90.0, 0.2, 5).unwrap();
+        assert_eq!(j.segments.len(), plain.segments.len());
+        let mut differ = 0;
+        for [a, b] in &j.segments {
+            let l = (*b - *a).length();
+            assert!((0.8 - 1e-5..=1.2 + 1e-5).contains(&l), "{l}");
+            differ += ((l - 1.0).abs() > 1e-3) as u32;
+        }
+        assert!(differ > 100);
     }
 
     #[test]

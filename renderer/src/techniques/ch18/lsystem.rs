@@ -1,56 +1,81 @@
-//! `lsystem` (18.3, Figs. 18.9–18.12): every grammar of the section
+//! `lsystem` (18.3, Figs. 18.9–18.12; 18.1's curves of Figs. 18.1–18.2): every grammar of the section
 //! ([`crate::procedural::lsystem::SYSTEMS`]: the Koch island, the dragon, the bracketed trees,
 //! the 3D tree and bush), rewritten `iterations` times on the CPU and walked by the 2D turtle
 //! of Table 18.1 or the 3D turtle of Table 18.2 (branch stack included), drawn as lines
 //! (`draw=lines`: a LINE_LIST over a paper sheet) or as lit tubes tapering with the branch
-//! depth (`draw=tubes`). The figure is framed to fit; time turns 3D systems about their axis.
+//! depth (`draw=tubes`). The stochastic plant picks among its rules by probability from a
+//! `seed`, and `jitter` varies 2D step lengths (18.3's random variation). The figure is framed
+//! to fit; time turns 3D systems about their axis.
 //!
 //! The Vulkan code: the kit's mesh pass — the tubes as one indexed mesh (a 6-sided prism
 //! per segment), or the sheet with the segments as its line overlay (a second pipeline in
 //! the same render pass, depth-tested LESS_OR_EQUAL).
 use crate::error::{Error, Result};
 use crate::mesh::{Mesh, Vertex};
-use crate::procedural::lsystem::{find, turtle2, turtle3, Segment3, SYSTEMS};
+use crate::procedural::lsystem::{
+    find, turtle2_jittered, turtle3, Segment3, STOCHASTIC_PLANT, SYSTEMS,
+};
 use crate::scene::Camera;
 use crate::technique::{Msaa, ParamKind, ParamSpec, Setup, Technique, TechniqueInfo};
 use crate::techniques::kit::{LineVertex, MeshScene, SceneOptions};
 use ash::vk;
 use glam::{Mat4, Vec3};
 
-const NAMES: [&str; 11] = [
+const NAMES: [&str; 14] = [
     "koch-island",
     "dragon",
     "tree",
     "plant",
+    "stochastic-plant",
     "tree-b",
     "tree-c",
     "tree-d",
     "tree-3d",
     "bush-3d",
+    "peano",
+    "hilbert",
     "square",
     "fibonacci",
 ];
 
 /// The segments of `system` after `iterations` (None: the book's figure's count), in 3D
 /// (2D systems in the z = 0 plane), framed into the unit sphere about the origin.
-pub fn lsystem_segments(system: &str, iterations: Option<u32>) -> Result<(Vec<Segment3>, bool)> {
-    let sys = find(system).ok_or_else(|| {
-        let names: Vec<&str> = SYSTEMS.iter().map(|s| s.name).collect();
-        Error::Parameter(format!(
-            "lsystem: unknown system '{system}'; systems: {}",
-            names.join(", ")
-        ))
-    })?;
-    let s = sys
-        .expand(iterations.unwrap_or(sys.iterations))
-        .map_err(|e| Error::Parameter(format!("lsystem: {e}")))?;
-    let mut segs = if sys.three_d {
-        turtle3(&s, sys.angle)
-            .map_err(|e| Error::Parameter(format!("lsystem: {e}")))?
-            .0
+pub fn lsystem_segments(
+    system: &str,
+    iterations: Option<u32>,
+    jitter: f32,
+    seed: u64,
+) -> Result<(Vec<Segment3>, bool)> {
+    let err = |e: crate::procedural::lsystem::LError| Error::Parameter(format!("lsystem: {e}"));
+    let (s, angle, three_d) = if system == STOCHASTIC_PLANT.name {
+        let p = STOCHASTIC_PLANT;
+        (
+            p.expand(iterations.unwrap_or(p.iterations), seed)
+                .map_err(err)?,
+            p.angle,
+            false,
+        )
     } else {
-        turtle2(&s, sys.angle)
-            .map_err(|e| Error::Parameter(format!("lsystem: {e}")))?
+        let sys = find(system).ok_or_else(|| {
+            let names: Vec<&str> = SYSTEMS.iter().map(|s| s.name).collect();
+            Error::Parameter(format!(
+                "lsystem: unknown system '{system}'; systems: {}, {}",
+                names.join(", "),
+                STOCHASTIC_PLANT.name
+            ))
+        })?;
+        (
+            sys.expand(iterations.unwrap_or(sys.iterations))
+                .map_err(err)?,
+            sys.angle,
+            sys.three_d,
+        )
+    };
+    let mut segs = if three_d {
+        turtle3(&s, angle).map_err(err)?.0
+    } else {
+        turtle2_jittered(&s, angle, jitter, seed)
+            .map_err(err)?
             .segments
             .iter()
             .map(|[a, b]| Segment3 {
@@ -61,7 +86,7 @@ pub fn lsystem_segments(system: &str, iterations: Option<u32>) -> Result<(Vec<Se
             .collect()
     };
     // Depth from the bracket nesting of the 2D trees, for the colours.
-    if !sys.three_d {
+    if !three_d {
         let mut depth = 0u32;
         let mut k = 0;
         for c in s.chars() {
@@ -89,7 +114,7 @@ pub fn lsystem_segments(system: &str, iterations: Option<u32>) -> Result<(Vec<Se
         sg.a = (sg.a - centre) / radius;
         sg.b = (sg.b - centre) / radius;
     }
-    Ok((segs, sys.three_d))
+    Ok((segs, three_d))
 }
 
 /// A 6-sided prism per segment, radius `r0`·0.7^depth, u = depth / max depth.
@@ -140,7 +165,12 @@ fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
             )))
         }
     };
-    let (segs, three_d) = lsystem_segments(p.text("system"), iterations)?;
+    let (segs, three_d) = lsystem_segments(
+        p.text("system"),
+        iterations,
+        p.f32("jitter"),
+        p.int("seed") as u64,
+    )?;
     if segs.is_empty() {
         return Err(Error::Parameter(format!(
             "lsystem: '{}' draws nothing",
@@ -234,7 +264,7 @@ pub(crate) const INFO: TechniqueInfo = TechniqueInfo {
             name: "system",
             kind: ParamKind::Choice(&NAMES),
             default: "plant",
-            help: "the grammar (the book's figures: koch-island, dragon, tree, plant; further rule sets tree-b..d; 3D: tree-3d, bush-3d)",
+            help: "the grammar (the book's figures: koch-island, dragon, tree, plant; further rule sets tree-b..d; 3D: tree-3d, bush-3d; the self-similar curves of 18.1: peano, hilbert)",
         },
         ParamSpec {
             name: "iterations",
@@ -249,6 +279,13 @@ pub(crate) const INFO: TechniqueInfo = TechniqueInfo {
             help: "lines over a sheet, or lit tubes tapering with the branch depth",
         },
         super::float("radius", 0.001, 0.2, "0.02", "the tubes' radius at the root (framed units)"),
+        super::float("jitter", 0.0, 0.5, "0", "2D systems: each step 1 + jitter * rand long (18.3's random variation)"),
+        ParamSpec {
+            name: "seed",
+            kind: ParamKind::Int { min: 0, max: 1_000_000_000 },
+            default: "1",
+            help: "the seed of the stochastic plant's choices and of the jitter",
+        },
     ],
     msaa: Msaa::Yes,
     features: &[],
