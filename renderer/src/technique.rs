@@ -32,6 +32,22 @@ pub struct ParamSpec {
     pub help: &'static str,
 }
 
+/// A number parameter in `min..=max`: the chapters' shorthand for a `ParamKind::Float` spec.
+pub const fn float(
+    name: &'static str,
+    min: f64,
+    max: f64,
+    default: &'static str,
+    help: &'static str,
+) -> ParamSpec {
+    ParamSpec {
+        name,
+        kind: ParamKind::Float { min, max },
+        default,
+        help,
+    }
+}
+
 impl ParamSpec {
     /// The range or choices, for help texts and error messages.
     pub fn domain(&self) -> String {

@@ -58,7 +58,7 @@
 //! `transparency=interlaced` (debug) runs the same passes with the composite copying the lit
 //! image, alpha included, so the two rows it blends can be seen (and tested).
 use crate::error::{Error, Result};
-use crate::lighting::deferred::{book_lights, light_sphere_scale, lights_to_gpu, GpuLight};
+use crate::lighting::deferred::{book_lights, light_sphere_scale, lights_to_gpu};
 use crate::mesh::Mesh;
 use crate::scene::Camera;
 use crate::technique::{Frame, Msaa, ParamKind, ParamSpec, Setup, Technique, TechniqueInfo};
@@ -311,6 +311,24 @@ fn geometry_pipeline(
             .blend(vec![Blend::Opaque; targets]),
         pass.raw,
         0,
+    )
+}
+
+/// The `count` lights of [`book_lights`] (seed [`LIGHT_SEED`]) in eye space, as the storage
+/// buffer `{name}.lights` the lighting shaders index. `deferred` and
+/// `light-prepass` light the same scene with it.
+pub(super) fn lights_buffer(
+    ctx: &crate::vk::Context,
+    name: &str,
+    count: u32,
+    camera: &Camera,
+) -> Result<Buffer> {
+    let gpu_lights = lights_to_gpu(&book_lights(count as usize, LIGHT_SEED), camera.view());
+    Buffer::with_data(
+        ctx,
+        bytemuck::cast_slice(&gpu_lights),
+        vk::BufferUsageFlags::STORAGE_BUFFER,
+        &format!("{name}.lights"),
     )
 }
 
@@ -645,16 +663,7 @@ fn create_deferred(setup: &Setup) -> Result<Box<dyn Technique>> {
     // --- Lights (eye space: the camera and the lights are fixed) and the view block.
     let camera = deferred_camera();
     let aspect = setup.aspect();
-    let gpu_lights: Vec<GpuLight> = lights_to_gpu(
-        &book_lights(light_count as usize, LIGHT_SEED),
-        camera.view(),
-    );
-    let lights = Buffer::with_data(
-        ctx,
-        bytemuck::cast_slice(&gpu_lights),
-        vk::BufferUsageFlags::STORAGE_BUFFER,
-        &format!("{name}.lights"),
-    )?;
+    let lights = lights_buffer(ctx, name, light_count, &camera)?;
     let proj = camera.projection_vulkan(aspect);
     let view_block = ViewBlock {
         inv_proj: proj.inverse(),

@@ -19,9 +19,8 @@
 //! surfaces are shaded, once each) and samples the light buffer through a second derived
 //! barrier. Both geometry passes run one vertex shader module on the same vertices, which is what
 //! makes the EQUAL test exact (ch16/lpp.vert says why it is not declared `invariant`).
-use super::deferred::{deferred_camera, ground_mesh, knot_model, LIGHT_SEED};
+use super::deferred::{deferred_camera, ground_mesh, knot_model};
 use crate::error::{Error, Result};
-use crate::lighting::deferred::{book_lights, lights_to_gpu, GpuLight};
 use crate::mesh::Mesh;
 use crate::scene::Camera;
 use crate::technique::{Frame, Msaa, ParamKind, ParamSpec, Setup, Technique, TechniqueInfo};
@@ -162,16 +161,7 @@ fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
     )?;
     let camera = deferred_camera();
     let aspect = setup.aspect();
-    let gpu_lights: Vec<GpuLight> = lights_to_gpu(
-        &book_lights(light_count as usize, LIGHT_SEED),
-        camera.view(),
-    );
-    let lights = Buffer::with_data(
-        ctx,
-        bytemuck::cast_slice(&gpu_lights),
-        vk::BufferUsageFlags::STORAGE_BUFFER,
-        &format!("{name}.lights"),
-    )?;
+    let lights = super::deferred::lights_buffer(ctx, name, light_count, &camera)?;
     light.bind_buffer(1, &lights)?;
     let view_block = ViewBlock {
         inv_proj: camera.projection_vulkan(aspect).inverse().to_cols_array(),

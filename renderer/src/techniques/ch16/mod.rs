@@ -43,7 +43,7 @@ pub use rsm::{rsm_light, Gather as RsmGather, LIGHT_E as RSM_LIGHT_E, PATTERN_SE
 pub use ssao::{AMBIENT as SSAO_AMBIENT, AO_FORMAT, LIGHT as SSAO_LIGHT, ROTATE_SEED};
 
 use crate::kernel::KernelInfo;
-use crate::technique::{ParamKind, ParamSpec, TechniqueInfo};
+use crate::technique::{float, TechniqueInfo};
 
 /// The first depth/stencil format the device can attach (D32_SFLOAT_S8_UINT, else
 /// D24_UNORM_S8_UINT); `Unsupported`, naming `who`, when it has neither.
@@ -73,22 +73,6 @@ fn depth_stencil_format(
     Err(crate::error::Error::Unsupported(format!(
         "{who} needs a depth/stencil format (D32_SFLOAT_S8_UINT or D24_UNORM_S8_UINT)"
     )))
-}
-
-/// A number parameter in `min..=max`.
-const fn float(
-    name: &'static str,
-    min: f64,
-    max: f64,
-    default: &'static str,
-    help: &'static str,
-) -> ParamSpec {
-    ParamSpec {
-        name,
-        kind: ParamKind::Float { min, max },
-        default,
-        help,
-    }
 }
 
 /// The techniques of chapter 16, in book order.

@@ -20,7 +20,7 @@ pub const PAPER_GREY: [f32; 4] = [0.9, 0.9, 0.88, 1.0];
 use crate::error::Result;
 use crate::procedural::cellular::Cellular;
 use crate::procedural::noise::Perlin;
-use crate::technique::{Frame, ParamKind, ParamSpec, Setup, TechniqueInfo};
+use crate::technique::{float, Frame, Setup, TechniqueInfo};
 use crate::vk::Buffer;
 use ash::vk;
 
@@ -59,22 +59,6 @@ pub(super) fn procedural_buffers(
 pub(super) fn time_push(frame: &Frame) -> [f32; 4] {
     let e = frame.extent;
     [frame.time, e.width as f32, e.height as f32, 0.0]
-}
-
-/// A number parameter in `min..=max`.
-const fn float(
-    name: &'static str,
-    min: f64,
-    max: f64,
-    default: &'static str,
-    help: &'static str,
-) -> ParamSpec {
-    ParamSpec {
-        name,
-        kind: ParamKind::Float { min, max },
-        default,
-        help,
-    }
 }
 
 /// The techniques of chapter 18, in book order.

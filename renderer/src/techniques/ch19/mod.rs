@@ -15,7 +15,7 @@ pub use watercolor::noise_map;
 use crate::error::Result;
 use crate::mesh::Mesh;
 use crate::scene::Camera;
-use crate::technique::{ParamKind, ParamSpec, Setup, TechniqueInfo};
+use crate::technique::{float, Setup, TechniqueInfo};
 use crate::techniques::kit::{book_knot, knot_camera, mesh_or_obj};
 use glam::{Vec3, Vec4};
 
@@ -32,22 +32,6 @@ pub(super) fn npr_scene(setup: &Setup) -> Result<(Mesh, Camera, Vec4)> {
     let camera = knot_camera();
     let light = camera.view() * LIGHT_WORLD.extend(1.0);
     Ok((mesh, camera, light))
-}
-
-/// A number parameter in `min..=max`.
-const fn float(
-    name: &'static str,
-    min: f64,
-    max: f64,
-    default: &'static str,
-    help: &'static str,
-) -> ParamSpec {
-    ParamSpec {
-        name,
-        kind: ParamKind::Float { min, max },
-        default,
-        help,
-    }
 }
 
 /// The techniques of chapter 19, in book order.
