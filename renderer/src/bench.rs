@@ -190,6 +190,75 @@ pub fn bench_with_progress(
     let samples = fl.samples();
     let draws = fl.draws_per_frame();
     let setup = fl.setup_passes().to_vec();
+    let report = run(&mut fl, info, opts, progress, samples, draws, setup);
+    drop(fl);
+    ctx.save_pipeline_cache();
+    report
+}
+
+/// [`bench_with_progress`] through a window's swapchain (`bench --present`): the same frames
+/// at the same times, each acquired, rendered into the swapchain image and presented, so the
+/// frames/s are what a windowed application (vkmark) shows, present mode and compositor
+/// included. The presenter is switched to `info` first.
+pub fn bench_presenting(
+    presenter: &mut crate::present::Presenter,
+    info: &'static TechniqueInfo,
+    params: &Params,
+    opts: &BenchOptions,
+    progress: &mut dyn FnMut(u64, u64),
+) -> Result<BenchReport> {
+    check_options(opts)?;
+    presenter.set_technique(info, params.clone())?;
+    // Results of the previous technique's frames are not this one's.
+    presenter.finish()?;
+    let ctx = presenter.context().clone();
+    let (samples, draws, setup) = (
+        presenter.samples(),
+        presenter.draws_per_frame(),
+        presenter.setup_passes(),
+    );
+    let mut opts = opts.clone();
+    opts.extent = presenter.swapchain().extent();
+    let report = run(presenter, info, &opts, progress, samples, draws, setup);
+    ctx.save_pipeline_cache();
+    report
+}
+
+/// Where a bench's frames go: an offscreen frame loop or a window's swapchain.
+trait Target {
+    /// Submits the frame at `t`; the frames that finished meanwhile.
+    fn submit(&mut self, t: f32) -> Result<Vec<FrameResult>>;
+    fn finish(&mut self) -> Result<Vec<FrameResult>>;
+}
+
+impl Target for FrameLoop {
+    fn submit(&mut self, t: f32) -> Result<Vec<FrameResult>> {
+        Ok(FrameLoop::submit(self, t)?.into_iter().collect())
+    }
+    fn finish(&mut self) -> Result<Vec<FrameResult>> {
+        FrameLoop::finish(self)
+    }
+}
+
+impl Target for crate::present::Presenter {
+    fn submit(&mut self, t: f32) -> Result<Vec<FrameResult>> {
+        Ok(self.frame(t, false)?.finished)
+    }
+    fn finish(&mut self) -> Result<Vec<FrameResult>> {
+        crate::present::Presenter::finish(self)
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn run(
+    fl: &mut dyn Target,
+    info: &TechniqueInfo,
+    opts: &BenchOptions,
+    progress: &mut dyn FnMut(u64, u64),
+    samples: u32,
+    draws: Option<u64>,
+    setup: Vec<PassTiming>,
+) -> Result<BenchReport> {
     let (warmup, timed) = frame_times(opts);
     let what = format!("bench of '{}'", info.name);
     let stopped = || crate::capture::stop_error(&what);
@@ -234,7 +303,7 @@ pub fn bench_with_progress(
             fl.finish()?;
             return Err(e);
         }
-        if let Some(r) = fl.submit(t)? {
+        for r in fl.submit(t)? {
             acc.add(r);
         }
         frames = i;
@@ -253,8 +322,6 @@ pub fn bench_with_progress(
         acc.add(r);
     }
     let wall = start.elapsed().as_secs_f64();
-    drop(fl);
-    ctx.save_pipeline_cache();
     let passes = acc
         .names
         .iter()

@@ -239,6 +239,7 @@ impl KernelRunner {
         let (timer, tracker, no_output) = (&mut self.timer, &mut self.tracker, &self.no_output);
         let recorded = ctx.one_shot(&format!("{} run {}", self.name, self.runs), |cmd| {
             timer.reset(cmd);
+            let no_interaction = crate::technique::Interaction::default();
             let mut frame = Frame {
                 ctx: &ctx,
                 cmd,
@@ -251,6 +252,7 @@ impl KernelRunner {
                 output: no_output,
                 timer: &mut *timer,
                 tracker: &mut *tracker,
+                interaction: &no_interaction,
             };
             kernel.record(&mut frame)?;
             timer.resolve(cmd);

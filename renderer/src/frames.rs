@@ -11,7 +11,7 @@
 //!   is duplicated on the host: the encoder reads the texels where the GPU wrote them, and the
 //!   slot is not rendered into again until the [`HostFrame`] handed out for it is dropped.
 use crate::error::{Error, Result, VkCall};
-use crate::technique::{Frame, Msaa, Params, Setup, Technique, TechniqueInfo};
+use crate::technique::{Frame, Interaction, Msaa, Params, Setup, Technique, TechniqueInfo};
 use crate::util::lock;
 use crate::vk::readback::pixels_from_bytes;
 use crate::vk::{
@@ -147,6 +147,17 @@ impl Drop for CommandPool {
     }
 }
 
+/// A submitted frame not yet harvested.
+#[derive(Clone, Copy)]
+struct Pending {
+    value: u64,
+    index: u64,
+    time: f32,
+    record_ns: u64,
+    /// The frame copied its color output into the slot's readback buffer.
+    copied: bool,
+}
+
 struct Slot {
     pool: CommandPool,
     cmd: vk::CommandBuffer,
@@ -154,7 +165,7 @@ struct Slot {
     readback: Option<Readback>,
     depth_readback: Option<Readback>,
     gate: Arc<Gate>,
-    pending: Option<(u64, u64, f32, u64)>, // (timeline value, frame index, time, record ns)
+    pending: Option<Pending>,
 }
 
 impl Slot {
@@ -220,6 +231,14 @@ pub struct FrameLoop {
     samples: u32,
     /// Timings of the technique's `prepare` work, recorded before the first frame.
     setup_passes: Vec<PassTiming>,
+    /// The outputs are swapchain images (`FrameLoop::presenting`): slot i renders image i.
+    presenting: bool,
+    /// Per output: not rendered into yet (a swapchain image is UNDEFINED until then).
+    fresh: Vec<bool>,
+    /// Frames harvested early (a slot reused) that `poll` has not handed out yet.
+    ready: Vec<FrameResult>,
+    /// What the viewer's mouse did (identity offscreen).
+    interaction: Interaction,
 }
 
 /// `--msaa`'s value, before any device work: 1, 2, 4 or 8 samples per pixel.
@@ -262,6 +281,46 @@ impl FrameLoop {
         depth: bool,
         samples: u32,
     ) -> Result<FrameLoop> {
+        let samples = Self::check(ctx, info, extent, depth, samples)?;
+        let readout = match readout {
+            Readout::Auto if in_place_supported(ctx, color_format, extent) => Readout::InPlace,
+            Readout::Auto => Readout::Copy,
+            Readout::InPlace if !in_place_supported(ctx, color_format, extent) => {
+                return Err(Error::Unsupported(format!(
+                    "in-place readback of {color_format:?} at {}x{} on this device",
+                    extent.width, extent.height
+                )))
+            }
+            r => r,
+        };
+        let (n, output_state) = match readout {
+            Readout::InPlace => (SLOTS_IN_PLACE, Access::HostRead),
+            _ => (SLOTS, Access::TransferRead),
+        };
+        let outputs = Self::offscreen_outputs(ctx, info, extent, color_format, readout, n)?;
+        Self::build(
+            ctx,
+            info,
+            params,
+            extent,
+            color_format,
+            readout,
+            depth,
+            samples,
+            outputs,
+            output_state,
+        )
+    }
+
+    /// The checks every frame loop makes before any device work; the samples the technique's
+    /// output pass gets.
+    fn check(
+        ctx: &Context,
+        info: &TechniqueInfo,
+        extent: vk::Extent2D,
+        depth: bool,
+        samples: u32,
+    ) -> Result<u32> {
         info.check_device(ctx)?;
         check_samples(samples)?;
         let supported = ctx.framebuffer_sample_counts().as_raw();
@@ -296,21 +355,49 @@ impl FrameLoop {
                 extent.width, extent.height
             )));
         }
-        let readout = match readout {
-            Readout::Auto if in_place_supported(ctx, color_format, extent) => Readout::InPlace,
-            Readout::Auto => Readout::Copy,
-            Readout::InPlace if !in_place_supported(ctx, color_format, extent) => {
-                return Err(Error::Unsupported(format!(
-                    "in-place readback of {color_format:?} at {}x{} on this device",
-                    extent.width, extent.height
-                )))
-            }
-            r => r,
-        };
-        let (n, output_state) = match readout {
-            Readout::InPlace => (SLOTS_IN_PLACE, Access::HostRead),
-            _ => (SLOTS, Access::TransferRead),
-        };
+        Ok(samples)
+    }
+
+    /// A frame loop rendering into swapchain images (their extent and format): image i is frame
+    /// slot i, so the technique's per-slot framebuffers and buffers follow the acquired image.
+    /// Every output's before and after state is [`Access::Present`]. Frames are submitted with
+    /// [`FrameLoop::submit_presenting`] and come back from [`FrameLoop::poll`].
+    pub fn presenting(
+        ctx: &Context,
+        info: &TechniqueInfo,
+        params: &Params,
+        images: &[Arc<Image>],
+        samples: u32,
+    ) -> Result<FrameLoop> {
+        let first = images
+            .first()
+            .ok_or_else(|| Error::Pipeline("a swapchain without images".into()))?;
+        let (extent, format) = (first.extent(), first.format());
+        let samples = Self::check(ctx, info, extent, false, samples)?;
+        let mut fl = Self::build(
+            ctx,
+            info,
+            params,
+            extent,
+            format,
+            Readout::Off,
+            false,
+            samples,
+            images.to_vec(),
+            Access::Present,
+        )?;
+        fl.presenting = true;
+        Ok(fl)
+    }
+
+    fn offscreen_outputs(
+        ctx: &Context,
+        info: &TechniqueInfo,
+        extent: vk::Extent2D,
+        color_format: vk::Format,
+        readout: Readout,
+        n: usize,
+    ) -> Result<Vec<Arc<Image>>> {
         let mut outputs = Vec::new();
         for i in 0..n {
             let mut desc = ImageDesc::new_2d(
@@ -329,6 +416,24 @@ impl FrameLoop {
             image.prefault();
             outputs.push(Arc::new(image));
         }
+        Ok(outputs)
+    }
+
+    /// Creates the technique and one slot per output.
+    #[allow(clippy::too_many_arguments)]
+    fn build(
+        ctx: &Context,
+        info: &TechniqueInfo,
+        params: &Params,
+        extent: vk::Extent2D,
+        color_format: vk::Format,
+        readout: Readout,
+        depth: bool,
+        samples: u32,
+        outputs: Vec<Arc<Image>>,
+        output_state: Access,
+    ) -> Result<FrameLoop> {
+        let n = outputs.len();
         let refs: Vec<&Image> = outputs.iter().map(|o| o.as_ref()).collect();
         let setup = Setup {
             ctx,
@@ -408,6 +513,10 @@ impl FrameLoop {
             tracker,
             samples,
             setup_passes: Vec::new(),
+            presenting: false,
+            fresh: vec![true; n],
+            ready: Vec::new(),
+            interaction: Interaction::default(),
         };
         fl.prepare()?;
         Ok(fl)
@@ -429,6 +538,7 @@ impl FrameLoop {
             output: &self.outputs[0],
             timer: &mut s.timer,
             tracker: &mut self.tracker,
+            interaction: &self.interaction,
         };
         let recorded = self.technique.prepare(&mut frame)?;
         s.timer.resolve(s.cmd);
@@ -489,7 +599,14 @@ impl FrameLoop {
     }
 
     fn harvest(&mut self, slot: usize) -> Result<Option<FrameResult>> {
-        let Some((value, index, time, record_ns)) = self.slots[slot].pending.take() else {
+        let Some(Pending {
+            value,
+            index,
+            time,
+            record_ns,
+            copied,
+        }) = self.slots[slot].pending.take()
+        else {
             return Ok(None);
         };
         let s = &self.slots[slot];
@@ -501,7 +618,8 @@ impl FrameLoop {
             e => e,
         })?;
         let image = match (&s.readback, self.readout) {
-            (Some(r), _) => Some(FrameImage::Pixels(r.pixels()?)),
+            (Some(r), _) if copied => Some(FrameImage::Pixels(r.pixels()?)),
+            (Some(_), _) => None,
             (None, Readout::InPlace) => {
                 *lock(&s.gate.busy) = true;
                 Some(FrameImage::InPlace(HostFrame {
@@ -550,6 +668,7 @@ impl FrameLoop {
             output: &self.outputs[slot],
             timer: &mut s.timer,
             tracker: &mut self.tracker,
+            interaction: &self.interaction,
         };
         self.technique.record(&mut frame)?;
         self.tracker.next_frame();
@@ -569,7 +688,13 @@ impl FrameLoop {
         unsafe { d.end_command_buffer(s.cmd) }.call("vkEndCommandBuffer")?;
         let record_ns = t0.elapsed().as_nanos() as u64;
         let value = self.ctx.submit(&[s.cmd])?;
-        s.pending = Some((value, index, time, record_ns));
+        s.pending = Some(Pending {
+            value,
+            index,
+            time,
+            record_ns,
+            copied: s.readback.is_some(),
+        });
         if index == 0 {
             return Ok(None);
         }
@@ -610,11 +735,159 @@ impl FrameLoop {
                 out.push(r);
             }
         }
+        out.append(&mut self.ready);
+        out.sort_by_key(|r| r.index);
+        Ok(out)
+    }
+
+    /// Presenting: records a frame at `time` into swapchain image `image` (its slot), submitted
+    /// to wait for `acquire` at COLOR_ATTACHMENT_OUTPUT and to signal `present`. With
+    /// `screenshot` the frame also copies the image out (its [`FrameResult`] has the pixels).
+    /// Returns the submission's timeline value; results come back from [`FrameLoop::poll`].
+    pub fn submit_presenting(
+        &mut self,
+        image: u32,
+        time: f32,
+        acquire: vk::Semaphore,
+        present: vk::Semaphore,
+        screenshot: bool,
+    ) -> Result<u64> {
+        let slot = image as usize;
+        if !self.presenting || slot >= self.slots.len() {
+            return Err(Error::Pipeline(format!(
+                "submit_presenting: image {image} is not one of this loop's {} swapchain images",
+                if self.presenting { self.slots.len() } else { 0 }
+            )));
+        }
+        // The image's previous frame has completed (the acquisition says the presentation
+        // engine is done with it, not that the GPU is): keep its results for `poll`.
+        if let Some(r) = self.harvest(slot)? {
+            self.ready.push(r);
+        }
+        if screenshot && self.slots[slot].readback.is_none() {
+            let out = &self.outputs[slot];
+            if !out.desc().usage.contains(vk::ImageUsageFlags::TRANSFER_SRC) {
+                return Err(Error::Unsupported(
+                    "screenshot: this surface's swapchain images cannot be copied (no TRANSFER_SRC usage)".into(),
+                ));
+            }
+            let rb = Readback::new(
+                &self.ctx,
+                self.extent.width,
+                self.extent.height,
+                out.format(),
+                &format!("{}.screenshot", out.name()),
+            )?;
+            self.slots[slot].readback = Some(rb);
+        }
+        let index = self.next_index;
+        self.next_index += 1;
+        let t0 = Instant::now();
+        let d = self.ctx.device();
+        let s = &mut self.slots[slot];
+        s.begin(d)?;
+        let output = &self.outputs[slot];
+        if std::mem::take(&mut self.fresh[slot]) {
+            // First use of this image: UNDEFINED to the PRESENT_SRC the tracker assumes, after
+            // the acquisition (COLOR_ATTACHMENT_OUTPUT, the stage the submission waits at).
+            let barrier = [vk::ImageMemoryBarrier::default()
+                .image(output.raw())
+                .subresource_range(output.desc().full_range())
+                .old_layout(vk::ImageLayout::UNDEFINED)
+                .new_layout(vk::ImageLayout::PRESENT_SRC_KHR)
+                .src_access_mask(vk::AccessFlags::empty())
+                .dst_access_mask(vk::AccessFlags::empty())
+                .src_queue_family_index(vk::QUEUE_FAMILY_IGNORED)
+                .dst_queue_family_index(vk::QUEUE_FAMILY_IGNORED)];
+            // SAFETY: recording; the image is this slot's, acquired for this submission.
+            unsafe {
+                d.cmd_pipeline_barrier(
+                    s.cmd,
+                    vk::PipelineStageFlags::COLOR_ATTACHMENT_OUTPUT,
+                    vk::PipelineStageFlags::COLOR_ATTACHMENT_OUTPUT,
+                    vk::DependencyFlags::empty(),
+                    &[],
+                    &[],
+                    &barrier,
+                )
+            };
+        }
+        let mut frame = Frame {
+            ctx: &self.ctx,
+            cmd: s.cmd,
+            slot,
+            time,
+            extent: self.extent,
+            output,
+            timer: &mut s.timer,
+            tracker: &mut self.tracker,
+            interaction: &self.interaction,
+        };
+        self.technique.record(&mut frame)?;
+        self.tracker.next_frame();
+        if screenshot {
+            if let Some(rb) = &s.readback {
+                s.timer.begin(s.cmd, "screenshot")?;
+                self.tracker.seam(
+                    &self.ctx,
+                    s.cmd,
+                    &crate::vk::Pass::new("screenshot").image(output, Access::TransferRead),
+                )?;
+                rb.record(&self.ctx, s.cmd, output);
+                self.tracker.seam(
+                    &self.ctx,
+                    s.cmd,
+                    &crate::vk::Pass::new("present").image(output, Access::Present),
+                )?;
+                s.timer.end(s.cmd);
+            }
+        }
+        s.timer.resolve(s.cmd);
+        // SAFETY: recording began above.
+        unsafe { d.end_command_buffer(s.cmd) }.call("vkEndCommandBuffer")?;
+        let record_ns = t0.elapsed().as_nanos() as u64;
+        let value = self.ctx.submit_with(
+            &[s.cmd],
+            &[(acquire, vk::PipelineStageFlags::COLOR_ATTACHMENT_OUTPUT)],
+            &[present],
+        )?;
+        s.pending = Some(Pending {
+            value,
+            index,
+            time,
+            record_ns,
+            copied: screenshot,
+        });
+        Ok(value)
+    }
+
+    /// Presenting: every frame whose GPU work has completed, oldest first (never waits).
+    pub fn poll(&mut self) -> Result<Vec<FrameResult>> {
+        let done = self.ctx.completed();
+        let mut out = std::mem::take(&mut self.ready);
+        for slot in 0..self.slots.len() {
+            if self.slots[slot].pending.is_some_and(|p| p.value <= done) {
+                if let Some(r) = self.harvest(slot)? {
+                    out.push(r);
+                }
+            }
+        }
+        out.sort_by_key(|r| r.index);
         Ok(out)
     }
 
     pub fn context(&self) -> &Context {
         &self.ctx
+    }
+
+    /// The viewer's mouse for the next frames.
+    pub fn set_interaction(&mut self, rotation: glam::Mat4, zoom_steps: f32) {
+        self.interaction = Interaction::new(rotation, zoom_steps);
+    }
+
+    /// Whether the technique applied the interaction to a frame since it was set.
+    pub fn interaction_used(&self) -> bool {
+        self.interaction.used.get()
     }
 }
 

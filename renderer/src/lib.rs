@@ -25,6 +25,7 @@ pub mod kernel;
 pub mod lighting;
 pub mod math;
 pub mod mesh;
+pub mod present;
 pub mod procedural;
 pub mod raster;
 pub mod scene;

@@ -232,7 +232,8 @@ pub struct Setup<'a> {
     pub outputs: &'a [&'a Image],
     /// The state the last pass must leave the output in: [`Access::TransferRead`] when the
     /// frame loop copies it out (or nobody reads it), [`Access::HostRead`] when the host reads
-    /// the (linear, host-visible) output in place.
+    /// the (linear, host-visible) output in place, [`Access::Present`] when the outputs are
+    /// swapchain images (`ashlar view`).
     pub output_state: Access,
     /// The frame loop reads the depth buffer back too: a technique with one stores it and
     /// leaves it in [`Access::TransferRead`] (see [`Technique::depth`]).
@@ -269,6 +270,80 @@ pub struct Frame<'a> {
     pub output: &'a Image,
     pub(crate) timer: &'a mut GpuTimer,
     pub(crate) tracker: &'a mut Tracker,
+    /// The viewer's mouse (identity offscreen): apply it with [`Frame::model`] and
+    /// [`Frame::camera`].
+    pub(crate) interaction: &'a Interaction,
+}
+
+/// What the viewer's mouse did to the scene (`ashlar view`): 9.8's drag rotation and 9.9's
+/// wheel steps. Offscreen (capture, bench, tests) it is the identity, and a technique that
+/// applies it renders exactly what it rendered before.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Interaction {
+    /// 9.8's `mv` = rotateZ(−rot.z) · rotateY(rot.y) · rotateX(rot.x), applied before the
+    /// technique's own model transform (see [`crate::scene::MouseRotation::matrix`]).
+    pub rotation: glam::Mat4,
+    /// Mouse-wheel notches, positive away from the scene.
+    pub zoom_steps: f32,
+    /// Set when a technique applied the interaction this frame (the viewer says when dragging
+    /// does nothing: 2D techniques, image processing).
+    pub(crate) used: std::cell::Cell<bool>,
+}
+
+impl Default for Interaction {
+    fn default() -> Self {
+        Interaction {
+            rotation: glam::Mat4::IDENTITY,
+            zoom_steps: 0.0,
+            used: std::cell::Cell::new(false),
+        }
+    }
+}
+
+impl Interaction {
+    pub fn new(rotation: glam::Mat4, zoom_steps: f32) -> Self {
+        Interaction {
+            rotation,
+            zoom_steps,
+            used: std::cell::Cell::new(false),
+        }
+    }
+
+    /// Whether it changes nothing (offscreen).
+    pub fn is_identity(&self) -> bool {
+        self.rotation == glam::Mat4::IDENTITY && self.zoom_steps == 0.0
+    }
+
+    /// The object's model matrix with the drag rotation before it (9.8: mv = getRotation()).
+    pub fn model(&self, model: glam::Mat4) -> glam::Mat4 {
+        self.used.set(true);
+        if self.is_identity() {
+            model
+        } else {
+            self.rotation * model
+        }
+    }
+
+    /// The camera moved along its line of sight by the wheel: 9.9 moves the eye (5,5,5) by
+    /// 0.5·(1,1,1) a notch, i.e. 0.5·√3 along the view direction; that step is kept for any
+    /// camera, and the eye stops at twice the near plane from the centre.
+    pub fn camera(&self, camera: crate::scene::Camera) -> crate::scene::Camera {
+        self.used.set(true);
+        if self.zoom_steps == 0.0 {
+            return camera;
+        }
+        let offset = camera.eye - camera.center;
+        let d = offset.length();
+        if d == 0.0 {
+            return camera;
+        }
+        let step = 0.5 * 3f32.sqrt();
+        let new_d = (d + step * self.zoom_steps).max(2.0 * camera.near);
+        crate::scene::Camera {
+            eye: camera.center + offset * (new_d / d),
+            ..camera
+        }
+    }
 }
 
 impl Frame<'_> {
@@ -313,6 +388,16 @@ impl Frame<'_> {
     /// The tracker, to declare the state of resources made outside the frame (uploads).
     pub fn tracker(&mut self) -> &mut Tracker {
         self.tracker
+    }
+
+    /// `model` turned by the viewer's drag rotation ([`Interaction::model`]; unchanged offscreen).
+    pub fn model(&self, model: glam::Mat4) -> glam::Mat4 {
+        self.interaction.model(model)
+    }
+
+    /// `camera` moved by the viewer's wheel ([`Interaction::camera`]; unchanged offscreen).
+    pub fn camera(&self, camera: crate::scene::Camera) -> crate::scene::Camera {
+        self.interaction.camera(camera)
     }
 }
 

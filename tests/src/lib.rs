@@ -129,11 +129,46 @@ pub fn assert_golden(name: &str, actual: &image::RgbaImage) {
         actual.dimensions(),
         "{name}: golden size differs"
     );
+    if let Err(e) = compare(&golden, actual) {
+        let dir = workspace().join("target/golden-failures");
+        let _ = std::fs::create_dir_all(&dir);
+        let a = dir.join(format!("{name}.actual.png"));
+        let d = dir.join(format!("{name}.diff.png"));
+        let _ = actual.save(&a);
+        let _ = e.diff.save(&d);
+        panic!(
+            "{name}: {}; actual: {}, difference: {}",
+            e.message,
+            a.display(),
+            d.display()
+        );
+    }
+}
+
+/// Why two images do not match, and where (magenta: the pixels off by more than the tolerance).
+pub struct Mismatch {
+    pub message: String,
+    pub diff: image::RgbaImage,
+}
+
+/// `actual` against `expected` with the golden tolerance: at most [`GOLDEN_OUTLIER_FRACTION`]
+/// of the pixels may differ by more than [`GOLDEN_CHANNEL_TOLERANCE`] in a channel.
+pub fn compare(expected: &image::RgbaImage, actual: &image::RgbaImage) -> Result<(), Mismatch> {
+    if expected.dimensions() != actual.dimensions() {
+        return Err(Mismatch {
+            message: format!(
+                "sizes differ: expected {:?}, got {:?}",
+                expected.dimensions(),
+                actual.dimensions()
+            ),
+            diff: image::RgbaImage::new(1, 1),
+        });
+    }
     let mut diff = image::RgbaImage::new(actual.width(), actual.height());
     let mut outliers = 0usize;
     let mut worst = 0u8;
     for (x, y, a) in actual.enumerate_pixels() {
-        let g = golden.get_pixel(x, y);
+        let g = expected.get_pixel(x, y);
         let d = (0..4).map(|c| a[c].abs_diff(g[c])).max().unwrap_or(0);
         worst = worst.max(d);
         if d > GOLDEN_CHANNEL_TOLERANCE {
@@ -146,20 +181,16 @@ pub fn assert_golden(name: &str, actual: &image::RgbaImage) {
     }
     let fraction = outliers as f64 / (actual.width() * actual.height()) as f64;
     if fraction > GOLDEN_OUTLIER_FRACTION {
-        let dir = workspace().join("target/golden-failures");
-        let _ = std::fs::create_dir_all(&dir);
-        let a = dir.join(format!("{name}.actual.png"));
-        let d = dir.join(format!("{name}.diff.png"));
-        let _ = actual.save(&a);
-        let _ = diff.save(&d);
-        panic!(
-            "{name}: {outliers} pixels ({:.3}%) differ by more than {GOLDEN_CHANNEL_TOLERANCE}/255 (limit {:.3}%, worst {worst}); actual: {}, difference: {}",
-            fraction * 100.0,
-            GOLDEN_OUTLIER_FRACTION * 100.0,
-            a.display(),
-            d.display()
-        );
+        return Err(Mismatch {
+            message: format!(
+                "{outliers} pixels ({:.3}%) differ by more than {GOLDEN_CHANNEL_TOLERANCE}/255 (limit {:.3}%, worst {worst})",
+                fraction * 100.0,
+                GOLDEN_OUTLIER_FRACTION * 100.0,
+            ),
+            diff,
+        });
     }
+    Ok(())
 }
 
 /// A frame loop over `name` at `n`×`n` (PNG colour format) that also reads depth back.

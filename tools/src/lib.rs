@@ -4,6 +4,7 @@
 pub mod cold;
 pub mod fuzz;
 pub mod plot;
+pub mod view;
 
 use clap::{Parser, Subcommand};
 use renderer::bench::BenchOptions;
@@ -84,6 +85,9 @@ pub enum Command {
     },
     /// GPU benchmark: per-pass GPU time (median, p95), CPU recording time, frame time, frames/s.
     Bench(BenchArgs),
+    /// A technique live in a window, through a swapchain: drag to turn it (9.8), wheel to zoom,
+    /// keys for time and parameters (`h` lists them). Needs a display (X11 or Wayland; Xvfb).
+    View(ViewArgs),
     /// Run a compute kernel outside the image path (chapter 17's GPGPU, the environment
     /// precomputation): per-pass GPU time, GFLOP/s or GB/s, its CPU peer timed in the same
     /// run, and the check of its results against the CPU; exit 1 if the check fails.
@@ -385,10 +389,145 @@ pub struct BenchArgs {
     /// Run each technique's timed frames for this many seconds instead of --frames.
     #[arg(long, value_name = "SECONDS", allow_negative_numbers = true)]
     pub duration: Option<f64>,
+    /// Render through a window's swapchain (needs a display; Xvfb headless): each frame
+    /// acquired, rendered and presented, so frames/s compare with a windowed peer's (vkmark);
+    /// the same techniques are also run offscreen, alternating, and both figures printed.
+    #[arg(long, conflicts_with_all = ["cold", "soak", "compare"])]
+    pub present: bool,
+    /// With --present: fifo, mailbox (vkmark's default) or immediate.
+    #[arg(long, default_value = "mailbox", requires = "present")]
+    pub present_mode: String,
     /// --suite: leave out the entries whose label contains this text (repeatable), e.g.
     /// "anisotropy=16", which lavapipe renders at well under one frame a second.
     #[arg(long, value_name = "TEXT", requires = "suite")]
     pub skip: Vec<String>,
+}
+
+#[derive(clap::Args)]
+pub struct ViewArgs {
+    /// Techniques to view (`n` / `N` switch between them); none with --all: every technique.
+    pub names: Vec<String>,
+    #[arg(long)]
+    pub all: bool,
+    /// The window's size, WIDTHxHEIGHT.
+    #[arg(long, default_value = "512x512")]
+    pub size: String,
+    /// fifo (vsync, always offered), mailbox or immediate.
+    #[arg(long, default_value = "fifo")]
+    pub present_mode: String,
+    /// key=value technique parameter (repeatable).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub sets: Vec<String>,
+    /// Seconds at the first frame.
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    pub time: f32,
+    /// Scripted run: render this many frames of each technique at t = --time + i/60 (as
+    /// `capture --frames` does), then pause (or stop, with --exit).
+    #[arg(long, allow_negative_numbers = true)]
+    pub frames: Option<u32>,
+    /// With --frames: close the window and exit after the last technique's frames.
+    #[arg(long, requires = "frames")]
+    pub exit: bool,
+    /// With --frames: write each technique's last frame, read back from its swapchain image,
+    /// as PNG: to this file (one technique) or into this directory as NAME.png (several).
+    #[arg(long, requires = "frames")]
+    pub screenshot: Option<PathBuf>,
+    /// Directory the `s` key's screenshots go to (NAME-view-0001.png, ...); default: here.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Scripted resize, FRAME:WIDTHxHEIGHT: ask the window system for this size after that
+    /// many frames (for tests of swapchain recreation).
+    #[arg(long, hide = true, requires = "frames")]
+    pub resize: Option<String>,
+}
+
+/// `view`'s arguments, checked (before any window or device).
+pub struct ViewPlan {
+    pub techniques: Vec<&'static TechniqueInfo>,
+    pub params: Vec<Params>,
+    pub size: vk::Extent2D,
+    pub mode: renderer::vk::PresentMode,
+    pub time: f32,
+    pub frames: Option<u32>,
+    pub exit: bool,
+    pub screenshot: Option<PathBuf>,
+    pub out: PathBuf,
+    pub resize: Option<(u32, vk::Extent2D)>,
+    pub samples: u32,
+}
+
+/// Most `--frames` of `view` per technique.
+pub const MAX_VIEW_FRAMES: u32 = 1_000_000;
+
+pub fn view_plan(a: &ViewArgs, samples: u32) -> Result<ViewPlan, Failure> {
+    if a.names.is_empty() && !a.all {
+        return Err(Failure::Usage(
+            "view: name a technique (ashlar list) or pass --all".into(),
+        ));
+    }
+    let techniques = capture::resolve(&a.names, a.all)?;
+    let sets = sets(&a.sets)?;
+    let params = techniques
+        .iter()
+        .map(|t| capture::params_for(t, &sets, &techniques))
+        .collect::<Result<Vec<_>, Error>>()?;
+    let size = parse_size(&a.size)?;
+    let mode: renderer::vk::PresentMode = a.present_mode.parse()?;
+    if !a.time.is_finite() {
+        return Err(Failure::Usage(format!("--time {}: not a number", a.time)));
+    }
+    if let Some(n) = a.frames {
+        if n == 0 || n > MAX_VIEW_FRAMES {
+            return Err(Failure::Usage(format!(
+                "--frames {n}: expected 1..={MAX_VIEW_FRAMES}"
+            )));
+        }
+    }
+    if let Some(p) = &a.screenshot {
+        if techniques.len() == 1 {
+            check_output_dir("--screenshot", p)?;
+            if FileFormat::from_path(p) != Some(FileFormat::Png) {
+                return Err(Failure::Usage(format!(
+                    "--screenshot {}: expected a .png file",
+                    p.display()
+                )));
+            }
+        } else if p.exists() && !p.is_dir() {
+            return Err(Failure::Usage(format!(
+                "--screenshot {}: with several techniques, a directory (NAME.png in it)",
+                p.display()
+            )));
+        }
+    }
+    let out = a.out.clone().unwrap_or_else(|| PathBuf::from("."));
+    if !out.is_dir() {
+        return Err(Failure::Usage(format!(
+            "--out {}: not a directory",
+            out.display()
+        )));
+    }
+    let resize = match &a.resize {
+        None => None,
+        Some(r) => {
+            let bad = || Failure::Usage(format!("--resize {r}: expected FRAME:WIDTHxHEIGHT"));
+            let (f, s) = r.split_once(':').ok_or_else(bad)?;
+            let f: u32 = f.parse().map_err(|_| bad())?;
+            Some((f, parse_size(s)?))
+        }
+    };
+    Ok(ViewPlan {
+        techniques,
+        params,
+        size,
+        mode,
+        time: a.time,
+        frames: a.frames,
+        exit: a.exit,
+        screenshot: a.screenshot.clone(),
+        out,
+        resize,
+        samples,
+    })
 }
 
 /// `first-frame`, which `bench --cold` runs in a fresh process for every start.
@@ -602,7 +741,17 @@ pub fn bench_plan(a: &BenchArgs, samples: u32) -> Result<BenchPlan, Failure> {
         suite,
         duration,
         skip,
+        present,
+        present_mode,
     } = a;
+    if *present {
+        present_mode.parse::<renderer::vk::PresentMode>()?;
+        if csv.is_some() || plot.is_some() {
+            return Err(Failure::Usage(
+                "--present writes its table and --json; --csv and --plot are offscreen only".into(),
+            ));
+        }
+    }
     let (all, frames, warmup, soak, soak_limit) = (*all, *frames, *warmup, *soak, *soak_limit);
     let repeat = &repeat.unwrap_or(if *cold { 3 } else { 1 });
     if !(1..=MAX_REPEAT).contains(repeat) {
@@ -768,6 +917,7 @@ pub fn check(cli: &Cli) -> Result<(), Failure> {
         Command::Capture(args) => capture_plan(args, cli.msaa).map(drop),
         Command::Explain { name, size, sets } => explain_plan(name, size, sets).map(drop),
         Command::Bench(args) => bench_plan(args, cli.msaa).map(drop),
+        Command::View(args) => view_plan(args, cli.msaa).map(drop),
         Command::Compute(args) => compute_plan(args).map(drop),
         Command::Filter(args) => filter_plan(args).map(drop),
         Command::FirstFrame(a) => explain_plan(&a.name, &a.size, &a.sets).map(drop),

@@ -44,6 +44,7 @@ fn context_options(cli: &Cli) -> Result<ContextOptions, Failure> {
         allocator,
         shader_dir: cli.shader_dir.clone(),
         no_pipeline_cache_file: false,
+        window: None,
     })
 }
 
@@ -454,6 +455,11 @@ fn run(cli: &Cli) -> Result<(), Failure> {
             out!("{}", tools::cold::first_frame_line(&f));
             Ok(())
         }
+        Command::View(args) => {
+            let plan = tools::view_plan(args, cli.msaa)?;
+            tools::view::view(plan, context_options(cli)?)
+        }
+        Command::Bench(args) if args.present => bench_present(cli, args),
         Command::Bench(args) if args.cold => {
             let plan = tools::bench_plan(args, cli.msaa)?;
             bench_cold(cli, args, &plan)
@@ -840,6 +846,95 @@ fn over_runs(s: impl Iterator<Item = renderer::bench::Summary> + Clone) -> serde
         "p95": median_of(s.clone().map(|x| x.p95)),
         "min": s.map(|x| x.min).fold(f64::INFINITY, f64::min),
     })
+}
+
+/// `bench --present`: offscreen and presented frames/s side by side, runs alternating.
+fn bench_present(cli: &tools::Cli, args: &tools::BenchArgs) -> Result<(), Failure> {
+    let plan = tools::bench_plan(args, cli.msaa)?;
+    let mode: renderer::vk::PresentMode = args.present_mode.parse()?;
+    // The display is checked before any device work.
+    tools::view::check_display()?;
+    let offscreen = context(cli)?;
+    let e = plan.opts.extent;
+    out!(
+        "device: {}  size: {}x{}  frames: {}  runs: {}  present mode: {}",
+        offscreen.device_name(),
+        e.width,
+        e.height,
+        plan.opts
+            .duration
+            .map_or(plan.opts.frames.to_string(), |d| format!("{d} s")),
+        plan.repeat,
+        mode.name()
+    );
+    let r = tools::view::bench_present(
+        &plan.techniques,
+        &plan.params,
+        &plan.opts,
+        plan.repeat,
+        mode,
+        context_options(cli)?,
+        &offscreen,
+    )?;
+    let names: Vec<String> = if plan.labels.is_empty() {
+        plan.techniques.iter().map(|t| t.name.to_string()).collect()
+    } else {
+        plan.labels.iter().map(|l| l.to_string()).collect()
+    };
+    let n = names.len();
+    out!(
+        "{:<34} {:>12} {:>12} {:>9} {:>12} {:>12}",
+        "technique",
+        "offscreen/s",
+        "presented/s",
+        "ratio",
+        "GPU ms off",
+        "GPU ms pres"
+    );
+    let mut rows = Vec::new();
+    for (i, name) in names.iter().enumerate() {
+        let pick = |v: &[renderer::bench::BenchReport]| -> Vec<renderer::bench::BenchReport> {
+            v.iter().skip(i).step_by(n).cloned().collect()
+        };
+        let (off, pres) = (pick(&r.offscreen), pick(&r.presented));
+        let fps_off = median_of(off.iter().map(|x| x.fps));
+        let fps_pres = median_of(pres.iter().map(|x| x.fps));
+        let gpu_off = median_of(off.iter().map(|x| x.gpu_ms.median));
+        let gpu_pres = median_of(pres.iter().map(|x| x.gpu_ms.median));
+        out!(
+            "{:<34} {:>12.1} {:>12.1} {:>9.3} {:>12.3} {:>12.3}",
+            name,
+            fps_off,
+            fps_pres,
+            fps_pres / fps_off,
+            gpu_off,
+            gpu_pres
+        );
+        rows.push(json!({
+            "name": name, "offscreen_fps": fps_off, "presented_fps": fps_pres,
+            "presented_over_offscreen": fps_pres / fps_off,
+            "offscreen_gpu_ms": gpu_off, "presented_gpu_ms": gpu_pres,
+            "offscreen_runs_fps": off.iter().map(|x| x.fps).collect::<Vec<_>>(),
+            "presented_runs_fps": pres.iter().map(|x| x.fps).collect::<Vec<_>>(),
+            "presented_width": pres.first().map(|x| x.extent.width),
+            "presented_height": pres.first().map(|x| x.extent.height),
+        }));
+    }
+    if let Some(path) = &args.json {
+        let doc = json!({
+            "schema": "ashlar-bench-present", "version": 1,
+            "device": offscreen.device_name(), "present_mode": mode.name(),
+            "width": e.width, "height": e.height, "frames": plan.opts.frames, "runs": plan.repeat,
+            "results": rows,
+        });
+        renderer::files::write_bytes_atomic(
+            path,
+            serde_json::to_string_pretty(&doc)
+                .unwrap_or_default()
+                .as_bytes(),
+        )?;
+    }
+    Ok(())
 }
 
 /// The bench JSON, schema `ashlar-bench` version 1 (README, "Bench results").

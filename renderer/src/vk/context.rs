@@ -26,6 +26,25 @@ pub struct ContextOptions {
     pub shader_dir: Option<PathBuf>,
     /// Keep the pipeline cache in memory only (tests use this so runs are independent).
     pub no_pipeline_cache_file: bool,
+    /// Present to this window: the instance gets the surface extensions its window system
+    /// needs, the context owns a `VkSurfaceKHR` for it, the queue family must be able to
+    /// present to it and the device gets VK_KHR_swapchain (see [`super::swapchain`]).
+    pub window: Option<WindowHandles>,
+}
+
+/// The raw handles of a window to present to (from `raw-window-handle`, which winit and every
+/// other windowing crate provides). The window must outlive the [`Context`].
+#[derive(Clone, Copy, Debug)]
+pub struct WindowHandles {
+    pub display: raw_window_handle::RawDisplayHandle,
+    pub window: raw_window_handle::RawWindowHandle,
+}
+
+/// The presentation half of a context made with [`ContextOptions::window`].
+pub(crate) struct Presentation {
+    pub(crate) surface_fn: ash::khr::surface::Instance,
+    pub(crate) surface: vk::SurfaceKHR,
+    pub(crate) swapchain_fn: ash::khr::swapchain::Device,
 }
 
 /// Optional device features the book's techniques need, enabled when the device has them.
@@ -247,6 +266,8 @@ pub(crate) struct Shared {
     pub(crate) unified_host_memory: bool,
     /// Every shader loaded for a pipeline, in order (`ashlar shaders list`).
     pub(crate) shaders_loaded: Mutex<Vec<String>>,
+    /// The surface and swapchain functions, when presenting to a window.
+    pub(crate) presentation: Option<Presentation>,
 }
 
 /// Handle to the Vulkan device and everything that lives as long as it.
@@ -360,7 +381,12 @@ struct Candidate {
     queue_family: u32,
 }
 
-fn candidates(instance: &ash::Instance) -> Result<Vec<Candidate>> {
+/// The devices that can run ashlar (Vulkan 1.2, a graphics and compute queue), and with a
+/// surface only those whose chosen queue family can present to it.
+fn candidates(
+    instance: &ash::Instance,
+    surface: Option<&(ash::khr::surface::Instance, vk::SurfaceKHR)>,
+) -> Result<Vec<Candidate>> {
     // SAFETY: valid instance.
     let physicals =
         unsafe { instance.enumerate_physical_devices() }.call("vkEnumeratePhysicalDevices")?;
@@ -373,10 +399,23 @@ fn candidates(instance: &ash::Instance) -> Result<Vec<Candidate>> {
         }
         let families = unsafe { instance.get_physical_device_queue_family_properties(physical) };
         let want = vk::QueueFlags::GRAPHICS | vk::QueueFlags::COMPUTE;
-        let Some(queue_family) = families
-            .iter()
-            .position(|f| f.queue_flags.contains(want) && f.timestamp_valid_bits > 0)
-            .or_else(|| families.iter().position(|f| f.queue_flags.contains(want)))
+        let presents = |i: usize| match surface {
+            None => true,
+            // SAFETY: valid handles; a failed query counts as "cannot present".
+            Some((f, sf)) => unsafe {
+                f.get_physical_device_surface_support(physical, i as u32, *sf)
+                    .unwrap_or(false)
+            },
+        };
+        let Some(queue_family) = (0..families.len())
+            .position(|i| {
+                let f = &families[i];
+                f.queue_flags.contains(want) && f.timestamp_valid_bits > 0 && presents(i)
+            })
+            .or_else(|| {
+                (0..families.len())
+                    .position(|i| families[i].queue_flags.contains(want) && presents(i))
+            })
         else {
             continue;
         };
@@ -523,7 +562,7 @@ pub fn enumerate_devices(selector: Option<&str>) -> Result<(String, Vec<DeviceRe
         .map(version_string)
         .unwrap_or_else(|| "1.0".into());
     let result = (|| {
-        let cands = candidates(&instance)?;
+        let cands = candidates(&instance, None)?;
         let env = std::env::var("ASHLAR_DEVICE")
             .ok()
             .filter(|s| !s.is_empty());
@@ -670,6 +709,28 @@ impl Context {
         if has_validation_features {
             extensions.push(ash::ext::validation_features::NAME.as_ptr());
         }
+        if let Some(w) = &options.window {
+            // VK_KHR_surface and the window system's own (xcb, xlib, wayland, ...).
+            let needed = ash_window::enumerate_required_extensions(w.display).map_err(|r| {
+                Error::Unsupported(format!(
+                    "presenting to this window system: no Vulkan surface extension for it ({r:?})"
+                ))
+            })?;
+            for &name in needed {
+                // SAFETY: ash-window returns pointers to static NUL-terminated names.
+                let cname = unsafe { CStr::from_ptr(name) };
+                if !available
+                    .iter()
+                    .any(|e| e.extension_name_as_c_str() == Ok(cname))
+                {
+                    return Err(Error::Unsupported(format!(
+                        "presenting: the Vulkan loader offers no {} (install the driver's window-system support)",
+                        cname.to_string_lossy()
+                    )));
+                }
+                extensions.push(name);
+            }
+        }
         let layer_names = [VALIDATION_LAYER.as_ptr()];
         let app_name = CString::new("ashlar").unwrap_or_default();
         let app = vk::ApplicationInfo::default()
@@ -736,7 +797,34 @@ impl Context {
             }
             instance.destroy_instance(None);
         };
-        let cands = match candidates(&instance) {
+        let surface = match &options.window {
+            None => None,
+            Some(w) => {
+                let surface_fn = ash::khr::surface::Instance::new(&entry, &instance);
+                // SAFETY: the handles are a live window's (the caller keeps it open for the
+                // context's lifetime); the surface is destroyed before the instance.
+                match unsafe {
+                    ash_window::create_surface(&entry, &instance, w.display, w.window, None)
+                } {
+                    Ok(sf) => Some((surface_fn, sf)),
+                    Err(result) => {
+                        destroy_instance(&instance);
+                        return Err(Error::Vulkan {
+                            call: "vkCreate*SurfaceKHR",
+                            result,
+                        });
+                    }
+                }
+            }
+        };
+        let destroy_instance = |instance: &ash::Instance| {
+            if let Some((f, sf)) = &surface {
+                // SAFETY: nothing was created from the surface yet.
+                unsafe { f.destroy_surface(*sf, None) };
+            }
+            destroy_instance(instance)
+        };
+        let cands = match candidates(&instance, surface.as_ref()) {
             Ok(c) => c,
             Err(e) => {
                 destroy_instance(&instance);
@@ -792,6 +880,21 @@ impl Context {
         let mut device_exts: Vec<*const c_char> = Vec::new();
         if features.transform_feedback {
             device_exts.push(ash::ext::transform_feedback::NAME.as_ptr());
+        }
+        if surface.is_some() {
+            let exts = unsafe { instance.enumerate_device_extension_properties(physical) }
+                .unwrap_or_default();
+            if !exts
+                .iter()
+                .any(|e| e.extension_name_as_c_str() == Ok(ash::khr::swapchain::NAME))
+            {
+                destroy_instance(&instance);
+                return Err(Error::Unsupported(format!(
+                    "presenting: device '{}' lacks VK_KHR_swapchain",
+                    cand.name
+                )));
+            }
+            device_exts.push(ash::khr::swapchain::NAME.as_ptr());
         }
         let priorities = [1.0f32];
         let queue_info = [vk::DeviceQueueCreateInfo::default()
@@ -884,6 +987,11 @@ impl Context {
                     device.create_pipeline_cache(&vk::PipelineCacheCreateInfo::default(), None)
                 }
             });
+        let presentation = surface.map(|(surface_fn, surface)| Presentation {
+            swapchain_fn: ash::khr::swapchain::Device::new(&instance, &device),
+            surface_fn,
+            surface,
+        });
         let shared = Shared {
             _entry: entry,
             instance,
@@ -911,6 +1019,7 @@ impl Context {
             one_shot_pool: Mutex::new(one_shot_pool.unwrap_or_default()),
             unified_host_memory,
             shaders_loaded: Mutex::new(Vec::new()),
+            presentation,
         };
         // Errors of the last three creations are reported only now, so Shared cleans up.
         timeline.call("vkCreateSemaphore")?;
@@ -1193,6 +1302,75 @@ impl Context {
         lock(&self.shared.deferred).push((after, object));
     }
 
+    /// Waits for the device, then destroys every deferred object, also those dropped after the
+    /// last submission (which the next one would otherwise collect): a swapchain's image views
+    /// must go before the swapchain. The caller records nothing meanwhile.
+    pub(crate) fn collect_all(&self) -> Result<()> {
+        self.wait_idle()?;
+        let all: Vec<Deferred> = lock(&self.shared.deferred)
+            .drain(..)
+            .map(|(_, o)| o)
+            .collect();
+        for o in all {
+            self.shared.destroy(o);
+        }
+        Ok(())
+    }
+
+    /// [`Context::submit`] with binary semaphores: the submission waits for each of `waits` at
+    /// its stage (a swapchain image's acquisition) and signals `signals` (its presentation)
+    /// besides the timeline value it returns.
+    pub fn submit_with(
+        &self,
+        cmds: &[vk::CommandBuffer],
+        waits: &[(vk::Semaphore, vk::PipelineStageFlags)],
+        signals: &[vk::Semaphore],
+    ) -> Result<u64> {
+        let queue = lock(&self.shared.queue);
+        let value = self.shared.submitted.load(Ordering::SeqCst) + 1;
+        // One value per semaphore; binary semaphores' values are ignored.
+        let mut sems = vec![self.shared.timeline];
+        sems.extend_from_slice(signals);
+        let mut values = vec![0u64; sems.len()];
+        values[0] = value;
+        let wait_sems: Vec<vk::Semaphore> = waits.iter().map(|w| w.0).collect();
+        let wait_stages: Vec<vk::PipelineStageFlags> = waits.iter().map(|w| w.1).collect();
+        let wait_values = vec![0u64; waits.len()];
+        let mut tl = vk::TimelineSemaphoreSubmitInfo::default()
+            .signal_semaphore_values(&values)
+            .wait_semaphore_values(&wait_values);
+        let info = [vk::SubmitInfo::default()
+            .command_buffers(cmds)
+            .wait_semaphores(&wait_sems)
+            .wait_dst_stage_mask(&wait_stages)
+            .signal_semaphores(&sems)
+            .push_next(&mut tl)];
+        // SAFETY: externally synchronised by the queue mutex; the semaphores are live.
+        unsafe {
+            self.shared
+                .device
+                .queue_submit(*queue, &info, vk::Fence::null())
+        }
+        .map_err(|r| match r {
+            vk::Result::ERROR_DEVICE_LOST => Error::DeviceLost {
+                pass: "submit".into(),
+            },
+            result => Error::Vulkan {
+                call: "vkQueueSubmit",
+                result,
+            },
+        })?;
+        self.shared.submitted.store(value, Ordering::SeqCst);
+        drop(queue);
+        self.collect_garbage();
+        Ok(value)
+    }
+
+    /// Whether this context presents to a window ([`ContextOptions::window`]).
+    pub fn presents(&self) -> bool {
+        self.shared.presentation.is_some()
+    }
+
     fn collect_garbage(&self) {
         let done = self.completed();
         let ready: Vec<Deferred> = {
@@ -1279,6 +1457,10 @@ impl Drop for Shared {
             self.device.destroy_semaphore(self.timeline, None);
             std::mem::ManuallyDrop::drop(&mut self.allocator);
             self.device.destroy_device(None);
+            // Swapchains (owned by `Swapchain`, which holds a Context) are gone by now.
+            if let Some(p) = &self.presentation {
+                p.surface_fn.destroy_surface(p.surface, None);
+            }
             if let Some(di) = &self.debug_instance {
                 if self.messenger != vk::DebugUtilsMessengerEXT::null() {
                     di.destroy_debug_utils_messenger(self.messenger, None);

@@ -368,6 +368,35 @@ impl Image {
         Ok(image)
     }
 
+    /// Wraps an image the swapchain owns (no memory of ours: dropping it destroys only the
+    /// view; the swapchain destroys the image).
+    pub(crate) fn from_swapchain(
+        ctx: &Context,
+        raw: vk::Image,
+        desc: ImageDesc,
+        name: &str,
+    ) -> Result<Image> {
+        ctx.set_name(raw, name);
+        let vinfo = vk::ImageViewCreateInfo::default()
+            .image(raw)
+            .view_type(vk::ImageViewType::TYPE_2D)
+            .format(desc.format)
+            .subresource_range(desc.full_range());
+        // SAFETY: a live swapchain image; the view is destroyed (deferred) before the swapchain.
+        let view =
+            unsafe { ctx.device().create_image_view(&vinfo, None) }.call("vkCreateImageView")?;
+        ctx.set_name(view, &format!("{name}.view"));
+        Ok(Image {
+            ctx: ctx.clone(),
+            raw,
+            view,
+            allocation: None,
+            desc,
+            extra_views: std::sync::Mutex::new(Vec::new()),
+            name: name.to_string(),
+        })
+    }
+
     /// A `2D_ARRAY` view of every mip and layer (a cube map read with `texelFetch` as a
     /// `sampler2DArray`). Owned by the image.
     pub fn array_view(&self) -> Result<vk::ImageView> {

@@ -13,6 +13,7 @@ pub mod reflect;
 pub mod render_pass;
 pub mod shader;
 pub mod study;
+pub mod swapchain;
 pub mod sync;
 pub mod transform_feedback;
 
@@ -20,6 +21,7 @@ pub use ash::vk;
 pub use buffer::{Buffer, BufferDesc};
 pub use context::{
     enumerate_devices, Context, ContextOptions, DeviceReport, Feature, Features, Subgroup,
+    WindowHandles,
 };
 pub use image::{format_texel_size, Image, ImageDesc, Sampler, SamplerDesc};
 pub use memory::{AllocatorKind, MemoryLocation};
@@ -30,5 +32,6 @@ pub use readback::{FileFormat, Pixels, Readback};
 pub use render_pass::{
     Attachment, Framebuffer, RenderPass, RenderPassDesc, Subpass, SubpassDependency,
 };
+pub use swapchain::{Acquired, PresentMode, Presented, Swapchain};
 pub use sync::Access;
 pub use transform_feedback::TransformFeedback;

@@ -61,6 +61,13 @@ pub enum Access {
     AnyRead,
     /// Image left in GENERAL for any use.
     General,
+    /// A swapchain image handed to (or just acquired from) the presentation engine, in
+    /// PRESENT_SRC_KHR. Its stage is COLOR_ATTACHMENT_OUTPUT, the stage the frame's submission
+    /// waits for the acquire semaphore at: a barrier or render-pass dependency out of this state
+    /// then chains after the acquisition (whatever stage its writes are in), and one into it is
+    /// followed by the present semaphore's signal, which waits for all commands. No access:
+    /// presentation's reads are made visible by the semaphore.
+    Present,
 }
 
 /// Stage mask, access mask and image layout of an [`Access`].
@@ -194,6 +201,7 @@ impl Access {
                 A::MEMORY_READ | A::MEMORY_WRITE,
                 L::GENERAL,
             ),
+            Access::Present => (S::COLOR_ATTACHMENT_OUTPUT, A::empty(), L::PRESENT_SRC_KHR),
         };
         AccessInfo {
             stage,
@@ -212,7 +220,7 @@ impl Access {
     }
 
     /// Every state, in declaration order (for tables and tests).
-    pub const ALL: [Access; 31] = [
+    pub const ALL: [Access; 32] = [
         Access::Nothing,
         Access::ColorAttachmentWrite,
         Access::DepthAttachmentWrite,
@@ -244,6 +252,7 @@ impl Access {
         Access::HostWrite,
         Access::AnyRead,
         Access::General,
+        Access::Present,
     ];
 }
 
@@ -380,7 +389,8 @@ mod tests {
                 | Access::HostRead
                 | Access::HostWrite
                 | Access::AnyRead
-                | Access::General => true,
+                | Access::General
+                | Access::Present => true,
             };
             assert!(listed);
             assert!(

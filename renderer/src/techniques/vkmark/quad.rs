@@ -318,8 +318,9 @@ struct ClearScene {
 impl Technique for ClearScene {
     fn record(&mut self, frame: &mut Frame) -> Result<()> {
         let output = frame.output;
-        if !self.used.contains(&output.raw()) {
-            // Never written: its layout is still UNDEFINED, whatever the frame loop assumed.
+        // A swapchain image the frame loop already moved to PRESENT_SRC (after its acquisition);
+        // an offscreen output never written is still UNDEFINED, whatever the loop assumed.
+        if self.output_state != Access::Present && !self.used.contains(&output.raw()) {
             self.used.push(output.raw());
             frame.tracker.assume_image(output, Access::Nothing);
         }

@@ -1,0 +1,319 @@
+//! `ashlar view` and `bench --present` in a real window, on an X server of their own (Xvfb,
+//! which tools/setup-debian.sh installs): frames read back from the swapchain images match the
+//! offscreen captures of the same frames, a resize recreates the swapchain, every run is
+//! validation-clean (synchronization and WSI included), and without a display the viewer
+//! exits 1 saying what is missing.
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+/// An Xvfb server on a display of its own, killed on drop.
+struct Xvfb {
+    child: Child,
+    display: String,
+}
+
+impl Xvfb {
+    fn start() -> Xvfb {
+        let which = Command::new("Xvfb").arg("-help").output();
+        assert!(
+            which.is_ok(),
+            "Xvfb is not installed: run tools/setup-debian.sh (the viewer's tests need an X server)"
+        );
+        // A display number no other server (or test) holds: its lock file is created by Xvfb.
+        let base = 200 + (std::process::id() % 500) * 4;
+        for n in base..base + 200 {
+            if Path::new(&format!("/tmp/.X{n}-lock")).exists()
+                || Path::new(&format!("/tmp/.X11-unix/X{n}")).exists()
+            {
+                continue;
+            }
+            let mut child = Command::new("Xvfb")
+                .arg(format!(":{n}"))
+                .args(["-screen", "0", "1280x1024x24", "-nolisten", "tcp"])
+                .stdout(Stdio::null())
+                .stderr(Stdio::null())
+                .spawn()
+                .expect("start Xvfb");
+            let socket = PathBuf::from(format!("/tmp/.X11-unix/X{n}"));
+            let t0 = Instant::now();
+            while t0.elapsed() < Duration::from_secs(20) {
+                if socket.exists() {
+                    return Xvfb {
+                        child,
+                        display: format!(":{n}"),
+                    };
+                }
+                if let Ok(Some(_)) = child.try_wait() {
+                    break; // lost a race for the number: try the next
+                }
+                std::thread::sleep(Duration::from_millis(50));
+            }
+            let _ = child.kill();
+            let _ = child.wait();
+        }
+        panic!("could not start Xvfb on any display from :{base}");
+    }
+
+    fn ashlar(&self, args: &[&str]) -> Output {
+        Command::new(env!("CARGO_BIN_EXE_ashlar"))
+            .args(args)
+            .env("DISPLAY", &self.display)
+            .env_remove("WAYLAND_DISPLAY")
+            .env("XDG_CACHE_HOME", cache_dir())
+            .output()
+            .expect("run ashlar")
+    }
+}
+
+impl Drop for Xvfb {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+fn cache_dir() -> PathBuf {
+    let d = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
+        .join("view")
+        .join("cache");
+    std::fs::create_dir_all(&d).expect("cache dir");
+    d
+}
+
+fn scratch(tag: &str) -> PathBuf {
+    let d = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
+        .join("view")
+        .join(tag);
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).expect("scratch dir");
+    d
+}
+
+fn ok(o: &Output, what: &str) -> String {
+    let out = String::from_utf8_lossy(&o.stdout).into_owned();
+    assert!(
+        o.status.success(),
+        "{what}: {:?}\nstdout:\n{out}\nstderr:\n{}",
+        o.status,
+        String::from_utf8_lossy(&o.stderr)
+    );
+    out
+}
+
+fn png(p: &Path) -> image::RgbaImage {
+    image::open(p)
+        .unwrap_or_else(|e| panic!("{}: {e}", p.display()))
+        .to_rgba8()
+}
+
+/// Every technique through the swapchain, five frames each (the fifth reuses the first
+/// swapchain image: four images on lavapipe), validation on: the fifth frame read back from
+/// its swapchain image matches the offscreen capture's fifth frame.
+#[test]
+fn every_technique_through_the_swapchain_matches_its_offscreen_capture() {
+    let x = Xvfb::start();
+    let shots = scratch("all-view");
+    let caps = scratch("all-capture");
+    let size = "64x64";
+    let o = x.ashlar(&[
+        "--validation",
+        "view",
+        "--all",
+        "--size",
+        size,
+        "--frames",
+        "5",
+        "--exit",
+        "--screenshot",
+        shots.to_str().unwrap(),
+    ]);
+    let log = ok(&o, "view --all");
+    let o = x.ashlar(&[
+        "--validation",
+        "capture",
+        "--all",
+        "--size",
+        size,
+        "--frames",
+        "5",
+        "--out",
+        caps.to_str().unwrap(),
+    ]);
+    ok(&o, "capture --all");
+    let names: Vec<String> = log
+        .lines()
+        .filter_map(|l| l.strip_suffix(".png"))
+        .filter_map(|l| l.rsplit('/').next())
+        .map(str::to_string)
+        .collect();
+    let registered = renderer::techniques::registry().len();
+    assert_eq!(
+        names.len(),
+        registered,
+        "one screenshot per technique\n{log}"
+    );
+    let mut bad = Vec::new();
+    for name in &names {
+        let presented = png(&shots.join(format!("{name}.png")));
+        let offscreen = png(&caps.join(format!("{name}-0005.png")));
+        if let Err(e) = tests::compare(&offscreen, &presented) {
+            bad.push(format!("{name}: {}", e.message));
+        }
+    }
+    assert!(
+        bad.is_empty(),
+        "presented differs from offscreen:\n{}",
+        bad.join("\n")
+    );
+}
+
+/// A resize between frames: the swapchain is recreated at the new size, the technique is
+/// rebuilt on the new images, and the frames after it match offscreen frames of that size.
+#[test]
+fn resizing_the_window_recreates_the_swapchain() {
+    let x = Xvfb::start();
+    let dir = scratch("resize");
+    let shot = dir.join("after.png");
+    let o = x.ashlar(&[
+        "--validation",
+        "view",
+        "torus-lit",
+        "--size",
+        "96x96",
+        "--frames",
+        "8",
+        "--exit",
+        "--resize",
+        "3:120x72",
+        "--screenshot",
+        shot.to_str().unwrap(),
+    ]);
+    let log = ok(&o, "view with a resize");
+    assert!(log.contains("swapchain 96x96"), "{log}");
+    let recreated: Vec<&str> = log
+        .lines()
+        .filter(|l| l.starts_with("swapchain "))
+        .collect();
+    assert!(
+        recreated.iter().any(|l| l.contains("120x72")),
+        "no recreation at 120x72:\n{log}"
+    );
+    let presented = png(&shot);
+    assert_eq!(presented.dimensions(), (120, 72));
+    let cap = dir.join("cap.png");
+    let o = x.ashlar(&[
+        "capture",
+        "torus-lit",
+        "--size",
+        "120x72",
+        "--time",
+        &format!("{}", 7.0f32 / 60.0),
+        "-o",
+        cap.to_str().unwrap(),
+    ]);
+    ok(&o, "capture at the new size");
+    if let Err(e) = tests::compare(&png(&cap), &presented) {
+        panic!("after the resize: {}", e.message);
+    }
+}
+
+#[test]
+fn without_a_display_view_exits_1_naming_what_is_missing() {
+    let o = Command::new(env!("CARGO_BIN_EXE_ashlar"))
+        .args(["view", "torus-lit", "--frames", "1", "--exit"])
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
+        .env_remove("WAYLAND_SOCKET")
+        .output()
+        .expect("run ashlar");
+    assert_eq!(o.status.code(), Some(1), "{o:?}");
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(err.lines().count(), 1, "one line: {err}");
+    assert!(
+        err.contains("no display") && err.contains("DISPLAY") && err.contains("WAYLAND_DISPLAY"),
+        "{err}"
+    );
+    // bench --present says the same.
+    let o = Command::new(env!("CARGO_BIN_EXE_ashlar"))
+        .args(["bench", "torus-lit", "--present", "--frames", "1"])
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
+        .env_remove("WAYLAND_SOCKET")
+        .output()
+        .expect("run ashlar");
+    assert_eq!(o.status.code(), Some(1), "{o:?}");
+}
+
+#[test]
+fn bad_view_arguments_are_usage_errors_before_any_window() {
+    for args in [
+        &["view", "no-such-technique"][..],
+        &["view", "torus-lit", "--present-mode", "vsync"],
+        &["view", "torus-lit", "--frames", "0"],
+        &["view", "torus-lit", "--size", "0x10"],
+        &["view"],
+        &["view", "torus-lit", "--frames", "2", "--resize", "2:wide"],
+        &[
+            "view",
+            "torus-lit",
+            "--frames",
+            "2",
+            "--screenshot",
+            "/tmp/x.exr",
+        ],
+        &["bench", "torus-lit", "--present", "--present-mode", "vsync"],
+    ] {
+        let o = Command::new(env!("CARGO_BIN_EXE_ashlar"))
+            .args(args)
+            .env_remove("DISPLAY")
+            .env_remove("WAYLAND_DISPLAY")
+            .output()
+            .expect("run ashlar");
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {o:?}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+    }
+}
+
+/// `bench --present` runs the techniques offscreen and through the swapchain, alternating, and
+/// reports both (figures are the bench's business, not the test's: only that both exist).
+#[test]
+fn bench_present_reports_presented_and_offscreen_fps() {
+    let x = Xvfb::start();
+    let dir = scratch("bench");
+    let json = dir.join("present.json");
+    let o = x.ashlar(&[
+        "--validation",
+        "bench",
+        "torus-lit",
+        "vkmark-clear",
+        "--present",
+        "--present-mode",
+        "immediate",
+        "--size",
+        "64x64",
+        "--frames",
+        "4",
+        "--warmup",
+        "1",
+        "--repeat",
+        "2",
+        "--json",
+        json.to_str().unwrap(),
+    ]);
+    let table = ok(&o, "bench --present");
+    assert!(table.contains("presented/s"), "{table}");
+    let doc: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(&json).expect("json")).expect("valid json");
+    assert_eq!(doc["schema"], "ashlar-bench-present");
+    let results = doc["results"].as_array().expect("results");
+    assert_eq!(results.len(), 2);
+    for r in results {
+        for k in ["offscreen_fps", "presented_fps"] {
+            assert!(r[k].as_f64().is_some_and(|f| f > 0.0), "{k}: {r}");
+        }
+        assert_eq!(r["presented_runs_fps"].as_array().map(Vec::len), Some(2));
+        assert_eq!(r["presented_width"], 64);
+    }
+}
