@@ -280,23 +280,20 @@ pub struct Frame<'a> {
 /// applies it renders exactly what it rendered before.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Interaction {
-    /// 9.8's `mv` = rotateZ(−rot.z) · rotateY(rot.y) · rotateX(rot.x), applied before the
-    /// technique's own model transform (see [`crate::scene::MouseRotation::matrix`]).
+    /// 9.8's rotation, rotateZ(−rot.z) · rotateY(rot.y) · rotateX(rot.x) (see
+    /// [`crate::scene::MouseRotation::matrix`]): it turns the scene about the world origin,
+    /// between the camera and the model transforms (mv = view · rotation · model).
     pub rotation: glam::Mat4,
     /// Mouse-wheel notches, positive away from the scene.
     pub zoom_steps: f32,
-    /// Set when a technique applied the interaction this frame (the viewer says when dragging
-    /// does nothing: 2D techniques, image processing).
+    /// Set when a technique applied the interaction (the viewer says when dragging does
+    /// nothing: 2D techniques, image processing, views fixed at set-up).
     pub(crate) used: std::cell::Cell<bool>,
 }
 
 impl Default for Interaction {
     fn default() -> Self {
-        Interaction {
-            rotation: glam::Mat4::IDENTITY,
-            zoom_steps: 0.0,
-            used: std::cell::Cell::new(false),
-        }
+        Interaction::new(glam::Mat4::IDENTITY, 0.0)
     }
 }
 
@@ -314,34 +311,31 @@ impl Interaction {
         self.rotation == glam::Mat4::IDENTITY && self.zoom_steps == 0.0
     }
 
-    /// The object's model matrix with the drag rotation before it (9.8: mv = getRotation()).
-    pub fn model(&self, model: glam::Mat4) -> glam::Mat4 {
-        self.used.set(true);
-        if self.is_identity() {
-            model
-        } else {
-            self.rotation * model
-        }
-    }
-
     /// The camera moved along its line of sight by the wheel: 9.9 moves the eye (5,5,5) by
     /// 0.5·(1,1,1) a notch, i.e. 0.5·√3 along the view direction; that step is kept for any
     /// camera, and the eye stops at twice the near plane from the centre.
-    pub fn camera(&self, camera: crate::scene::Camera) -> crate::scene::Camera {
+    pub fn camera(&self, camera: &crate::scene::Camera) -> crate::scene::Camera {
         self.used.set(true);
-        if self.zoom_steps == 0.0 {
-            return camera;
-        }
         let offset = camera.eye - camera.center;
         let d = offset.length();
-        if d == 0.0 {
-            return camera;
+        if self.zoom_steps == 0.0 || d == 0.0 {
+            return *camera;
         }
-        let step = 0.5 * 3f32.sqrt();
-        let new_d = (d + step * self.zoom_steps).max(2.0 * camera.near);
+        let new_d = (d + 0.5 * 3f32.sqrt() * self.zoom_steps).max(2.0 * camera.near);
         crate::scene::Camera {
             eye: camera.center + offset * (new_d / d),
-            ..camera
+            ..*camera
+        }
+    }
+
+    /// The view matrix of `camera` zoomed, then the scene turned by the rotation:
+    /// `camera(c).view() · rotation`. Exactly `camera.view()` offscreen.
+    pub fn view(&self, camera: &crate::scene::Camera) -> glam::Mat4 {
+        self.used.set(true);
+        if self.is_identity() {
+            camera.view()
+        } else {
+            self.camera(camera).view() * self.rotation
         }
     }
 }
@@ -390,14 +384,15 @@ impl Frame<'_> {
         self.tracker
     }
 
-    /// `model` turned by the viewer's drag rotation ([`Interaction::model`]; unchanged offscreen).
-    pub fn model(&self, model: glam::Mat4) -> glam::Mat4 {
-        self.interaction.model(model)
+    /// The view matrix of `camera` with the viewer's mouse applied ([`Interaction::view`]):
+    /// techniques call this where they would call `camera.view()` while recording a frame.
+    pub fn view(&self, camera: &crate::scene::Camera) -> glam::Mat4 {
+        self.interaction.view(camera)
     }
 
-    /// `camera` moved by the viewer's wheel ([`Interaction::camera`]; unchanged offscreen).
-    pub fn camera(&self, camera: crate::scene::Camera) -> crate::scene::Camera {
-        self.interaction.camera(camera)
+    /// The viewer's mouse, for techniques that build their matrices elsewhere.
+    pub fn interaction(&self) -> &Interaction {
+        self.interaction
     }
 }
 
@@ -543,5 +538,43 @@ mod tests {
             Feature::TransformFeedback.name(),
             "VK_EXT_transform_feedback"
         );
+    }
+
+    #[test]
+    fn the_wheel_moves_the_eye_as_9_9_does() {
+        use crate::scene::Camera;
+        let knot = Camera::book(5.0, 0.5, 20.0);
+        // One notch away: eye (5,5,5) + 0.5 (1,1,1).
+        let out = Interaction::new(glam::Mat4::IDENTITY, 1.0).camera(&knot);
+        assert!(
+            (out.eye - glam::Vec3::splat(5.5)).length() < 1e-5,
+            "{}",
+            out.eye
+        );
+        let back = Interaction::new(glam::Mat4::IDENTITY, -2.0).camera(&knot);
+        assert!((back.eye - glam::Vec3::splat(4.0)).length() < 1e-5);
+        // Never through the centre: it stops at twice the near plane.
+        let close = Interaction::new(glam::Mat4::IDENTITY, -100.0).camera(&knot);
+        assert!(((close.eye - close.center).length() - 1.0).abs() < 1e-5);
+        assert_eq!(close.center, knot.center);
+    }
+
+    #[test]
+    fn the_identity_changes_no_bit_and_a_drag_turns_the_scene_under_the_camera() {
+        use crate::scene::{Camera, MouseRotation};
+        let c = Camera::book(3.0, 0.5, 15.0);
+        let none = Interaction::default();
+        assert!(none.is_identity());
+        assert_eq!(none.view(&c), c.view());
+        assert!(none.used.get());
+        let mut m = MouseRotation::default();
+        m.press(0.0, 0.0);
+        m.drag(20.0, -10.0);
+        let i = Interaction::new(m.matrix(), 0.0);
+        let v = i.view(&c);
+        assert!(v.abs_diff_eq(c.view() * m.matrix(), 1e-6));
+        // The world origin (what the camera looks at) stays where it was.
+        let o = v.transform_point3(glam::Vec3::ZERO);
+        assert!(o.abs_diff_eq(c.view().transform_point3(glam::Vec3::ZERO), 1e-5));
     }
 }

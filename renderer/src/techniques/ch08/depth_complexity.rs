@@ -134,7 +134,7 @@ impl Technique for DepthComplexity {
         self.count_pass.begin(frame.cmd, &self.count_fb);
         self.count.bind(frame.cmd, &[]);
         let camera = complexity_camera();
-        let vp = camera.projection_vulkan(self.aspect) * camera.view();
+        let vp = camera.projection_vulkan(self.aspect) * frame.view(&camera);
         // SAFETY: inside the render pass; the buffers live as long as self.
         unsafe {
             d.cmd_bind_vertex_buffers(frame.cmd, 0, &[self.vertices.raw()], &[0]);

@@ -506,7 +506,7 @@ impl Technique for HzbCulling {
         let slot = frame.slot;
         let camera = hzb_camera();
         let aspect = self.extent.width as f32 / self.extent.height.max(1) as f32;
-        let view = camera.view();
+        let view = frame.view(&camera);
         let vp = camera.projection_vulkan(aspect) * view;
         if !self.assumed {
             // Uploaded at creation: their upload made them visible to every reader.

@@ -275,7 +275,7 @@ impl Technique for OcclusionQuery {
         let d = frame.ctx.device();
         let cmd = frame.cmd;
         let camera = query_camera();
-        let vp = camera.projection_vulkan(self.aspect) * camera.view();
+        let vp = camera.projection_vulkan(self.aspect) * frame.view(&camera);
         let n = QUERY_GRID * QUERY_GRID;
         let models: Vec<Mat4> = (0..n).map(|i| query_object_model(i, frame.time)).collect();
         let boxes: Vec<Aabb> = models
@@ -299,7 +299,7 @@ impl Technique for OcclusionQuery {
                 cmd,
                 &Transform {
                     mvp: vp * model,
-                    mv: camera.view() * model,
+                    mv: frame.view(&camera) * model,
                 },
             )
         };

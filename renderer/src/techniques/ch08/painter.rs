@@ -274,7 +274,7 @@ impl Technique for Painter {
             let half = (camera.fovy_degrees.to_radians() * 0.5).tan() / aspect;
             camera.fovy_degrees = (2.0 * half.atan()).to_degrees();
         }
-        let mv = camera.view() * painter_model(frame.time);
+        let mv = frame.view(&camera) * painter_model(frame.time);
         let transform = Transform {
             mvp: camera.projection_vulkan(aspect) * mv,
             mv,

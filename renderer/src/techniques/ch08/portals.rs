@@ -296,7 +296,7 @@ impl Technique for Portals {
         let draw = self.rooms_to_draw(frame.time);
         self.pass.begin(frame, "shade")?;
         let camera = portal_camera(frame.time);
-        let (view, proj) = (camera.view(), camera.projection_vulkan(self.aspect));
+        let (view, proj) = (frame.view(&camera), camera.projection_vulkan(self.aspect));
         let d = frame.ctx.device();
         let cmd = frame.cmd;
         self.pipeline.bind(cmd, &[self.room_set]);

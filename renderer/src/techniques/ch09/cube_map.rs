@@ -185,7 +185,7 @@ impl Technique for CubeMap {
         self.box_mesh.draw(d, frame.cmd);
         if let Some((pipeline, sets, mesh)) = &self.mirror {
             let model = model_at(frame.time);
-            let mvp = self.camera.projection_vulkan(self.aspect) * self.camera.view() * model;
+            let mvp = self.camera.projection_vulkan(self.aspect) * frame.view(&self.camera) * model;
             pipeline.bind(frame.cmd, &sets.sets);
             pipeline.push(frame.cmd, &Transform { mvp, mv: model })?;
             mesh.bind(d, frame.cmd);

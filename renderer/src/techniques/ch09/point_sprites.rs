@@ -183,7 +183,7 @@ fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
 impl Technique for PointSprites {
     fn record(&mut self, frame: &mut Frame) -> Result<()> {
         let camera = sprite_camera();
-        let mv = camera.view() * sprite_model(frame.time);
+        let mv = frame.view(&camera) * sprite_model(frame.time);
         let indices = self.indices.get(frame.slot).ok_or_else(|| {
             Error::Parameter(format!(
                 "point-sprites: no index buffer for slot {}",

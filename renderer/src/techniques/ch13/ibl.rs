@@ -198,7 +198,7 @@ impl Technique for Ibl {
         let fb = s.framebuffers.get(frame.slot).ok_or_else(|| {
             Error::Parameter(format!("ibl: no framebuffer for slot {}", frame.slot))
         })?;
-        let view = s.camera.view();
+        let view = frame.view(&s.camera);
         let proj = s.camera.projection_vulkan(s.aspect);
         let mv = view * (s.model)(frame.time);
         let transform = crate::techniques::kit::Transform { mvp: proj * mv, mv };

@@ -6,7 +6,7 @@
 use super::tessellation::{control_layout, create, level, Tess, TESS_FEATURES};
 use crate::error::Result;
 use crate::scene::Camera;
-use crate::technique::{Msaa, Setup, Technique, TechniqueInfo};
+use crate::technique::{Interaction, Msaa, Setup, Technique, TechniqueInfo};
 use crate::techniques::kit::model_at;
 use crate::vk::{Buffer, Context, GraphicsPipelineDesc};
 use ash::vk;
@@ -42,8 +42,13 @@ pub fn bezier_camera() -> Camera {
 
 /// The mvp of `bezier-patch` at `time` for an aspect ratio.
 pub fn bezier_mvp(aspect: f32, time: f32) -> Mat4 {
+    bezier_mvp_in(aspect, time, &Interaction::default())
+}
+
+/// [`bezier_mvp`] with the viewer's mouse.
+fn bezier_mvp_in(aspect: f32, time: f32, mouse: &Interaction) -> Mat4 {
     let camera = bezier_camera();
-    camera.projection_vulkan(aspect) * camera.view() * model_at(0.3 * time)
+    camera.projection_vulkan(aspect) * mouse.view(&camera) * model_at(0.3 * time)
 }
 
 fn create_bezier(setup: &Setup) -> Result<Box<dyn Technique>> {
@@ -57,7 +62,7 @@ fn create_bezier(setup: &Setup) -> Result<Box<dyn Technique>> {
         &BEZIER_CONTROL,
         Vec4::splat(p.f32("outer")),
         Vec4::new(p.f32("inner"), p.f32("inner"), 0.0, 0.0),
-        Box::new(move |t| bezier_mvp(aspect, t)),
+        Box::new(move |t, mouse| bezier_mvp_in(aspect, t, mouse)),
     )?))
 }
 

@@ -12,7 +12,7 @@
 //! the CPU, against which a test checks the pixels each sprite covers.
 use super::DepthPass;
 use crate::error::Result;
-use crate::technique::{Frame, Msaa, Setup, Technique, TechniqueInfo};
+use crate::technique::{Frame, Interaction, Msaa, Setup, Technique, TechniqueInfo};
 use crate::techniques::kit::{knot_camera, model_at};
 use crate::vk::{Buffer, Feature, GraphicsPipelineDesc, Image, Pipeline, VertexLayout};
 use ash::vk;
@@ -71,8 +71,13 @@ pub(super) fn quad(c: Vec4, first: Vec3, second: Vec3) -> [Vec4; 6] {
 /// The mvp of both techniques at `time`: the knot's camera (eye (5,5,5), 60°), the object
 /// turning as every mesh technique's.
 pub fn sprite_mvp(aspect: f32, time: f32) -> Mat4 {
+    sprite_mvp_in(aspect, time, &Interaction::default())
+}
+
+/// [`sprite_mvp`] with the viewer's mouse.
+fn sprite_mvp_in(aspect: f32, time: f32, mouse: &Interaction) -> Mat4 {
     let camera = knot_camera();
-    camera.projection_vulkan(aspect) * camera.view() * model_at(time)
+    camera.projection_vulkan(aspect) * mouse.view(&camera) * model_at(time)
 }
 
 pub(super) struct Sprite {
@@ -125,7 +130,7 @@ impl Technique for Sprite {
         self.pass.begin(frame, "sprites")?;
         self.pipeline.bind(frame.cmd, &[]);
         let push = Sprites {
-            mvp: sprite_mvp(self.aspect, frame.time),
+            mvp: sprite_mvp_in(self.aspect, frame.time, frame.interaction()),
             a: self.vectors.0,
             b: self.vectors.1,
         };

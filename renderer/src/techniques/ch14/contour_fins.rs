@@ -13,7 +13,9 @@
 use super::DepthPass;
 use crate::error::{Error, Result};
 use crate::mesh::Mesh;
-use crate::technique::{Frame, Msaa, ParamKind, ParamSpec, Setup, Technique, TechniqueInfo};
+use crate::technique::{
+    Frame, Interaction, Msaa, ParamKind, ParamSpec, Setup, Technique, TechniqueInfo,
+};
 use crate::techniques::kit::{book_torus, mesh_or_obj, model_at, torus_camera, MESH_PARAMS};
 use crate::vk::{Buffer, Context, Feature, GraphicsPipelineDesc, Image, Pipeline, VertexLayout};
 use ash::vk;
@@ -120,7 +122,12 @@ pub fn contour_points_of(mesh: &Mesh, mv: Mat4, fin_size: f32) -> Vec<(FinRecord
 /// The technique's eye-space transform at `time`: the torus camera's view times the turning
 /// model.
 pub fn fins_mv(time: f32) -> Mat4 {
-    torus_camera().view() * model_at(time)
+    fins_mv_in(time, &Interaction::default())
+}
+
+/// [`fins_mv`] with the viewer's mouse.
+fn fins_mv_in(time: f32, mouse: &Interaction) -> Mat4 {
+    mouse.view(&torus_camera()) * model_at(time)
 }
 
 /// The pipeline of the contour rule: fins.vert, then `geom`, then `frag` (drawing, with a
@@ -248,7 +255,7 @@ impl Technique for ContourFins {
         self.pass.begin(frame, "fins")?;
         self.pipeline.bind(frame.cmd, &[]);
         let push = Fins {
-            mv: fins_mv(frame.time),
+            mv: fins_mv_in(frame.time, frame.interaction()),
             proj: torus_camera().projection_vulkan(self.aspect),
         };
         self.pipeline.push(frame.cmd, &push)?;

@@ -141,7 +141,7 @@ impl Technique for Mrt {
         self.scene_pass.begin(frame.cmd, &self.scene_fb);
         // Farther than the torus's own camera (9.8): each target is half the output wide.
         let camera = knot_camera();
-        let mv = camera.view() * model_at(frame.time);
+        let mv = frame.view(&camera) * model_at(frame.time);
         let transform = Transform {
             mvp: camera.projection_vulkan(self.aspect) * mv,
             mv,

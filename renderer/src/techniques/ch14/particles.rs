@@ -19,7 +19,9 @@
 //! a barrier between each. [`simulate_gpu`] runs the steps alone and reads the state back
 //! (with the transform-feedback stream query of the last step) for the CPU check.
 use crate::error::{Error, Result};
-use crate::technique::{Frame, Msaa, ParamKind, ParamSpec, Setup, Technique, TechniqueInfo};
+use crate::technique::{
+    Frame, Interaction, Msaa, ParamKind, ParamSpec, Setup, Technique, TechniqueInfo,
+};
 use crate::techniques::kit::{model_at, torus_camera};
 use crate::vk::pipeline::DescriptorSets;
 use crate::vk::sync::Access;
@@ -241,14 +243,20 @@ impl State {
     }
 }
 
-fn particle_mvp(aspect: f32, time: f32) -> Mat4 {
+fn particle_mvp(aspect: f32, time: f32, mouse: &Interaction) -> Mat4 {
     let camera = torus_camera();
-    camera.projection_vulkan(aspect) * camera.view() * model_at(0.2 * time)
+    camera.projection_vulkan(aspect) * mouse.view(&camera) * model_at(0.2 * time)
 }
 
-pub(super) fn push(aspect: f32, time: f32, boxsize: f32, corner_fix: bool) -> Push {
+pub(super) fn push(
+    aspect: f32,
+    time: f32,
+    boxsize: f32,
+    corner_fix: bool,
+    mouse: &Interaction,
+) -> Push {
     Push {
-        mvp: particle_mvp(aspect, time),
+        mvp: particle_mvp(aspect, time, mouse),
         boxsize: Vec4::new(boxsize, boxsize, boxsize, 0.0),
         dt: PARTICLE_DT,
         corner_fix: i32::from(corner_fix),
@@ -383,7 +391,13 @@ impl Technique for ParticlesXfb {
         if self.state.steps == u32::MAX || target < self.state.steps {
             self.state.reset(frame)?;
         }
-        let p = push(self.aspect, frame.time, self.boxsize, self.corner_fix);
+        let p = push(
+            self.aspect,
+            frame.time,
+            self.boxsize,
+            self.corner_fix,
+            frame.interaction(),
+        );
         // Catch up to one step short of the target; the draw does the last one.
         if self.state.steps + 1 < target {
             frame.begin(self.state.step_pass(
@@ -508,7 +522,7 @@ pub fn simulate_gpu(
         ParticleKind::Compute => vk::BufferUsageFlags::STORAGE_BUFFER,
     };
     let mut state = State::new(ctx, name, usage, true)?;
-    let p = push(1.0, 0.0, boxsize, corner_fix);
+    let p = push(1.0, 0.0, boxsize, corner_fix, &Interaction::default());
     let d = ctx.device();
     let mut query = None;
     match kind {

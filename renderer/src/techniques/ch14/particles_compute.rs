@@ -65,7 +65,13 @@ impl Technique for ParticlesCompute {
         if self.state.steps == u32::MAX || target < self.state.steps {
             self.state.reset(frame)?;
         }
-        let p = push(self.aspect, frame.time, self.boxsize, self.corner_fix);
+        let p = push(
+            self.aspect,
+            frame.time,
+            self.boxsize,
+            self.corner_fix,
+            frame.interaction(),
+        );
         if self.state.steps < target {
             frame.begin(self.state.step_pass(
                 "simulate",

@@ -12,7 +12,9 @@
 use super::DepthPass;
 use crate::error::{Error, Result};
 use crate::raster::tessellator::Spacing;
-use crate::technique::{Frame, Msaa, ParamKind, ParamSpec, Setup, Technique, TechniqueInfo};
+use crate::technique::{
+    Frame, Interaction, Msaa, ParamKind, ParamSpec, Setup, Technique, TechniqueInfo,
+};
 use crate::vk::{Buffer, Feature, GraphicsPipelineDesc, Image, Pipeline, VertexLayout};
 use ash::vk;
 use glam::{Mat4, Vec4};
@@ -38,6 +40,9 @@ fn triangle_tese(spacing: Spacing) -> &'static str {
     }
 }
 
+/// The clip transform at a time, with the viewer's mouse.
+type MvpAt = Box<dyn Fn(f32, &Interaction) -> Mat4>;
+
 pub(super) struct Tessellated {
     pass: DepthPass,
     pipeline: Pipeline,
@@ -46,7 +51,7 @@ pub(super) struct Tessellated {
     outer: Vec4,
     inner: Vec4,
     /// The clip-space transform at `time`.
-    mvp: Box<dyn Fn(f32) -> Mat4>,
+    mvp: MvpAt,
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -58,7 +63,7 @@ pub(super) fn create(
     control: &[[f32; 3]],
     outer: Vec4,
     inner: Vec4,
-    mvp: Box<dyn Fn(f32) -> Mat4>,
+    mvp: MvpAt,
 ) -> Result<Tessellated> {
     let pass = DepthPass::new(setup, name, [0.08, 0.09, 0.12, 1.0])?;
     let pipeline = Pipeline::graphics(
@@ -94,7 +99,7 @@ impl Technique for Tessellated {
         self.pass.begin(frame, "tessellate")?;
         self.pipeline.bind(frame.cmd, &[]);
         let push = Tess {
-            mvp: (self.mvp)(frame.time),
+            mvp: (self.mvp)(frame.time, frame.interaction()),
             outer: self.outer,
             inner: self.inner,
         };
@@ -132,7 +137,7 @@ fn create_triangle(setup: &Setup) -> Result<Box<dyn Technique>> {
         &TESS_TRIANGLE,
         outer,
         inner,
-        Box::new(|_| Mat4::IDENTITY),
+        Box::new(|_, _| Mat4::IDENTITY),
     )?))
 }
 

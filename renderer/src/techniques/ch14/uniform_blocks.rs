@@ -138,7 +138,7 @@ impl Technique for UniformBlocks {
         let half = (self.extent.width / 2).max(1);
         // The knot's camera of 9.9 moved back (eye (9,9,9)): each half is half as wide.
         let camera = Camera::book(9.0, 1.0, 40.0);
-        let mv = camera.view() * model_at(frame.time);
+        let mv = frame.view(&camera) * model_at(frame.time);
         let aspect = half as f32 / self.extent.height as f32;
         let transform = Transform {
             mvp: camera.projection_vulkan(aspect) * mv,

@@ -176,7 +176,7 @@ impl Technique for BumpMapping {
         }
         self.pass.begin(frame, "shade")?;
         let d = frame.ctx.device();
-        let mv = self.camera.view() * model_at(frame.time);
+        let mv = frame.view(&self.camera) * model_at(frame.time);
         let mvp = self.camera.projection_vulkan(self.aspect) * mv;
         self.pipeline.bind(frame.cmd, &self.sets.sets);
         self.pipeline.push(frame.cmd, &Transform { mvp, mv })?;

@@ -937,7 +937,9 @@ impl Deferred {
     /// The geometry pass's draws: the knot (material 0) and the ground (material 1).
     fn draw_scene(&self, frame: &Frame) -> Result<()> {
         let d = frame.ctx.device();
-        let view = self.camera.view();
+        // The lights stay where set-up put them in eye space: the viewer's drag turns the
+        // scene under them.
+        let view = frame.view(&self.camera);
         let proj = self.camera.projection_vulkan(self.aspect);
         self.geometry.bind(frame.cmd, &[]);
         // SAFETY: inside the geometry (sub)pass; the buffers live as long as self.

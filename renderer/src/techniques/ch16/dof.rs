@@ -184,7 +184,7 @@ impl Technique for Dof {
         g.record(
             frame,
             &self.objects,
-            self.camera.view(),
+            frame.view(&self.camera),
             self.camera.projection_vulkan(self.aspect),
         )?;
         self.scene

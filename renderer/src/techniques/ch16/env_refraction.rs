@@ -148,7 +148,7 @@ impl Technique for EnvRefraction {
         }
         self.pass.begin(frame, "shade")?;
         let d = frame.ctx.device();
-        let view = self.camera.view();
+        let view = frame.view(&self.camera);
         let proj = self.camera.projection_vulkan(self.aspect);
         self.sky.draw(frame, &self.camera, self.aspect)?;
         let model = model_at(frame.time);

@@ -146,7 +146,7 @@ impl Technique for Fur {
         }
         self.pass.begin(frame, "shells")?;
         let d = frame.ctx.device();
-        let mv = self.camera.view() * Mat4::from_rotation_z(0.3 * frame.time);
+        let mv = frame.view(&self.camera) * Mat4::from_rotation_z(0.3 * frame.time);
         let mvp = self.camera.projection_vulkan(self.aspect) * mv;
         self.pipeline.bind(frame.cmd, &self.sets.sets);
         self.pipeline.push(frame.cmd, &Transform { mvp, mv })?;

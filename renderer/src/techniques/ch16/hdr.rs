@@ -350,7 +350,7 @@ impl Technique for Hdr {
             .0
             .bind(frame.cmd, &self.scene_pipeline.1.sets);
         for (i, (mesh, model)) in self.objects.iter().enumerate() {
-            let mv = self.camera.view() * model(frame.time);
+            let mv = frame.view(&self.camera) * model(frame.time);
             let mvp = self.camera.projection_vulkan(self.aspect) * mv;
             self.scene_pipeline
                 .0

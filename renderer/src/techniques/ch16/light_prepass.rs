@@ -261,7 +261,9 @@ impl LightPrepass {
     /// The scene's two draws with `pipeline` (bound): firstInstance is the material index.
     fn draw_scene(&self, frame: &Frame, pipeline: &Pipeline) -> Result<()> {
         let d = frame.ctx.device();
-        let view = self.camera.view();
+        // The lights stay where set-up put them in eye space: the viewer's drag turns the
+        // scene under them.
+        let view = frame.view(&self.camera);
         let proj = self.camera.projection_vulkan(self.aspect);
         for (i, (mesh, model)) in self
             .meshes

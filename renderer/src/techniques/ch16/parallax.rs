@@ -250,7 +250,7 @@ impl Technique for Parallax {
                 .image(&self.cone_image, Access::FragmentShaderRead),
         )?;
         let d = frame.ctx.device();
-        let mv = self.camera.view() * Mat4::from_rotation_z(0.3 * frame.time);
+        let mv = frame.view(&self.camera) * Mat4::from_rotation_z(0.3 * frame.time);
         let mvp = self.camera.projection_vulkan(self.aspect) * mv;
         self.pipeline.bind(frame.cmd, &self.sets.sets);
         self.pipeline.push(frame.cmd, &Transform { mvp, mv })?;

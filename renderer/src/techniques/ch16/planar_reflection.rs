@@ -426,8 +426,11 @@ impl PlanarReflection {
         Ok(())
     }
 
-    fn reflected_view(&self) -> Mat4 {
-        self.camera.view() * reflection(DVec3::Z, f64::from(MIRROR.1)).as_mat4()
+    /// The camera's view (with the viewer's mouse) through the mirror: the mirror turns with
+    /// the scene, so the reflection about it is view · R · Refl · R⁻¹ applied to the turned
+    /// scene, i.e. view · Refl.
+    fn reflected_view(&self, view: Mat4) -> Mat4 {
+        view * reflection(DVec3::Z, f64::from(MIRROR.1)).as_mat4()
     }
 
     fn draw_mirror(&self, frame: &Frame, pipeline: &Pipeline) -> Result<()> {
@@ -436,11 +439,12 @@ impl PlanarReflection {
         let bias =
             Mat4::from_translation(Vec3::new(0.5, 0.5, 0.5)) * Mat4::from_scale(Vec3::splat(0.5));
         // The book's mirrorMat: T(0.5) S(0.5) Proj MV of the reflected camera.
-        let mirror_mat = bias * proj * self.reflected_view();
+        let view = frame.view(&self.camera);
+        let mirror_mat = bias * proj * self.reflected_view(view);
         pipeline.push(
             frame.cmd,
             &Transform {
-                mvp: proj * self.camera.view(),
+                mvp: proj * view,
                 mv: mirror_mat,
             },
         )?;
@@ -453,7 +457,7 @@ impl PlanarReflection {
 impl Technique for PlanarReflection {
     fn record(&mut self, frame: &mut Frame) -> Result<()> {
         let d = frame.ctx.device();
-        let view = self.camera.view();
+        let view = frame.view(&self.camera);
         let proj = self.camera.projection_vulkan(self.aspect);
         let mut tint = MIRROR_TINT;
         tint[4] = frame.time;
@@ -471,7 +475,7 @@ impl Technique for PlanarReflection {
                 .begin(Pass::new("reflection").render_pass(&rip.pass, &[&rip.image, &rip.depth]))?;
             rip.pass.begin(frame.cmd, &rip.fb);
             p.bind(frame.cmd, &self.sets[1].sets);
-            self.draw_objects(frame, p, self.reflected_view())?;
+            self.draw_objects(frame, p, self.reflected_view(view))?;
             rip.pass.end(frame.cmd);
             frame.end_pass();
         }
@@ -494,7 +498,7 @@ impl Technique for PlanarReflection {
             mark.bind(frame.cmd, &self.sets[2].sets[..1]);
             self.draw_mirror(frame, mark)?;
             reflected.bind(frame.cmd, &self.sets[1].sets);
-            self.draw_objects(frame, reflected, self.reflected_view())?;
+            self.draw_objects(frame, reflected, self.reflected_view(view))?;
         }
         // 3. The camera restored: the mirror (tinted, or the rippled reflection), the floor
         // around it, the scene.

@@ -287,7 +287,7 @@ impl Technique for SoftParticles {
         let vb = self.slots.get(slot).ok_or_else(missing)?;
         vb.write(0, bytemuck::cast_slice(&self.vertices(frame.time)))?;
         let d = frame.ctx.device();
-        let view = self.camera.view();
+        let view = frame.view(&self.camera);
         let proj = self.camera.projection_vulkan(self.aspect);
         self.passes.begin_scene(frame)?;
         self.scene.0.bind(frame.cmd, &self.scene.1.sets);

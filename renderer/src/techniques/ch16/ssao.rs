@@ -192,7 +192,7 @@ impl Technique for Ssao {
         g.record(
             frame,
             &self.objects,
-            self.camera.view(),
+            frame.view(&self.camera),
             self.camera.projection_vulkan(self.aspect),
         )?;
         self.ao.record::<u32>(frame, "ao", &[&g.depth], &[], None)?;

@@ -203,7 +203,7 @@ impl Technique for Water {
         }
         self.pass.begin(frame, "shade")?;
         let d = frame.ctx.device();
-        let view = self.camera.view();
+        let view = frame.view(&self.camera);
         let proj = self.camera.projection_vulkan(self.aspect);
         self.sky.draw(frame, &self.camera, self.aspect)?;
         self.water.0.bind(frame.cmd, &self.water.1.sets);

@@ -19,7 +19,9 @@
 //! the frame at t = 0 shows the particles falling rather than all at the origin) (catching up with one dispatch a step, a barrier between
 //! them), so any frame is deterministic; an earlier time than the last frame's starts over.
 use crate::error::{Error, Result};
-use crate::technique::{Frame, Msaa, ParamKind, ParamSpec, Setup, Technique, TechniqueInfo};
+use crate::technique::{
+    Frame, Interaction, Msaa, ParamKind, ParamSpec, Setup, Technique, TechniqueInfo,
+};
 use crate::techniques::kit::compute::{check_local, groups};
 use crate::techniques::kit::{model_at, torus_camera, DepthPass};
 use crate::vk::pipeline::DescriptorSets;
@@ -128,9 +130,14 @@ pub fn interop_steps_at(t: f32, start: f32, speed: f32) -> Result<u32> {
 /// The draw's model-view-projection at `time`: the ch. 14 camera, the box turning slowly,
 /// scaled ×2 so that the 1.4-unit box fills the view.
 pub fn interop_mvp(aspect: f32, time: f32) -> Mat4 {
+    interop_mvp_in(aspect, time, &Interaction::default())
+}
+
+/// [`interop_mvp`] with the viewer's mouse.
+fn interop_mvp_in(aspect: f32, time: f32, mouse: &Interaction) -> Mat4 {
     let camera = torus_camera();
     camera.projection_vulkan(aspect)
-        * camera.view()
+        * mouse.view(&camera)
         * model_at(0.2 * time)
         * Mat4::from_scale(Vec3::splat(2.0))
 }
@@ -333,8 +340,10 @@ impl Technique for ParticlesInterop {
             Pass::new("draw").buffer(&self.sim.pos, Access::VertexBufferRead),
         )?;
         self.draw.bind(frame.cmd, &[]);
-        self.draw
-            .push(frame.cmd, &interop_mvp(self.aspect, frame.time))?;
+        self.draw.push(
+            frame.cmd,
+            &interop_mvp_in(self.aspect, frame.time, frame.interaction()),
+        )?;
         // SAFETY: inside the render pass; the buffer lives as long as self.
         unsafe {
             let d = frame.ctx.device();

@@ -85,7 +85,7 @@ impl Outlines {
 
 impl Technique for Outlines {
     fn record(&mut self, frame: &mut Frame) -> Result<()> {
-        let mv = self.camera.view() * model_at(frame.time);
+        let mv = frame.view(&self.camera) * model_at(frame.time);
         let proj = self.camera.projection_vulkan(self.aspect);
         match &self.method {
             Method::Screen(s) => {

@@ -447,9 +447,9 @@ impl MeshScene {
             .ok_or_else(|| Error::Parameter(format!("{}: no uniform for slot {slot}", self.name)))
     }
 
-    /// Model-view and model-view-projection at `time`.
-    pub fn transform(&self, time: f32) -> Transform {
-        let mv = self.camera.view() * (self.model)(time);
+    /// Model-view and model-view-projection of `frame` (its time, the viewer's mouse).
+    pub fn transform(&self, frame: &Frame) -> Transform {
+        let mv = frame.view(&self.camera) * (self.model)(frame.time);
         Transform {
             mvp: self.camera.projection_vulkan(self.aspect) * mv,
             mv,
@@ -482,7 +482,7 @@ impl MeshScene {
                 ))
             })?
         };
-        let transform = self.transform(frame.time);
+        let transform = self.transform(frame);
         self.pipeline.bind(frame.cmd, &[set]);
         self.pipeline.push(frame.cmd, &transform)?;
         // SAFETY: buffers alive as long as self; inside the render pass.
