@@ -1,8 +1,10 @@
-//! `ashlar view` and `bench --present` in a real window, on an X server of their own (Xvfb,
-//! which tools/setup-debian.sh installs): frames read back from the swapchain images match the
-//! offscreen captures of the same frames, a resize recreates the swapchain, every run is
-//! validation-clean (synchronization and WSI included), and without a display the viewer
-//! exits 1 saying what is missing.
+//! `ashlar view` and `bench --present` in a real window, on a display server of their own: an
+//! X server (Xvfb) and a Wayland compositor (weston's headless backend), both installed by
+//! tools/setup-debian.sh. Frames read back from the swapchain images match the offscreen
+//! captures of the same frames, a resize recreates the swapchain (on Wayland the swapchain's
+//! extent is the application's choice, on X11 the surface's), every run is validation-clean
+//! (synchronization and WSI included), and without a display the viewer exits 1 saying what
+//! is missing.
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Output, Stdio};
 use std::time::{Duration, Instant};
@@ -66,10 +68,98 @@ impl Xvfb {
     }
 }
 
+/// A headless weston (Wayland) with a runtime directory of its own, killed on drop.
+struct Weston {
+    child: Child,
+    runtime: PathBuf,
+    socket: String,
+}
+
+impl Weston {
+    fn start() -> Weston {
+        // Short: the socket's path must fit a sockaddr_un (108 bytes).
+        let runtime = std::env::temp_dir().join(format!("ashlar-weston-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&runtime);
+        std::fs::create_dir_all(&runtime).expect("weston runtime dir");
+        // The compositor requires its runtime directory private.
+        use std::os::unix::fs::PermissionsExt;
+        std::fs::set_permissions(&runtime, std::fs::Permissions::from_mode(0o700)).unwrap();
+        let socket = "wayland-ashlar-test".to_string();
+        let child = Command::new("weston")
+            .args([
+                "--backend=headless-backend.so",
+                "--no-config",
+                "--idle-time=0",
+                "--width=1024",
+                "--height=768",
+            ])
+            .arg(format!("--socket={socket}"))
+            .env("XDG_RUNTIME_DIR", &runtime)
+            .env_remove("WAYLAND_DISPLAY")
+            .env_remove("DISPLAY")
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .unwrap_or_else(|e| {
+                panic!("weston: {e} (run tools/setup-debian.sh: the Wayland tests need it)")
+            });
+        let mut w = Weston {
+            child,
+            runtime,
+            socket,
+        };
+        let path = w.runtime.join(&w.socket);
+        let t0 = Instant::now();
+        while !path.exists() {
+            if let Ok(Some(s)) = w.child.try_wait() {
+                panic!("weston exited: {s}");
+            }
+            assert!(
+                t0.elapsed() < Duration::from_secs(20),
+                "weston did not start"
+            );
+            std::thread::sleep(Duration::from_millis(50));
+        }
+        w
+    }
+
+    fn ashlar(&self, args: &[&str]) -> Output {
+        Command::new(env!("CARGO_BIN_EXE_ashlar"))
+            .args(args)
+            .env("XDG_RUNTIME_DIR", &self.runtime)
+            .env("WAYLAND_DISPLAY", &self.socket)
+            .env_remove("DISPLAY")
+            .env("XDG_CACHE_HOME", cache_dir())
+            .output()
+            .expect("run ashlar")
+    }
+}
+
+impl Drop for Weston {
+    fn drop(&mut self) {
+        stop(&mut self.child);
+        let _ = std::fs::remove_dir_all(&self.runtime);
+    }
+}
+
+/// SIGTERM, so the server removes its lock file and socket; SIGKILL if it lingers.
+fn stop(child: &mut Child) {
+    // SAFETY: plain syscall on our own child's pid.
+    unsafe { libc::kill(child.id() as libc::pid_t, libc::SIGTERM) };
+    let t0 = Instant::now();
+    while t0.elapsed() < Duration::from_secs(5) {
+        if let Ok(Some(_)) = child.try_wait() {
+            return;
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let _ = child.kill();
+    let _ = child.wait();
+}
+
 impl Drop for Xvfb {
     fn drop(&mut self) {
-        let _ = self.child.kill();
-        let _ = self.child.wait();
+        stop(&mut self.child);
     }
 }
 
@@ -215,6 +305,78 @@ fn resizing_the_window_recreates_the_swapchain() {
     ok(&o, "capture at the new size");
     if let Err(e) = tests::compare(&png(&cap), &presented) {
         panic!("after the resize: {}", e.message);
+    }
+}
+
+/// On Wayland (weston headless): the surface leaves the extent to the swapchain, which follows
+/// the window; frames through it match the offscreen ones, before and after a resize.
+#[test]
+fn on_wayland_the_swapchain_follows_the_window() {
+    let w = Weston::start();
+    let dir = scratch("wayland");
+    let names = ["torus-lit", "deferred", "toon", "filter-sobel"];
+    let mut args = vec!["--validation", "view"];
+    args.extend(names);
+    let shots = dir.join("shots");
+    let shots_arg = shots.to_str().unwrap().to_string();
+    args.extend([
+        "--size",
+        "64x64",
+        "--frames",
+        "6",
+        "--exit",
+        "--screenshot",
+        &shots_arg,
+    ]);
+    let log = ok(&w.ashlar(&args), "view on wayland");
+    let caps = dir.join("caps");
+    let caps_arg = caps.to_str().unwrap().to_string();
+    let mut cargs = vec!["capture"];
+    cargs.extend(names);
+    cargs.extend(["--size", "64x64", "--frames", "6", "--out", &caps_arg]);
+    ok(&w.ashlar(&cargs), "capture");
+    for name in names {
+        let presented = png(&shots.join(format!("{name}.png")));
+        let offscreen = png(&caps.join(format!("{name}-0006.png")));
+        if let Err(e) = tests::compare(&offscreen, &presented) {
+            panic!("{name} on wayland: {}\n{log}", e.message);
+        }
+    }
+    let shot = dir.join("after.png");
+    let log = ok(
+        &w.ashlar(&[
+            "--validation",
+            "view",
+            "knot-textured",
+            "--size",
+            "80x80",
+            "--frames",
+            "7",
+            "--exit",
+            "--resize",
+            "2:100x60",
+            "--screenshot",
+            shot.to_str().unwrap(),
+        ]),
+        "view with a resize on wayland",
+    );
+    assert!(log.contains("swapchain 2: 100x60"), "{log}");
+    let cap = dir.join("cap.png");
+    ok(
+        &w.ashlar(&[
+            "capture",
+            "knot-textured",
+            "--size",
+            "100x60",
+            "--time",
+            &format!("{}", 6.0f32 / 60.0),
+            "-o",
+            cap.to_str().unwrap(),
+        ]),
+        "capture at the new size",
+    );
+    if let Err(e) = tests::compare(&png(&cap), &png(&shot)) {
+        panic!("after the resize on wayland: {}", e.message);
     }
 }
 
