@@ -186,8 +186,16 @@ impl Presenter {
         // Out of date at acquisition: recreate and try again, once.
         for _ in 0..2 {
             if let Some(why) = self.pending.take() {
-                self.recreate()?;
-                step.recreated = Some(why);
+                match self.recreate() {
+                    Ok(()) => step.recreated = Some(why),
+                    // Minimized between the resize and now: nothing to present yet.
+                    Err(Error::Size(_)) => {
+                        self.pending = Some(why);
+                        step.finished = self.poll()?;
+                        return Ok(step);
+                    }
+                    Err(e) => return Err(e),
+                }
             }
             match self.swapchain.acquire()? {
                 Acquired::OutOfDate => self.pending = Some(Recreate::OutOfDate),

@@ -639,7 +639,12 @@ impl ApplicationHandler for ViewApp {
         }
     }
 
-    fn about_to_wait(&mut self, _el: &ActiveEventLoop) {
+    fn about_to_wait(&mut self, el: &ActiveEventLoop) {
+        // Ctrl-C (SIGINT) or SIGTERM: close the window, exit 128 + signal.
+        if let Some(e) = renderer::capture::stop_error("view") {
+            self.fail(el, e.into());
+            return;
+        }
         // Idle: the next frame (chapter 7's idle callback).
         if let Some(live) = &self.live {
             live.window.request_redraw();

@@ -380,6 +380,129 @@ fn on_wayland_the_swapchain_follows_the_window() {
     }
 }
 
+/// Keys and the mouse, sent through the X server's XTEST extension (xdotool) to the focused
+/// window: `s` writes a screenshot, a left-drag turns the scene (the next screenshot differs),
+/// `]` steps the first numeric parameter, `h` lists the keys, `q` quits with exit 0.
+#[test]
+fn keys_and_the_mouse_drive_the_viewer() {
+    use std::io::{BufRead, BufReader};
+    let x = Xvfb::start();
+    let dir = scratch("keys");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_ashlar"))
+        .args(["--validation", "view", "torus-lit", "filter-sobel"])
+        .args(["--size", "96x96", "--out", dir.to_str().unwrap()])
+        .env("DISPLAY", &x.display)
+        .env_remove("WAYLAND_DISPLAY")
+        .env("XDG_CACHE_HOME", cache_dir())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("run ashlar");
+    let (tx, rx) = std::sync::mpsc::channel::<String>();
+    let stdout = child.stdout.take().unwrap();
+    std::thread::spawn(move || {
+        for line in BufReader::new(stdout).lines().map_while(Result::ok) {
+            if tx.send(line).is_err() {
+                break;
+            }
+        }
+    });
+    let mut seen = Vec::new();
+    let mut wait_for = |want: &str| -> String {
+        let t0 = Instant::now();
+        while t0.elapsed() < Duration::from_secs(60) {
+            if let Ok(l) = rx.recv_timeout(Duration::from_millis(100)) {
+                seen.push(l.clone());
+                if l.contains(want) {
+                    return l;
+                }
+            }
+        }
+        panic!("no line with '{want}' in:\n{}", seen.join("\n"));
+    };
+    let xdo = |args: &[&str]| {
+        let o = Command::new("xdotool")
+            .args(args)
+            .env("DISPLAY", &x.display)
+            .output()
+            .expect("xdotool (tools/setup-debian.sh installs it)");
+        assert!(o.status.success(), "xdotool {args:?}: {o:?}");
+        String::from_utf8_lossy(&o.stdout).trim().to_string()
+    };
+    wait_for("view: torus-lit");
+    let wid = xdo(&["search", "--sync", "--name", "ashlar view"]);
+    let wid = wid.lines().next().unwrap().to_string();
+    xdo(&["windowfocus", "--sync", &wid]);
+    // Frozen clock, so only the mouse changes the frame.
+    xdo(&["key", "p"]);
+    wait_for("paused");
+    xdo(&["key", "s"]);
+    let first = wait_for("screenshot: ");
+    xdo(&["mousemove", "--window", &wid, "30", "30"]);
+    xdo(&["mousedown", "1"]);
+    xdo(&["mousemove", "--window", &wid, "70", "55"]);
+    xdo(&["mouseup", "1"]);
+    std::thread::sleep(Duration::from_millis(300));
+    xdo(&["key", "s"]);
+    let second = wait_for("screenshot: ");
+    let path = |l: &str| PathBuf::from(l.trim_start_matches("screenshot: "));
+    let (a, b) = (png(&path(&first)), png(&path(&second)));
+    assert_eq!(a.dimensions(), (96, 96));
+    assert!(
+        tests::compare(&a, &b).is_err(),
+        "the drag did not turn the torus"
+    );
+    xdo(&["key", "bracketright"]);
+    wait_for("torus-lit: ka = ");
+    xdo(&["key", "h"]);
+    wait_for("left-drag");
+    // The next technique ignores the mouse, and says so.
+    xdo(&["key", "n"]);
+    wait_for("view: filter-sobel");
+    xdo(&["mousemove", "--window", &wid, "30", "30"]);
+    xdo(&["mousedown", "1"]);
+    xdo(&["mousemove", "--window", &wid, "60", "40"]);
+    wait_for("filter-sobel: the mouse does nothing here");
+    xdo(&["mouseup", "1"]);
+    xdo(&["key", "q"]);
+    let o = child.wait_with_output().unwrap();
+    assert!(o.status.success(), "{o:?}");
+}
+
+/// The interactive viewer (no --frames) runs until told to stop: Ctrl-C closes the window
+/// and exits 130 with one line.
+#[test]
+fn ctrl_c_closes_the_interactive_viewer() {
+    use std::io::BufRead;
+    let x = Xvfb::start();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_ashlar"))
+        .args(["--validation", "view", "torus-lit", "--size", "64x64"])
+        .env("DISPLAY", &x.display)
+        .env_remove("WAYLAND_DISPLAY")
+        .env("XDG_CACHE_HOME", cache_dir())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("run ashlar");
+    let mut first = String::new();
+    std::io::BufReader::new(child.stdout.take().unwrap())
+        .read_line(&mut first)
+        .unwrap();
+    assert!(first.starts_with("view: torus-lit"), "{first}");
+    // Let it render for a while.
+    std::thread::sleep(Duration::from_millis(700));
+    assert!(
+        child.try_wait().unwrap().is_none(),
+        "the viewer stopped by itself"
+    );
+    // SAFETY: plain syscall on our own child's pid.
+    unsafe { libc::kill(child.id() as libc::pid_t, libc::SIGINT) };
+    let o = child.wait_with_output().unwrap();
+    assert_eq!(o.status.code(), Some(130), "{o:?}");
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(err.trim(), "interrupted: view stopped", "{err}");
+}
+
 #[test]
 fn without_a_display_view_exits_1_naming_what_is_missing() {
     let o = Command::new(env!("CARGO_BIN_EXE_ashlar"))
