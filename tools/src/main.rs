@@ -237,12 +237,7 @@ fn compute(cli: &Cli, plan: &tools::ComputePlan) -> Result<(), Failure> {
     ctx.check_validation_if_enabled()?;
     match &plan.json {
         Some(Some(path)) => {
-            renderer::files::write_bytes_atomic(
-                path,
-                serde_json::to_string_pretty(&r.json())
-                    .unwrap_or_default()
-                    .as_bytes(),
-            )?;
+            write_json(path, &r.json())?;
             outp!("{}", r.text());
         }
         Some(None) => out!(
@@ -573,13 +568,7 @@ fn run(cli: &Cli) -> Result<(), Failure> {
                 );
             }
             if let Some(path) = &args.json {
-                let doc = bench_json(&ctx, args, cli.msaa, &runs);
-                renderer::files::write_bytes_atomic(
-                    path,
-                    serde_json::to_string_pretty(&doc)
-                        .unwrap_or_default()
-                        .as_bytes(),
-                )?;
+                write_json(path, &bench_json(&ctx, args, cli.msaa, &runs))?;
             }
             if let Some(path) = &args.csv {
                 renderer::files::write_bytes_atomic(path, bench_csv(&runs).as_bytes())?;
@@ -783,12 +772,7 @@ fn bench_cold(cli: &Cli, args: &tools::BenchArgs, plan: &tools::BenchPlan) -> Re
                 "warm_runs": r.warm.iter().map(|f| f.total_ms()).collect::<Vec<_>>(),
             })).collect::<Vec<_>>(),
         });
-        renderer::files::write_bytes_atomic(
-            path,
-            serde_json::to_string_pretty(&doc)
-                .unwrap_or_default()
-                .as_bytes(),
-        )?;
+        write_json(path, &doc)?;
     }
     Ok(())
 }
@@ -846,6 +830,17 @@ fn over_runs(s: impl Iterator<Item = renderer::bench::Summary> + Clone) -> serde
         "p95": median_of(s.clone().map(|x| x.p95)),
         "min": s.map(|x| x.min).fold(f64::INFINITY, f64::min),
     })
+}
+
+/// Writes `doc` as pretty JSON through the atomic writer.
+fn write_json(path: &std::path::Path, doc: &serde_json::Value) -> Result<(), Failure> {
+    renderer::files::write_bytes_atomic(
+        path,
+        serde_json::to_string_pretty(doc)
+            .unwrap_or_default()
+            .as_bytes(),
+    )?;
+    Ok(())
 }
 
 /// `bench --present`: offscreen and presented frames/s side by side, runs alternating.
@@ -927,12 +922,7 @@ fn bench_present(cli: &tools::Cli, args: &tools::BenchArgs) -> Result<(), Failur
             "width": e.width, "height": e.height, "frames": plan.opts.frames, "runs": plan.repeat,
             "results": rows,
         });
-        renderer::files::write_bytes_atomic(
-            path,
-            serde_json::to_string_pretty(&doc)
-                .unwrap_or_default()
-                .as_bytes(),
-        )?;
+        write_json(path, &doc)?;
     }
     Ok(())
 }

@@ -272,22 +272,8 @@ impl ViewApp {
     fn open(&mut self, el: &ActiveEventLoop) -> Result<(), Failure> {
         let size = self.plan.size;
         let first = self.plan.techniques[0];
-        let attrs = Window::default_attributes()
-            .with_title(format!("ashlar view: {}", first.name))
-            .with_inner_size(PhysicalSize::new(size.width, size.height));
-        let window = el
-            .create_window(attrs)
-            .map_err(|e| Failure::Runtime(format!("cannot open a window: {e}")))?;
-        let handles = WindowHandles {
-            display: window
-                .display_handle()
-                .map_err(|e| Failure::Runtime(format!("the window has no display handle: {e}")))?
-                .as_raw(),
-            window: window
-                .window_handle()
-                .map_err(|e| Failure::Runtime(format!("the window has no window handle: {e}")))?
-                .as_raw(),
-        };
+        let (window, handles) =
+            open_window(el, &format!("ashlar view: {}", first.name), size, true)?;
         let mut options = self.options.clone();
         options.window = Some(handles);
         let ctx = Context::new(&options)?;
@@ -652,6 +638,33 @@ impl ApplicationHandler for ViewApp {
     }
 }
 
+/// A window of `size` (physical pixels) and its raw handles for the Vulkan surface.
+fn open_window(
+    el: &ActiveEventLoop,
+    title: &str,
+    size: vk::Extent2D,
+    resizable: bool,
+) -> Result<(Window, WindowHandles), Failure> {
+    let attrs = Window::default_attributes()
+        .with_title(title)
+        .with_inner_size(PhysicalSize::new(size.width, size.height))
+        .with_resizable(resizable);
+    let window = el
+        .create_window(attrs)
+        .map_err(|e| Failure::Runtime(format!("cannot open a window: {e}")))?;
+    let handles = WindowHandles {
+        display: window
+            .display_handle()
+            .map_err(|e| Failure::Runtime(format!("the window has no display handle: {e}")))?
+            .as_raw(),
+        window: window
+            .window_handle()
+            .map_err(|e| Failure::Runtime(format!("the window has no window handle: {e}")))?
+            .as_raw(),
+    };
+    Ok((window, handles))
+}
+
 fn event_loop() -> Result<EventLoop<()>, Failure> {
     check_display()?;
     EventLoop::new().map_err(|e| Failure::Runtime(format!("cannot open the display: {e}")))
@@ -697,24 +710,9 @@ impl ApplicationHandler for BenchApp<'_> {
             return;
         }
         let r = (|| {
-            let attrs = Window::default_attributes()
-                .with_title("ashlar bench --present")
-                .with_inner_size(PhysicalSize::new(self.size.width, self.size.height))
-                .with_resizable(false);
-            let window = el
-                .create_window(attrs)
-                .map_err(|e| Failure::Runtime(format!("cannot open a window: {e}")))?;
+            let (window, handles) = open_window(el, "ashlar bench --present", self.size, false)?;
             let mut options = self.options.clone();
-            options.window = Some(WindowHandles {
-                display: window
-                    .display_handle()
-                    .map_err(|e| Failure::Runtime(format!("no display handle: {e}")))?
-                    .as_raw(),
-                window: window
-                    .window_handle()
-                    .map_err(|e| Failure::Runtime(format!("no window handle: {e}")))?
-                    .as_raw(),
-            });
+            options.window = Some(handles);
             let ctx = Context::new(&options)?;
             let inner = window.inner_size();
             let mut presenter = Presenter::new(

@@ -1189,34 +1189,7 @@ impl Context {
 
     /// Submits recorded command buffers; returns the timeline value that signals completion.
     pub fn submit(&self, cmds: &[vk::CommandBuffer]) -> Result<u64> {
-        let queue = lock(&self.shared.queue);
-        let value = self.shared.submitted.load(Ordering::SeqCst) + 1;
-        let values = [value];
-        let mut tl = vk::TimelineSemaphoreSubmitInfo::default().signal_semaphore_values(&values);
-        let sems = [self.shared.timeline];
-        let info = [vk::SubmitInfo::default()
-            .command_buffers(cmds)
-            .signal_semaphores(&sems)
-            .push_next(&mut tl)];
-        // SAFETY: externally synchronised by the queue mutex.
-        unsafe {
-            self.shared
-                .device
-                .queue_submit(*queue, &info, vk::Fence::null())
-        }
-        .map_err(|r| match r {
-            vk::Result::ERROR_DEVICE_LOST => Error::DeviceLost {
-                pass: "submit".into(),
-            },
-            result => Error::Vulkan {
-                call: "vkQueueSubmit",
-                result,
-            },
-        })?;
-        self.shared.submitted.store(value, Ordering::SeqCst);
-        drop(queue);
-        self.collect_garbage();
-        Ok(value)
+        self.submit_with(cmds, &[], &[])
     }
 
     /// The timeline value the GPU has finished.
