@@ -8,6 +8,7 @@
 extern crate glslang_link;
 
 pub mod animation;
+pub mod batch;
 pub mod bench;
 pub mod capture;
 pub mod color;

@@ -85,6 +85,13 @@ pub enum Command {
     },
     /// GPU benchmark: per-pass GPU time (median, p95), CPU recording time, frame time, frames/s.
     Bench(BenchArgs),
+    /// Sweeps from a TOML manifest, sharded for Kubernetes Indexed Jobs, Slurm arrays or local
+    /// processes: `plan` prints the expanded jobs, `run` one shard of them, `merge` checks and
+    /// combines what the shards wrote.
+    Batch {
+        #[command(subcommand)]
+        what: Batch,
+    },
     /// A technique live in a window, through a swapchain: drag to turn it (9.8), wheel to zoom,
     /// keys for time and parameters (`h` lists them). Needs a display (X11 or Wayland; Xvfb).
     View(ViewArgs),
@@ -544,6 +551,33 @@ pub struct FirstFrameArgs {
 }
 
 #[derive(Subcommand)]
+pub enum Batch {
+    /// The expanded job list: stable ids, sizes, frames, cost and the shard each lands on.
+    Plan {
+        manifest: PathBuf,
+        #[arg(long, default_value_t = 1)]
+        shards: u32,
+        #[arg(long)]
+        json: bool,
+    },
+    /// Runs one shard (all jobs without one): `--shard i/n` (0-based), else the scheduler's
+    /// JOB_COMPLETION_INDEX (with `--shards n`) or SLURM_ARRAY_TASK_ID/COUNT. Finished jobs are
+    /// skipped, so a preempted shard resumes.
+    Run {
+        manifest: PathBuf,
+        #[arg(long)]
+        out: PathBuf,
+        #[arg(long, value_name = "INDEX/COUNT")]
+        shard: Option<String>,
+        #[arg(long)]
+        shards: Option<u32>,
+    },
+    /// Checks that every job of the plan in DIR finished exactly once with intact files and
+    /// writes DIR/batch.json and DIR/bench.json; exit 1 naming what is missing.
+    Merge { dir: PathBuf },
+}
+
+#[derive(Subcommand)]
 pub enum Shaders {
     /// Every technique's shader files and stages, as its pipelines load them (default parameters).
     List {
@@ -918,6 +952,25 @@ pub fn check(cli: &Cli) -> Result<(), Failure> {
         Command::Explain { name, size, sets } => explain_plan(name, size, sets).map(drop),
         Command::Bench(args) => bench_plan(args, cli.msaa).map(drop),
         Command::View(args) => view_plan(args, cli.msaa).map(drop),
+        Command::Batch { what } => match what {
+            Batch::Plan {
+                manifest, shards, ..
+            } => renderer::batch::plan_file(manifest, *shards)
+                .map(drop)
+                .map_err(Failure::from),
+            Batch::Run {
+                manifest,
+                shard,
+                shards,
+                ..
+            } => {
+                renderer::batch::shard_from(shard.as_deref(), *shards, |k| std::env::var(k).ok())?;
+                renderer::batch::plan_file(manifest, shards.unwrap_or(1))
+                    .map(drop)
+                    .map_err(Failure::from)
+            }
+            Batch::Merge { .. } => Ok(()),
+        },
         Command::Compute(args) => compute_plan(args).map(drop),
         Command::Filter(args) => filter_plan(args).map(drop),
         Command::FirstFrame(a) => explain_plan(&a.name, &a.size, &a.sets).map(drop),

@@ -10,7 +10,7 @@ use renderer::Error;
 use serde_json::json;
 use std::io::{IsTerminal, Write};
 use std::process::ExitCode;
-use tools::{Cli, Command, Failure, Shaders};
+use tools::{Batch, Cli, Command, Failure, Shaders};
 
 fn stdout_error(e: std::io::Error) -> Failure {
     if e.kind() == std::io::ErrorKind::BrokenPipe {
@@ -450,6 +450,7 @@ fn run(cli: &Cli) -> Result<(), Failure> {
             out!("{}", tools::cold::first_frame_line(&f));
             Ok(())
         }
+        Command::Batch { what } => batch(cli, what),
         Command::View(args) => {
             let plan = tools::view_plan(args, cli.msaa)?;
             tools::view::view(plan, context_options(cli)?)
@@ -830,6 +831,65 @@ fn over_runs(s: impl Iterator<Item = renderer::bench::Summary> + Clone) -> serde
         "p95": median_of(s.clone().map(|x| x.p95)),
         "min": s.map(|x| x.min).fold(f64::INFINITY, f64::min),
     })
+}
+
+/// `ashlar batch plan|run|merge`.
+fn batch(cli: &Cli, what: &Batch) -> Result<(), Failure> {
+    match what {
+        Batch::Plan {
+            manifest,
+            shards,
+            json,
+        } => {
+            let plan = renderer::batch::plan_file(manifest, *shards)?;
+            if *json {
+                out!(
+                    "{}",
+                    serde_json::to_string_pretty(&plan.json()).unwrap_or_default()
+                );
+            } else {
+                outp!("{}", plan.table());
+            }
+            Ok(())
+        }
+        Batch::Run {
+            manifest,
+            out,
+            shard,
+            shards,
+        } => {
+            let (index, count) =
+                renderer::batch::shard_from(shard.as_deref(), *shards, |k| std::env::var(k).ok())?;
+            let plan = renderer::batch::plan_file(manifest, count)?;
+            let ctx = context(cli)?;
+            let mine = plan.jobs.iter().filter(|j| j.shard == index).count();
+            out!(
+                "shard {index} of {count}: {mine} of {} jobs on {}",
+                plan.jobs.len(),
+                ctx.device_name()
+            );
+            let r = renderer::batch::run(&ctx, &plan, index, out, &mut |line| {
+                let _ = writeln!(std::io::stdout(), "  {line}");
+            })?;
+            out!(
+                "shard {index}: ran {}, skipped {} (done before)",
+                r.ran.len(),
+                r.skipped.len()
+            );
+            Ok(())
+        }
+        Batch::Merge { dir } => match renderer::batch::merge(dir)? {
+            Ok(n) => {
+                out!(
+                    "{n} jobs complete: {} and {}",
+                    dir.join("batch.json").display(),
+                    dir.join("bench.json").display()
+                );
+                Ok(())
+            }
+            Err(missing) => Err(Failure::Runtime(missing)),
+        },
+    }
 }
 
 /// Writes `doc` as pretty JSON through the atomic writer.

@@ -1339,6 +1339,25 @@ impl Context {
         Ok(value)
     }
 
+    /// `vkDeviceWaitIdle`: also waits for what the timeline does not cover — the presentation
+    /// engine's waits on present semaphores, which must be over before those semaphores (and
+    /// the swapchain) are destroyed.
+    pub fn device_wait_idle(&self) -> Result<()> {
+        let queue = lock(&self.shared.queue);
+        // SAFETY: the queue mutex is held, so no other thread uses the queue meanwhile.
+        let r = unsafe { self.shared.device.device_wait_idle() };
+        drop(queue);
+        r.map_err(|result| match result {
+            vk::Result::ERROR_DEVICE_LOST => Error::DeviceLost {
+                pass: "vkDeviceWaitIdle".into(),
+            },
+            result => Error::Vulkan {
+                call: "vkDeviceWaitIdle",
+                result,
+            },
+        })
+    }
+
     /// Whether this context presents to a window ([`ContextOptions::window`]).
     pub fn presents(&self) -> bool {
         self.shared.presentation.is_some()

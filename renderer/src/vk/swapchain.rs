@@ -341,7 +341,9 @@ impl Swapchain {
             ));
         }
         self.images.clear();
-        // The old images' views go before the old swapchain.
+        // Presentation's waits on the present semaphores are over (the timeline does not say
+        // so), and the old images' views go before the old swapchain.
+        self.ctx.device_wait_idle()?;
         self.ctx.collect_all()?;
         self.last_acquire = None;
         self.create(want)
@@ -449,7 +451,9 @@ fn presentation(ctx: &Context) -> Result<&super::context::Presentation> {
 impl Drop for Swapchain {
     fn drop(&mut self) {
         self.images.clear();
-        // Views first, then the swapchain; semaphores once nothing waits on them.
+        // Views first, then the swapchain; semaphores once nothing waits on them (presentation
+        // included: vkDeviceWaitIdle).
+        let _ = self.ctx.device_wait_idle();
         let _ = self.ctx.collect_all();
         if let Some(p) = self.ctx.shared.presentation.as_ref() {
             // SAFETY: the device is idle (collect_all) and no image of it is in use.
