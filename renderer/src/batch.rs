@@ -38,7 +38,7 @@
 //! match their checksums, so a preempted shard resumes. `merge` writes `batch.json` (every
 //! job and its files with their checksums — a bench's measurements by path only — without
 //! shard numbers: the same bytes however the work was sharded) and `bench.json` (the bench
-//! jobs' results in plan order).
+//! jobs' results in plan order) and `index.html`, a contact sheet of every job.
 use crate::bench::{bench, BenchOptions, BenchReport};
 use crate::capture::{self, CaptureOptions, Output};
 use crate::error::{Error, Result};
@@ -797,12 +797,77 @@ pub fn merge(out: &Path) -> Result<std::result::Result<usize, String>> {
         &out.join("batch.json"),
         (serde_json::to_string_pretty(&batch).unwrap_or_default() + "\n").as_bytes(),
     )?;
+    write_bytes_atomic(&out.join("index.html"), contact_sheet(&entries).as_bytes())?;
     let bench = json!({"schema": "ashlar-batch-bench", "version": 1, "results": benches});
     write_bytes_atomic(
         &out.join("bench.json"),
         (serde_json::to_string_pretty(&bench).unwrap_or_default() + "\n").as_bytes(),
     )?;
     Ok(Ok(ids.len()))
+}
+
+fn html_escape(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+/// `index.html`: every capture job's first frame with its id, technique, section, size and
+/// parameters, in plan order (no timings: the same bytes however the work was sharded).
+fn contact_sheet(entries: &[Value]) -> String {
+    let mut html = String::from(
+        "<!doctype html>\n<html><head><meta charset=\"utf-8\"><title>ashlar batch</title>\n<style>\
+body{font-family:sans-serif;background:#222;color:#eee}figure{display:inline-block;margin:8px;vertical-align:top;width:272px}\
+img{width:256px;height:auto;border:1px solid #555;background:#000}figcaption{font-size:13px}.s{color:#9cf}.d{color:#aaa}\
+</style></head><body>\n",
+    );
+    html += &format!("<h1>ashlar batch</h1>\n<p>{} job(s)</p>\n", entries.len());
+    for e in entries {
+        let j = &e["job"];
+        let first = e["files"][0]["path"].as_str().unwrap_or_default();
+        let name = j["technique"].as_str().unwrap_or_default();
+        let section = find(name).map(|t| t.section).unwrap_or_default();
+        let params: Vec<String> = j["params"]
+            .as_array()
+            .map(|a| {
+                a.iter()
+                    .map(|p| {
+                        format!(
+                            "{}={}",
+                            p[0].as_str().unwrap_or(""),
+                            p[1].as_str().unwrap_or("")
+                        )
+                    })
+                    .collect()
+            })
+            .unwrap_or_default();
+        let shown = if first.ends_with(".png") {
+            format!(
+                "<img src=\"{}\" alt=\"{}\">",
+                html_escape(first),
+                html_escape(name)
+            )
+        } else {
+            format!(
+                "<a href=\"{}\">{}</a>",
+                html_escape(first),
+                html_escape(first)
+            )
+        };
+        html += &format!(
+            "<figure>{shown}<figcaption><b>{}</b> <span class=\"s\">\u{a7}{}</span><br>{} {}x{}, {} frame(s)<br><span class=\"d\">{} {}</span></figcaption></figure>\n",
+            html_escape(name),
+            html_escape(section),
+            j["kind"].as_str().unwrap_or_default(),
+            j["width"],
+            j["height"],
+            j["frames"],
+            html_escape(j["id"].as_str().unwrap_or_default()),
+            html_escape(&params.join(" ")),
+        );
+    }
+    html + "</body></html>\n"
 }
 
 #[cfg(test)]

@@ -22,7 +22,25 @@ pub const TARGETS: &[(&str, Harness)] = &[
     ("spirv", spirv),
     ("bench_base", bench_base),
     ("filter_chain", filter_chain),
+    ("batch_manifest", batch_manifest),
 ];
+
+/// `ashlar batch`'s manifest: the first byte picks the shard count (1..=16), the rest is the
+/// TOML; a manifest that plans must give every job one shard below the count and unique ids.
+pub fn batch_manifest(data: &[u8]) {
+    let Some((&n, rest)) = data.split_first() else {
+        return;
+    };
+    let shards = u32::from(n % 16) + 1;
+    let text = String::from_utf8_lossy(rest);
+    if let Ok(plan) = renderer::batch::plan(&text, shards) {
+        let mut ids = std::collections::BTreeSet::new();
+        for j in &plan.jobs {
+            assert!(j.shard < shards);
+            assert!(ids.insert(j.id.clone()), "job id {} twice", j.id);
+        }
+    }
+}
 
 /// `ashlar filter`'s chain and `--set`s: the bytes are split at newlines into the chain and
 /// `key=value` lines; a chain that parses runs on the CPU over a 5×4 picture (any parameter

@@ -881,9 +881,10 @@ fn batch(cli: &Cli, what: &Batch) -> Result<(), Failure> {
         Batch::Merge { dir } => match renderer::batch::merge(dir)? {
             Ok(n) => {
                 out!(
-                    "{n} jobs complete: {} and {}",
+                    "{n} jobs complete: {}, {} and {}",
                     dir.join("batch.json").display(),
-                    dir.join("bench.json").display()
+                    dir.join("bench.json").display(),
+                    dir.join("index.html").display()
                 );
                 Ok(())
             }

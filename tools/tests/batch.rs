@@ -98,7 +98,7 @@ fn sharded_runs_merge_to_the_same_bytes_as_one_run() {
     let whole = scratch("whole");
     run_sharded(1, &whole);
     let reference = outputs(&whole);
-    assert!(reference.contains_key("batch.json"));
+    assert!(reference.contains_key("batch.json") && reference.contains_key("index.html"));
     let pngs = reference.keys().filter(|k| k.ends_with(".png")).count();
     // 8 torus-lit jobs of 2 frames, 2 toon jobs of 3, one mandelbrot frame.
     assert_eq!(pngs, 8 * 2 + 2 * 3 + 1, "{:?}", reference.keys());
@@ -193,6 +193,63 @@ fn a_killed_shard_resumes_and_the_merge_is_still_whole() {
     );
     for (k, v) in &reference {
         assert!(got[k] == *v, "{k} differs after the resume");
+    }
+}
+
+/// The shard comes from the scheduler's environment: a Kubernetes Indexed Job's
+/// JOB_COMPLETION_INDEX (with --shards), a Slurm array's SLURM_ARRAY_TASK_ID counted from
+/// SLURM_ARRAY_TASK_MIN (here --array=1-3); both cover the plan exactly once.
+#[test]
+fn schedulers_environments_pick_the_shards() {
+    let whole = scratch("env-reference");
+    run_sharded(1, &whole);
+    let reference = outputs(&whole);
+    let m = manifest().to_str().unwrap().to_string();
+    for (tag, envs) in [
+        (
+            "k8s",
+            (0..3)
+                .map(|i| vec![("JOB_COMPLETION_INDEX", i.to_string())])
+                .collect::<Vec<_>>(),
+        ),
+        (
+            "slurm",
+            (1..=3)
+                .map(|i| {
+                    vec![
+                        ("SLURM_ARRAY_TASK_ID", i.to_string()),
+                        ("SLURM_ARRAY_TASK_MIN", "1".to_string()),
+                        ("SLURM_ARRAY_TASK_COUNT", "3".to_string()),
+                    ]
+                })
+                .collect(),
+        ),
+    ] {
+        let dir = scratch(&format!("env-{tag}"));
+        let d = dir.to_str().unwrap().to_string();
+        for vars in envs {
+            let mut c = Command::new(env!("CARGO_BIN_EXE_ashlar"));
+            c.args(["batch", "run", &m, "--out", &d])
+                .env("XDG_CACHE_HOME", scratch_root().join("cache"))
+                .env_remove("JOB_COMPLETION_INDEX")
+                .env_remove("SLURM_ARRAY_TASK_ID");
+            if tag == "k8s" {
+                c.args(["--shards", "3"]);
+            }
+            for (k, v) in &vars {
+                c.env(k, v);
+            }
+            ok(&c.output().unwrap(), &format!("{tag} {vars:?}"));
+        }
+        ok(&ashlar(&["batch", "merge", &d]), &format!("{tag} merge"));
+        for i in 0..3 {
+            assert!(
+                dir.join(format!("shard-{i}.json")).exists(),
+                "{tag}: shard-{i}.json"
+            );
+        }
+        let got = outputs(&dir);
+        assert!(got == reference, "{tag}: outputs differ from the whole run");
     }
 }
 
