@@ -5,15 +5,15 @@
 #
 #   VKMARK_SRC=/path/to/vkmark benches/vkmark-present.sh [RUNS]
 #
-# VKMARK_SRC is a vkmark checkout built with meson (meson setup build -Dkms=false
-# -Dwayland=false && ninja -C build; Debian: meson g++ pkg-config libglm-dev libassimp-dev
-# libxcb1-dev libxcb-icccm4-dev). DURATION (s a scene, default 5), MODE (default mailbox,
-# vkmark's), SIZE (default 800x600, vkmark's), ASHLAR (default target/debug/ashlar).
+# VKMARK_SRC is a vkmark checkout the user has built (vkmark's own README says how) with its
+# binary at build/src/vkmark and its models and textures in data/; this script only runs it.
+# DURATION (s a scene, default 5), MODE (default mailbox, vkmark's), SIZE (default 800x600,
+# vkmark's), ASHLAR (default target/debug/ashlar).
 set -euo pipefail
 runs=${1:-3}
-src=${VKMARK_SRC:?set VKMARK_SRC to a vkmark checkout built with meson in build/}
+src=${VKMARK_SRC:?set VKMARK_SRC to a built vkmark checkout}
 vkmark="$src/build/src/vkmark"
-[ -x "$vkmark" ] || { echo "no $vkmark: build vkmark first (see the header of $0)" >&2; exit 1; }
+[ -x "$vkmark" ] || { echo "no $vkmark: VKMARK_SRC must hold a built vkmark" >&2; exit 1; }
 ashlar=${ASHLAR:-target/debug/ashlar}
 dur=${DURATION:-5}
 mode=${MODE:-mailbox}
