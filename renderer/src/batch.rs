@@ -430,7 +430,7 @@ impl Plan {
     /// The plan as a table: id, kind, size, frames, cost, shard, parameters.
     pub fn table(&self) -> String {
         let mut out = format!(
-            "{} jobs, {} shards (manifest sha256 {})\n",
+            "{} job(s), {} shard(s) (manifest sha256 {})\n",
             self.jobs.len(),
             self.shards,
             &self.manifest_sha256[..16]
