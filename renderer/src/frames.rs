@@ -518,17 +518,27 @@ impl FrameLoop {
             ready: Vec::new(),
             interaction: Interaction::default(),
         };
-        fl.prepare()?;
+        fl.prepare(output_state)?;
         Ok(fl)
     }
 
     /// Records the technique's `prepare` work in slot 0's command buffer, runs it to
     /// completion and hands the timings to `prepared`.
-    fn prepare(&mut self) -> Result<()> {
+    /// Offscreen, the outputs are first moved from UNDEFINED to `output_state`, the state the
+    /// tracker assumes them in (a swapchain image can only be moved once it is acquired: see
+    /// `submit_presenting`).
+    fn prepare(&mut self, output_state: Access) -> Result<()> {
         let d = self.ctx.device();
         let s = &mut self.slots[0];
         // Nothing was submitted from this slot yet.
         s.begin(d)?;
+        let move_outputs = output_state != Access::Present;
+        if move_outputs {
+            for o in &self.outputs {
+                o.barrier(s.cmd, Access::Nothing, output_state);
+            }
+            self.fresh.iter_mut().for_each(|f| *f = false);
+        }
         let mut frame = Frame {
             ctx: &self.ctx,
             cmd: s.cmd,
@@ -544,7 +554,7 @@ impl FrameLoop {
         s.timer.resolve(s.cmd);
         // SAFETY: recording began above.
         unsafe { d.end_command_buffer(s.cmd) }.call("vkEndCommandBuffer")?;
-        if !recorded {
+        if !recorded && !move_outputs {
             // Never submitted: the first frame resets the pool.
             return Ok(());
         }
@@ -555,6 +565,9 @@ impl FrameLoop {
             },
             e => e,
         })?;
+        if !recorded {
+            return Ok(());
+        }
         self.setup_passes = s.timer.results()?;
         self.technique.prepared(&self.setup_passes)
     }

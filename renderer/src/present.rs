@@ -21,8 +21,6 @@ pub enum Recreate {
     OutOfDate,
     /// Either returned SUBOPTIMAL_KHR.
     Suboptimal,
-    /// A parameter changed: the technique is rebuilt on the same swapchain.
-    Technique,
 }
 
 impl Recreate {
@@ -31,7 +29,6 @@ impl Recreate {
             Recreate::Resized => "resized",
             Recreate::OutOfDate => "out of date",
             Recreate::Suboptimal => "suboptimal",
-            Recreate::Technique => "technique rebuilt",
         }
     }
 }

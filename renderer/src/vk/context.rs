@@ -1358,11 +1358,6 @@ impl Context {
         })
     }
 
-    /// Whether this context presents to a window ([`ContextOptions::window`]).
-    pub fn presents(&self) -> bool {
-        self.shared.presentation.is_some()
-    }
-
     fn collect_garbage(&self) {
         let done = self.completed();
         let ready: Vec<Deferred> = {

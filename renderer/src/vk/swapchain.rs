@@ -97,17 +97,6 @@ pub enum Presented {
     OutOfDate,
 }
 
-/// The surface's properties a swapchain is made from (`ashlar view` prints them).
-#[derive(Clone, Debug)]
-pub struct SurfaceReport {
-    pub formats: Vec<vk::SurfaceFormatKHR>,
-    pub present_modes: Vec<vk::PresentModeKHR>,
-    pub min_images: u32,
-    /// 0: no limit.
-    pub max_images: u32,
-    pub usage: vk::ImageUsageFlags,
-}
-
 pub struct Swapchain {
     ctx: Context,
     raw: vk::SwapchainKHR,
@@ -115,7 +104,6 @@ pub struct Swapchain {
     format: vk::SurfaceFormatKHR,
     extent: vk::Extent2D,
     mode: PresentMode,
-    usage: vk::ImageUsageFlags,
     /// Acquire semaphores and the timeline value of the submission that last waited for each.
     acquire: Vec<(vk::Semaphore, u64)>,
     next_acquire: usize,
@@ -150,7 +138,6 @@ impl Swapchain {
             format: vk::SurfaceFormatKHR::default(),
             extent,
             mode,
-            usage: vk::ImageUsageFlags::empty(),
             acquire: Vec::new(),
             next_acquire: 0,
             last_acquire: None,
@@ -162,43 +149,24 @@ impl Swapchain {
         Ok(s)
     }
 
-    /// The surface's formats, present modes, image counts and usages.
-    pub fn surface_report(ctx: &Context) -> Result<SurfaceReport> {
-        let p = presentation(ctx)?;
-        let pd = ctx.physical_device();
-        // SAFETY: valid physical device and surface.
-        unsafe {
-            let caps = p
-                .surface_fn
-                .get_physical_device_surface_capabilities(pd, p.surface)
-                .call("vkGetPhysicalDeviceSurfaceCapabilitiesKHR")?;
-            Ok(SurfaceReport {
-                formats: p
-                    .surface_fn
-                    .get_physical_device_surface_formats(pd, p.surface)
-                    .call("vkGetPhysicalDeviceSurfaceFormatsKHR")?,
-                present_modes: p
-                    .surface_fn
-                    .get_physical_device_surface_present_modes(pd, p.surface)
-                    .call("vkGetPhysicalDeviceSurfacePresentModesKHR")?,
-                min_images: caps.min_image_count,
-                max_images: caps.max_image_count,
-                usage: caps.supported_usage_flags,
-            })
-        }
-    }
-
     fn create(&mut self, want: vk::Extent2D) -> Result<()> {
         let ctx = self.ctx.clone();
         let p = presentation(&ctx)?;
         let pd = ctx.physical_device();
         // SAFETY: valid physical device and surface.
-        let caps = unsafe {
-            p.surface_fn
-                .get_physical_device_surface_capabilities(pd, p.surface)
-        }
-        .call("vkGetPhysicalDeviceSurfaceCapabilitiesKHR")?;
-        let report = Self::surface_report(&ctx)?;
+        let (caps, formats, modes) = unsafe {
+            (
+                p.surface_fn
+                    .get_physical_device_surface_capabilities(pd, p.surface)
+                    .call("vkGetPhysicalDeviceSurfaceCapabilitiesKHR")?,
+                p.surface_fn
+                    .get_physical_device_surface_formats(pd, p.surface)
+                    .call("vkGetPhysicalDeviceSurfaceFormatsKHR")?,
+                p.surface_fn
+                    .get_physical_device_surface_present_modes(pd, p.surface)
+                    .call("vkGetPhysicalDeviceSurfacePresentModesKHR")?,
+            )
+        };
         // The surface fixes the extent unless it says 0xFFFFFFFF (the window follows the
         // swapchain, as on Wayland).
         let extent = if caps.current_extent.width == u32::MAX {
@@ -224,8 +192,7 @@ impl Swapchain {
         let format = [vk::Format::B8G8R8A8_SRGB, vk::Format::R8G8B8A8_SRGB]
             .iter()
             .find_map(|f| {
-                report
-                    .formats
+                formats
                     .iter()
                     .find(|s| s.format == *f && s.color_space == srgb)
             })
@@ -233,13 +200,13 @@ impl Swapchain {
             .ok_or_else(|| {
                 Error::Unsupported(format!(
                     "the surface offers no 8-bit sRGB format (it offers {:?})",
-                    report.formats.iter().map(|f| f.format).collect::<Vec<_>>()
+                    formats.iter().map(|f| f.format).collect::<Vec<_>>()
                 ))
             })?;
-        if !report.present_modes.contains(&self.mode.raw()) {
+        if !modes.contains(&self.mode.raw()) {
             let offered: Vec<&str> = PresentMode::ALL
                 .iter()
-                .filter(|m| report.present_modes.contains(&m.raw()))
+                .filter(|m| modes.contains(&m.raw()))
                 .map(|m| m.name())
                 .collect();
             return Err(Error::Unsupported(format!(
@@ -328,7 +295,6 @@ impl Swapchain {
         }
         self.format = format;
         self.extent = extent;
-        self.usage = usage;
         Ok(())
     }
 
@@ -431,10 +397,6 @@ impl Swapchain {
     }
     pub fn present_mode(&self) -> PresentMode {
         self.mode
-    }
-    /// The usages its images were created with (TRANSFER_SRC: screenshots can be taken).
-    pub fn usage(&self) -> vk::ImageUsageFlags {
-        self.usage
     }
     /// 1 for the first swapchain, +1 for every recreation.
     pub fn generation(&self) -> u32 {

@@ -311,19 +311,11 @@ pub fn clear_color(t: f32) -> [f32; 4] {
 
 struct ClearScene {
     output_state: Access,
-    /// Outputs already cleared once: before that their contents (and layout) are undefined.
-    used: Vec<vk::Image>,
 }
 
 impl Technique for ClearScene {
     fn record(&mut self, frame: &mut Frame) -> Result<()> {
         let output = frame.output;
-        // A swapchain image the frame loop already moved to PRESENT_SRC (after its acquisition);
-        // an offscreen output never written is still UNDEFINED, whatever the loop assumed.
-        if self.output_state != Access::Present && !self.used.contains(&output.raw()) {
-            self.used.push(output.raw());
-            frame.tracker.assume_image(output, Access::Nothing);
-        }
         frame.begin(Pass::new("clear").image(output, Access::TransferWrite))?;
         let range = vk::ImageSubresourceRange {
             aspect_mask: vk::ImageAspectFlags::COLOR,
@@ -356,7 +348,6 @@ impl Technique for ClearScene {
 fn create_clear(setup: &Setup) -> Result<Box<dyn Technique>> {
     Ok(Box::new(ClearScene {
         output_state: setup.output_state,
-        used: Vec::new(),
     }))
 }
 
