@@ -145,8 +145,16 @@ fn a_killed_shard_resumes_and_the_merge_is_still_whole() {
         .unwrap();
     let t0 = Instant::now();
     loop {
+        // Finished records only: the atomic writer's temporaries (.NAME.part) are not.
         let done = std::fs::read_dir(dir.join("jobs"))
-            .map(|r| r.count())
+            .map(|r| {
+                r.filter_map(|e| e.ok())
+                    .filter(|e| {
+                        let n = e.file_name().to_string_lossy().into_owned();
+                        n.ends_with(".json") && !n.starts_with('.')
+                    })
+                    .count()
+            })
             .unwrap_or(0);
         if done >= 1 || t0.elapsed() > Duration::from_secs(120) {
             break;
