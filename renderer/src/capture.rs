@@ -235,6 +235,7 @@ impl Outstanding {
 fn encoder_loop(
     rx: &Mutex<mpsc::Receiver<Job>>,
     errors: &Mutex<Vec<WriteFailure>>,
+    skipped: &Mutex<Vec<(&'static str, u32)>>,
     failed: &AtomicBool,
     outstanding: &Outstanding,
 ) {
@@ -245,6 +246,9 @@ fn encoder_loop(
         };
         // After the first write error nothing more is written (no holes in a sequence).
         if failed.load(Ordering::SeqCst) {
+            // Another encoder may have failed on a later frame: this one, earlier, is then
+            // the first not written.
+            lock(skipped).push((technique, frame));
             drop(image);
             outstanding.done();
             continue;
@@ -375,6 +379,7 @@ pub fn capture(
     let total = techniques.len() as u64 * opts.frames as u64;
     let mut done = 0u64;
     let errors: Mutex<Vec<WriteFailure>> = Mutex::new(Vec::new());
+    let skipped: Mutex<Vec<(&'static str, u32)>> = Mutex::new(Vec::new());
     let failed = AtomicBool::new(false);
     let outstanding = Outstanding::default();
     let workers = encoder_threads();
@@ -386,13 +391,14 @@ pub fn capture(
         for i in 0..workers {
             let rx = &rx;
             let errors = &errors;
+            let skipped = &skipped;
             let failed = &failed;
             let outstanding = &outstanding;
             std::thread::Builder::new()
                 .name(format!("ashlar-encode{i}"))
                 .spawn_scoped(scope, move || {
                     background_priority();
-                    encoder_loop(rx, errors, failed, outstanding)
+                    encoder_loop(rx, errors, skipped, failed, outstanding)
                 })
                 .map_err(|e| Error::Pipeline(format!("cannot start an encoder thread: {e}")))?;
         }
@@ -572,16 +578,25 @@ pub fn capture(
     if !failures.is_empty() {
         failures.sort_by_key(|f| f.frame);
         let first = failures.remove(0);
-        // Frames after the failed one that another encoder finished are removed: what is left
-        // is frames 1..k-1, whole, with no hole.
-        for f in first.frame..=opts.frames {
+        // The first frame not written: the failed one, or an earlier one an encoder skipped
+        // because another had failed on a later frame meanwhile.
+        let cut = lock(&skipped)
+            .iter()
+            .filter(|(t, _)| *t == first.technique)
+            .map(|(_, f)| *f)
+            .chain([first.frame])
+            .min()
+            .unwrap_or(first.frame);
+        // Frames from there on that another encoder finished are removed: what is left is
+        // frames 1..k-1, whole, with no hole.
+        for f in cut..=opts.frames {
             let p = frame_path(opts, first.technique, f);
             if p != first.path {
                 let _ = std::fs::remove_file(depth_path(&p));
                 let _ = std::fs::remove_file(&p);
             }
         }
-        let written = first.frame - 1;
+        let written = cut - 1;
         // The cause without its own copy of the path.
         let cause = match &first.error {
             Error::Io { source, .. } => source.to_string(),
