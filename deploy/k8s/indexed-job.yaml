@@ -2,7 +2,24 @@
 # shard k of COMPLETIONS; every shard writes under the shared volume's /out, then one
 # `ashlar batch merge /out` (any pod or machine with the volume) checks and combines.
 # Keep spec.completions and --shards equal. A preempted pod is retried (backoffLimitPerIndex)
-# and skips the jobs its previous try finished.
+# and skips the jobs its previous try finished. Merge when it completes, e.g.
+#   kubectl wait --for=condition=complete job/ashlar-sweep --timeout=24h
+#   kubectl apply -f deploy/k8s/merge-job.yaml
+# tools/tests/deploy.rs checks every document here against the Kubernetes API types.
+---
+# The shared output volume: ReadWriteMany, so every shard's pod (on any node) writes into it.
+apiVersion: v1
+kind: PersistentVolumeClaim
+metadata:
+  name: ashlar-out
+  labels:
+    app.kubernetes.io/name: ashlar
+spec:
+  accessModes: ["ReadWriteMany"]
+  resources:
+    requests:
+      storage: 20Gi
+---
 apiVersion: batch/v1
 kind: Job
 metadata:
@@ -34,13 +51,14 @@ spec:
               memory: 8Gi
             limits:
               memory: 8Gi
-              # On GPU nodes (NVIDIA device plugin), request one GPU instead of the CPU driver:
-              # nvidia.com/gpu: 1
+              # On GPU nodes (NVIDIA device plugin), request one GPU instead of the CPU driver
+              # (a quantity is a string; the test checks this variant too):
+              # nvidia.com/gpu: "1"
           volumeMounts:
             - name: out
               mountPath: /out
       volumes:
-        # A ReadWriteMany claim every shard mounts (NFS, CephFS, a CSI object-store driver).
+        # The ReadWriteMany claim above (NFS, CephFS, a CSI object-store driver).
         - name: out
           persistentVolumeClaim:
             claimName: ashlar-out

@@ -13,7 +13,8 @@
 //! time = 0.0                    # capture: the first frame's time, s
 //! frames = 3                    # capture: frames (a sequence, 1/fps apart); bench: timed frames
 //! fps = 60.0                    # capture
-//! warmup = 2                    # bench
+//! warmup = 2                    # bench: untimed frames first
+//! repeat = 3                    # bench: runs (their medians summarised, as `bench --repeat`)
 //! format = "png"                # capture: png or exr
 //! [job.params]                  # each a value or a list of values: the cartesian product
 //! ka = [0.1, 0.3]
@@ -26,7 +27,7 @@
 //! `<technique>-<W>x<H>-<8 hex>`, the hex the start of the SHA-256 of its canonical description
 //! (kind, technique, size, times, frames, format and the sorted parameters), so it does not
 //! change when other jobs are added or moved; the same job twice is an error. A job's cost is
-//! its pixels times its frames (bench: timed plus warm-up); shards are balanced by it: jobs by
+//! its pixels times its frames (bench: timed plus warm-up, times its runs); shards are balanced by it: jobs by
 //! cost, largest first (ties by id), each to the shard with the least cost so far (ties: the
 //! lowest shard).
 //!
@@ -58,6 +59,7 @@ pub const MAX_JOBS: usize = 100_000;
 pub const MAX_SHARDS: u32 = 10_000;
 pub const MAX_FRAMES_PER_JOB: u32 = 100_000;
 pub const MAX_SIDE: u32 = 16_384;
+pub const MAX_REPEAT: u32 = 100;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Kind {
@@ -86,6 +88,8 @@ pub struct Job {
     pub frames: u32,
     pub fps: f32,
     pub warmup: u32,
+    /// Bench runs (1 for a capture).
+    pub repeat: u32,
     pub format: FileFormat,
     /// Sorted by key.
     pub params: Vec<(String, String)>,
@@ -103,7 +107,7 @@ impl Job {
             .map(|(k, v)| format!("{k}={v}"))
             .collect();
         format!(
-            "kind={};technique={};size={}x{};time={};frames={};fps={};warmup={};format={};params={}",
+            "kind={};technique={};size={}x{};time={};frames={};fps={};warmup={};repeat={};format={};params={}",
             self.kind.name(),
             self.technique,
             self.width,
@@ -112,6 +116,7 @@ impl Job {
             self.frames,
             self.fps,
             self.warmup,
+            self.repeat,
             self.format.extension(),
             params.join(",")
         )
@@ -121,7 +126,7 @@ impl Job {
         json!({
             "id": self.id, "kind": self.kind.name(), "technique": self.technique,
             "width": self.width, "height": self.height, "time": self.time, "frames": self.frames,
-            "fps": self.fps, "warmup": self.warmup, "format": self.format.extension(),
+            "fps": self.fps, "warmup": self.warmup, "repeat": self.repeat, "format": self.format.extension(),
             "params": self.params.iter().map(|(k, v)| json!([k, v])).collect::<Vec<_>>(),
             "cost": self.cost, "shard": self.shard,
         })
@@ -242,6 +247,7 @@ pub fn plan(text: &str, shards: u32) -> Result<Plan> {
         "frames",
         "fps",
         "warmup",
+        "repeat",
         "format",
         "params",
     ];
@@ -296,6 +302,13 @@ pub fn plan(text: &str, shards: u32) -> Result<Plan> {
             MAX_FRAMES_PER_JOB,
             i,
         )?;
+        let repeat = count(t, "repeat", 1, MAX_REPEAT, i)?;
+        if repeat == 0 || (kind == Kind::Capture && t.contains_key("repeat")) {
+            return Err(bad(&format!(
+                "job {}: repeat is a bench's number of runs, 1..={MAX_REPEAT}",
+                i + 1
+            )));
+        }
         let format = match t.get("format").and_then(|v| v.as_str()).unwrap_or("png") {
             "png" => FileFormat::Png,
             "exr" => FileFormat::Exr,
@@ -349,7 +362,10 @@ pub fn plan(text: &str, shards: u32) -> Result<Plan> {
                         rest /= vals.len();
                     }
                     Params::new(info, &params)?;
-                    let frames_total = frames + if kind == Kind::Bench { warmup } else { 0 };
+                    let frames_total = match kind {
+                        Kind::Bench => (frames + warmup) * repeat,
+                        Kind::Capture => frames,
+                    };
                     let mut job = Job {
                         id: String::new(),
                         kind,
@@ -360,6 +376,7 @@ pub fn plan(text: &str, shards: u32) -> Result<Plan> {
                         frames,
                         fps,
                         warmup: if kind == Kind::Bench { warmup } else { 0 },
+                        repeat,
                         format,
                         params,
                         cost: u64::from(width) * u64::from(height) * u64::from(frames_total),
@@ -571,15 +588,33 @@ fn files_match(out: &Path, files: &[FileSum]) -> bool {
         })
 }
 
-fn bench_json(r: &BenchReport) -> Value {
+/// A bench job's `bench.json`: the `ashlar bench --json` schema (`ashlar-bench` version 1)
+/// with its one result, which also names the job, its parameters and the device.
+fn bench_json(ctx: &Context, job: &Job, runs: &[BenchReport]) -> Value {
+    let (driver, driver_info) = ctx.driver();
+    let mut result = crate::bench::result_json(runs).unwrap_or(Value::Null);
+    if let Some(o) = result.as_object_mut() {
+        o.insert("job".into(), job.id.clone().into());
+        o.insert("params".into(), params_json(&job.params));
+        o.insert("device".into(), ctx.device_name().into());
+        o.insert("driver".into(), driver.clone().into());
+    }
     json!({
-        "name": r.name, "section": r.section, "width": r.extent.width, "height": r.extent.height,
-        "frames": r.frames, "samples": r.samples,
-        "gpu_ms": {"median": r.gpu_ms.median, "p95": r.gpu_ms.p95, "min": r.gpu_ms.min},
-        "cpu_record_ms": {"median": r.cpu_record_ms.median, "p95": r.cpu_record_ms.p95},
-        "wall_ms_per_frame": r.wall_ms_per_frame, "fps": r.fps,
-        "passes": r.passes.iter().map(|p| json!({"name": p.name, "gpu_ms": p.gpu_ms.median})).collect::<Vec<_>>(),
+        "schema": crate::compare::SCHEMA, "version": crate::compare::SCHEMA_VERSION,
+        "ashlar": env!("CARGO_PKG_VERSION"), "device": ctx.device_name(), "driver": driver,
+        "driver_info": driver_info, "allocator": format!("{:?}", ctx.allocator_kind()),
+        "width": job.width, "height": job.height, "frames": job.frames, "warmup": job.warmup,
+        "repeat": job.repeat, "msaa": 1, "results": [result],
     })
+}
+
+fn params_json(params: &[(String, String)]) -> Value {
+    Value::Object(
+        params
+            .iter()
+            .map(|(k, v)| (k.clone(), Value::from(v.clone())))
+            .collect(),
+    )
 }
 
 /// What one shard did.
@@ -661,9 +696,13 @@ pub fn run(
                     warmup: job.warmup,
                     ..BenchOptions::default()
                 };
-                let r = bench(ctx, info, &params, &opts)?;
+                let runs = (0..job.repeat)
+                    .map(|_| bench(ctx, info, &params, &opts))
+                    .collect::<Result<Vec<_>>>()?;
                 let path = dir.join("bench.json");
-                let text = serde_json::to_string_pretty(&bench_json(&r)).unwrap_or_default() + "\n";
+                let text = serde_json::to_string_pretty(&bench_json(ctx, job, &runs))
+                    .unwrap_or_default()
+                    + "\n";
                 write_bytes_atomic(&path, text.as_bytes())?;
                 vec![path]
             }
@@ -756,7 +795,7 @@ pub fn merge(out: &Path) -> Result<std::result::Result<usize, String>> {
                                         .map_err(|e| Error::Parameter(e.to_string()))
                                 })
                         {
-                            benches.push(json!({"id": id, "result": v}));
+                            benches.extend(v["results"].as_array().cloned().unwrap_or_default());
                         }
                     }
                 }
@@ -798,7 +837,17 @@ pub fn merge(out: &Path) -> Result<std::result::Result<usize, String>> {
         (serde_json::to_string_pretty(&batch).unwrap_or_default() + "\n").as_bytes(),
     )?;
     write_bytes_atomic(&out.join("index.html"), contact_sheet(&entries).as_bytes())?;
-    let bench = json!({"schema": "ashlar-batch-bench", "version": 1, "results": benches});
+    // One `ashlar-bench` file of every bench job (plan order), so `bench --compare` and
+    // `capture --bench` read a sweep as they read `bench --json`; the device where all agree.
+    let common = |key: &str| {
+        let first = benches.first().map(|b| b[key].clone());
+        first.filter(|f| benches.iter().all(|b| b[key] == *f))
+    };
+    let bench = json!({
+        "schema": crate::compare::SCHEMA, "version": crate::compare::SCHEMA_VERSION,
+        "ashlar": env!("CARGO_PKG_VERSION"), "batch": plan["manifest_sha256"],
+        "device": common("device"), "driver": common("driver"), "results": benches,
+    });
     write_bytes_atomic(
         &out.join("bench.json"),
         (serde_json::to_string_pretty(&bench).unwrap_or_default() + "\n").as_bytes(),
@@ -970,6 +1019,32 @@ r = [0.1, 0.2, 0.3]
             assert!(hi - lo <= max_job, "{n}: {load:?}");
             // The same plan every time.
             assert_eq!(plan(text, n).unwrap(), p);
+        }
+    }
+
+    #[test]
+    fn a_bench_costs_its_warm_up_and_runs_and_only_a_bench_repeats() {
+        let p = plan(
+            "[[job]]\nkind = \"bench\"\ntechnique = \"torus\"\nsizes = [\"32x16\"]\nframes = 5\nwarmup = 1\nrepeat = 3\n",
+            1,
+        )
+        .unwrap();
+        assert_eq!(p.jobs[0].cost, 32 * 16 * (5 + 1) * 3);
+        assert_eq!(p.jobs[0].repeat, 3);
+        let once = plan(
+            "[[job]]\nkind = \"bench\"\ntechnique = \"torus\"\nsizes = [\"32x16\"]\nframes = 5\nwarmup = 1\n",
+            1,
+        )
+        .unwrap();
+        assert_eq!(once.jobs[0].repeat, 1);
+        assert_ne!(once.jobs[0].id, p.jobs[0].id, "runs are part of the job");
+        for bad in [
+            "[[job]]\ntechnique = \"torus\"\nrepeat = 2\n",
+            "[[job]]\nkind = \"bench\"\ntechnique = \"torus\"\nrepeat = 0\n",
+            "[[job]]\nkind = \"bench\"\ntechnique = \"torus\"\nrepeat = 101\n",
+        ] {
+            let e = plan(bad, 1).unwrap_err().to_string();
+            assert!(e.contains("repeat"), "{bad}: {e}");
         }
     }
 

@@ -122,6 +122,59 @@ impl BenchReport {
         ))
     }
 }
+/// The median of `v` (the upper one of an even count; 0 when empty): the summaries over runs.
+pub fn median_of(v: impl Iterator<Item = f64>) -> f64 {
+    let mut v: Vec<f64> = v.collect();
+    v.sort_by(f64::total_cmp);
+    v.get(v.len() / 2).copied().unwrap_or(0.0)
+}
+
+/// A summary over runs: the median of their medians and p95s, the least minimum.
+pub fn over_runs(s: impl Iterator<Item = Summary> + Clone) -> serde_json::Value {
+    serde_json::json!({
+        "median": median_of(s.clone().map(|x| x.median)),
+        "p95": median_of(s.clone().map(|x| x.p95)),
+        "min": s.map(|x| x.min).fold(f64::INFINITY, f64::min),
+    })
+}
+
+/// One technique's entry of the bench JSON (schema `ashlar-bench` version 1, README "Bench
+/// results") from its runs, or `None` without runs. `ashlar bench --json` and the batch
+/// sweeps' bench jobs both write it.
+pub fn result_json(rs: &[BenchReport]) -> Option<serde_json::Value> {
+    use serde_json::json;
+    let r = rs.last()?;
+    Some(json!({
+        "name": r.name, "section": r.section, "width": r.extent.width, "height": r.extent.height,
+        "frames": r.frames, "samples": r.samples,
+        "gpu_ms": over_runs(rs.iter().map(|x| x.gpu_ms)),
+        "cpu_record_ms": over_runs(rs.iter().map(|x| x.cpu_record_ms)),
+        "wall_ms_per_frame": median_of(rs.iter().map(|x| x.wall_ms_per_frame)),
+        "fps": median_of(rs.iter().map(|x| x.fps)),
+        "draws": r.draws,
+        "cpu_record_us_per_draw": r.draws.map(|_| median_of(rs.iter().filter_map(|x| x.record_us_per_draw()))),
+        "runs": rs.iter().map(|x| json!({
+            "gpu_ms": x.gpu_ms.median, "cpu_record_ms": x.cpu_record_ms.median,
+            "wall_ms_per_frame": x.wall_ms_per_frame,
+        })).collect::<Vec<_>>(),
+        "setup": r.setup.iter().map(|p| json!({"name": p.name, "gpu_ms": p.gpu_ns / 1e6})).collect::<Vec<_>>(),
+        "passes": r.passes.iter().enumerate().map(|(i, p)| json!({
+            "name": p.name,
+            "gpu_ms": over_runs(rs.iter().filter_map(|x| x.passes.get(i)).map(|q| q.gpu_ms)),
+            "stats": p.stats.map(|s| json!({
+                "input_assembly_vertices": s.input_assembly_vertices, "input_assembly_primitives": s.input_assembly_primitives,
+                "vertex_shader_invocations": s.vertex_shader_invocations, "clipping_invocations": s.clipping_invocations,
+                "clipping_primitives": s.clipping_primitives, "fragment_shader_invocations": s.fragment_shader_invocations,
+                "compute_shader_invocations": s.compute_shader_invocations,
+                "geometry_shader_invocations": s.geometry_shader_invocations,
+                "geometry_shader_primitives": s.geometry_shader_primitives,
+                "tessellation_control_patches": s.tessellation_control_patches,
+                "tessellation_evaluation_invocations": s.tessellation_evaluation_invocations,
+            })),
+        })).collect::<Vec<_>>(),
+        "rss": r.rss.iter().map(|&(frame, bytes)| json!({"frame": frame, "bytes": bytes})).collect::<Vec<_>>(),
+    }))
+}
 
 /// The times bench renders: the warm-up frames, then the timed frames. The timed frames are
 /// t = i/60 s whatever `--warmup` is, because an animated technique costs more or less at

@@ -818,20 +818,7 @@ fn bench_rows(r: &renderer::bench::BenchReport) -> Result<(), Failure> {
     Ok(())
 }
 
-fn median_of(v: impl Iterator<Item = f64>) -> f64 {
-    let mut v: Vec<f64> = v.collect();
-    v.sort_by(f64::total_cmp);
-    v.get(v.len() / 2).copied().unwrap_or(0.0)
-}
-
-/// A summary over runs: the median of their medians and p95s, the least minimum.
-fn over_runs(s: impl Iterator<Item = renderer::bench::Summary> + Clone) -> serde_json::Value {
-    json!({
-        "median": median_of(s.clone().map(|x| x.median)),
-        "p95": median_of(s.clone().map(|x| x.p95)),
-        "min": s.map(|x| x.min).fold(f64::INFINITY, f64::min),
-    })
-}
+use renderer::bench::{median_of, over_runs};
 
 /// `ashlar batch plan|run|merge`.
 fn batch(cli: &Cli, what: &Batch) -> Result<(), Failure> {
@@ -998,39 +985,7 @@ fn bench_json(
     let (driver, driver_info) = ctx.driver();
     let results: Vec<serde_json::Value> = runs
         .iter()
-        .filter_map(|rs| {
-            let r = rs.last()?;
-            Some(json!({
-                "name": r.name, "section": r.section, "width": r.extent.width, "height": r.extent.height,
-                "frames": r.frames, "samples": r.samples,
-                "gpu_ms": over_runs(rs.iter().map(|x| x.gpu_ms)),
-                "cpu_record_ms": over_runs(rs.iter().map(|x| x.cpu_record_ms)),
-                "wall_ms_per_frame": median_of(rs.iter().map(|x| x.wall_ms_per_frame)),
-                "fps": median_of(rs.iter().map(|x| x.fps)),
-                "draws": r.draws,
-                "cpu_record_us_per_draw": r.draws.map(|_| median_of(rs.iter().filter_map(|x| x.record_us_per_draw()))),
-                "runs": rs.iter().map(|x| json!({
-                    "gpu_ms": x.gpu_ms.median, "cpu_record_ms": x.cpu_record_ms.median,
-                    "wall_ms_per_frame": x.wall_ms_per_frame,
-                })).collect::<Vec<_>>(),
-                "setup": r.setup.iter().map(|p| json!({"name": p.name, "gpu_ms": p.gpu_ns / 1e6})).collect::<Vec<_>>(),
-                "passes": r.passes.iter().enumerate().map(|(i, p)| json!({
-                    "name": p.name,
-                    "gpu_ms": over_runs(rs.iter().filter_map(|x| x.passes.get(i)).map(|q| q.gpu_ms)),
-                    "stats": p.stats.map(|s| json!({
-                        "input_assembly_vertices": s.input_assembly_vertices, "input_assembly_primitives": s.input_assembly_primitives,
-                        "vertex_shader_invocations": s.vertex_shader_invocations, "clipping_invocations": s.clipping_invocations,
-                        "clipping_primitives": s.clipping_primitives, "fragment_shader_invocations": s.fragment_shader_invocations,
-                        "compute_shader_invocations": s.compute_shader_invocations,
-                        "geometry_shader_invocations": s.geometry_shader_invocations,
-                        "geometry_shader_primitives": s.geometry_shader_primitives,
-                        "tessellation_control_patches": s.tessellation_control_patches,
-                        "tessellation_evaluation_invocations": s.tessellation_evaluation_invocations,
-                    })),
-                })).collect::<Vec<_>>(),
-                "rss": r.rss.iter().map(|&(frame, bytes)| json!({"frame": frame, "bytes": bytes})).collect::<Vec<_>>(),
-            }))
-        })
+        .filter_map(|rs| renderer::bench::result_json(rs))
         .collect();
     json!({
         "schema": renderer::compare::SCHEMA, "version": renderer::compare::SCHEMA_VERSION,
@@ -1123,11 +1078,17 @@ fn compare_report(
     );
     let mut slower = Vec::new();
     for rs in runs {
-        let Some(name) = rs.last().map(|r| r.name) else {
+        let Some((name, size)) = rs.last().map(|r| (r.name, r.extent)) else {
             continue;
         };
         let now: Vec<f64> = rs.iter().map(|r| r.gpu_ms.median).collect();
-        let Some(b) = base.iter().find(|b| b.name == name) else {
+        // A base with several entries of a technique (a batch sweep's bench.json): the one at
+        // this size, else the first.
+        let same = |b: &&renderer::compare::BaseEntry| b.name == name;
+        let sized = |b: &&renderer::compare::BaseEntry| {
+            same(b) && b.width == u64::from(size.width) && b.height == u64::from(size.height)
+        };
+        let Some(b) = base.iter().find(sized).or_else(|| base.iter().find(same)) else {
             out!("{name:<16} (not in the base)");
             continue;
         };

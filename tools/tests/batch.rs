@@ -104,10 +104,32 @@ fn sharded_runs_merge_to_the_same_bytes_as_one_run() {
     assert_eq!(pngs, 8 * 2 + 2 * 3 + 1, "{:?}", reference.keys());
     let bench: serde_json::Value =
         serde_json::from_slice(&std::fs::read(whole.join("bench.json")).unwrap()).unwrap();
+    // bench.json is `bench --json`'s schema: one result, its two runs, named by its job.
+    assert_eq!(bench["schema"], "ashlar-bench");
     assert_eq!(bench["results"].as_array().map(Vec::len), Some(1));
-    assert!(bench["results"][0]["result"]["fps"]
-        .as_f64()
-        .is_some_and(|f| f > 0.0));
+    let r = &bench["results"][0];
+    assert_eq!(r["name"], "torus-lit");
+    assert!(r["job"].as_str().unwrap().starts_with("torus-lit-32x32-"));
+    assert_eq!(r["runs"].as_array().map(Vec::len), Some(2));
+    assert!(r["fps"].as_f64().is_some_and(|f| f > 0.0));
+    // ... which `bench --compare` reads as a base (two runs: no verdict, but found).
+    let cmp = ok(
+        &ashlar(&[
+            "bench",
+            "torus-lit",
+            "--size",
+            "32x32",
+            "--frames",
+            "2",
+            "--compare",
+            whole.join("bench.json").to_str().unwrap(),
+        ]),
+        "bench --compare the merged bench.json",
+    );
+    assert!(
+        cmp.contains("torus-lit") && cmp.contains("no verdict") && !cmp.contains("not in the base"),
+        "{cmp}"
+    );
     for n in [3u32, 7] {
         let dir = scratch(&format!("shards-{n}"));
         run_sharded(n, &dir);
