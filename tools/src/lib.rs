@@ -18,10 +18,20 @@ use std::path::PathBuf;
 #[derive(Parser)]
 #[command(
     name = "ashlar",
-    version,
-    about = "Explicit Vulkan renderer of Boreskov & Shikin's Computer Graphics: headless capture and GPU benchmarks"
+    about = "Explicit Vulkan renderer of Boreskov & Shikin's Computer Graphics: headless capture and GPU benchmarks",
+    // Our own --version: the git describe, and with -v the Vulkan driver (which needs a device).
+    disable_version_flag = true,
+    subcommand_required = false,
+    arg_required_else_help = true
 )]
 pub struct Cli {
+    /// Print the version (crate version and the git describe of the build); with -v also the
+    /// Vulkan device and driver it would use.
+    #[arg(short = 'V', long)]
+    pub version: bool,
+    /// With --version: the Vulkan device, driver and API version too.
+    #[arg(short = 'v', long, requires = "version")]
+    pub verbose: bool,
     /// Device index or name substring (else ASHLAR_DEVICE, else discrete > integrated > virtual > CPU).
     #[arg(long, global = true)]
     pub device: Option<String>,
@@ -44,8 +54,16 @@ pub struct Cli {
     )]
     pub msaa: u32,
     #[command(subcommand)]
-    pub command: Command,
+    pub command: Option<Command>,
 }
+
+/// `ashlar --version`'s first line: the crate version and the `git describe` of the build.
+pub const VERSION: &str = concat!(
+    env!("CARGO_PKG_VERSION"),
+    " (git ",
+    env!("ASHLAR_GIT_DESCRIBE"),
+    ")"
+);
 
 #[derive(Subcommand)]
 pub enum Command {
@@ -102,6 +120,12 @@ pub enum Command {
     /// Chapter 15's filters on your own pictures, on the GPU: `ashlar filter sobel in.png -o
     /// out.png`, a chain `gaussian,sobel`, or every picture of a directory into another.
     Filter(FilterArgs),
+    /// A shell completion script on standard output: `ashlar completions bash >
+    /// ~/.local/share/bash-completion/completions/ashlar` (README, "Install").
+    Completions {
+        /// bash, zsh, fish, elvish or powershell.
+        shell: clap_complete::Shell,
+    },
     /// One start timed, printed as a JSON line (what `bench --cold` runs).
     #[command(hide = true)]
     FirstFrame(FirstFrameArgs),
@@ -939,8 +963,17 @@ pub fn check(cli: &Cli) -> Result<(), Failure> {
         .map_err(|e: Error| Failure::Usage(e.to_string()))?;
     renderer::frames::check_samples(cli.msaa)?;
     // --shader-dir is checked by Context::new, first thing.
-    match &cli.command {
-        Command::List { .. } | Command::Info { .. } => Ok(()),
+    let Some(command) = &cli.command else {
+        return if cli.version {
+            Ok(())
+        } else {
+            Err(Failure::Usage(
+                "no command (ashlar --help lists them)".into(),
+            ))
+        };
+    };
+    match command {
+        Command::List { .. } | Command::Info { .. } | Command::Completions { .. } => Ok(()),
         Command::Shaders { what } => match what {
             Shaders::Translate { to, .. } => to
                 .parse::<renderer::vk::study::Language>()

@@ -358,7 +358,10 @@ impl Progress {
 fn run(cli: &Cli) -> Result<(), Failure> {
     // Every argument is checked before any device work.
     tools::check(cli)?;
-    match &cli.command {
+    let Some(command) = &cli.command else {
+        return version(cli);
+    };
+    match command {
         Command::List {
             json,
             kernels,
@@ -367,6 +370,12 @@ fn run(cli: &Cli) -> Result<(), Failure> {
         Command::Filter(args) => filter(cli, &tools::filter_plan(args)?),
         Command::Compute(args) => compute(cli, &tools::compute_plan(args)?),
         Command::Info { json } => info(cli, *json),
+        Command::Completions { shell } => {
+            use clap::CommandFactory;
+            let mut out = Vec::new();
+            clap_complete::generate(*shell, &mut tools::Cli::command(), "ashlar", &mut out);
+            std::io::stdout().write_all(&out).map_err(stdout_error)
+        }
         Command::Capture(args) => {
             let (techniques, opts) = tools::capture_plan(args, cli.msaa)?;
             let ctx = context(cli)?;
@@ -1212,6 +1221,25 @@ fn install_signal_handlers() {
             );
         }
     }
+}
+
+/// `ashlar --version [-v]`.
+fn version(cli: &Cli) -> Result<(), Failure> {
+    out!("ashlar {}", tools::VERSION);
+    if cli.verbose {
+        let ctx = context(cli)?;
+        let (driver, info) = ctx.driver();
+        let api = ctx.properties().api_version;
+        out!("device: {}", ctx.device_name());
+        out!("driver: {driver} ({info})");
+        out!(
+            "vulkan: {}.{}.{}",
+            vk::api_version_major(api),
+            vk::api_version_minor(api),
+            vk::api_version_patch(api)
+        );
+    }
+    Ok(())
 }
 
 fn main() -> ExitCode {

@@ -2188,3 +2188,70 @@ fn filter_rejects_bad_input_and_leaves_nothing_behind() {
     assert_error(&r, 2, "not a directory");
     assert!(no_files_left(&out).is_empty(), "{:?}", no_files_left(&out));
 }
+
+/// `--version`: the crate version and the git describe of the tree it was built from (as git
+/// itself says it now, less a `-dirty` the build may have seen); `-v` adds the device and
+/// driver; `-v` alone and no command at all are usage errors.
+#[test]
+fn version_names_the_build_and_with_v_the_driver() {
+    let o = ashlar(&["--version"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let line = String::from_utf8_lossy(&o.stdout).into_owned();
+    let want = format!("ashlar {} (git ", env!("CARGO_PKG_VERSION"));
+    assert!(line.starts_with(&want), "{line}");
+    let git = Command::new("git")
+        .args(["describe", "--always", "--tags"])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .ok()
+        .filter(|g| g.status.success())
+        .map(|g| String::from_utf8_lossy(&g.stdout).trim().to_string());
+    if let Some(describe) = git {
+        assert!(
+            line.starts_with(&format!("{want}{describe}")),
+            "{line} vs {describe}"
+        );
+    }
+    assert_eq!(line.lines().count(), 1, "{line}");
+    let o = ashlar(&["-V", "-v"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = String::from_utf8_lossy(&o.stdout).into_owned();
+    for key in ["device: ", "driver: ", "vulkan: 1."] {
+        assert!(text.contains(key), "{key} in {text}");
+    }
+    assert_eq!(ashlar(&["-v"]).status.code(), Some(2));
+    assert_error(&ashlar(&["--allocator", "vma"]), 2, "no command");
+}
+
+/// `completions bash|zsh|fish`: a script for the shell naming every command; bash's parses.
+#[test]
+fn completions_cover_every_command() {
+    use clap::CommandFactory;
+    let commands: Vec<String> = tools::Cli::command()
+        .get_subcommands()
+        .filter(|c| !c.is_hide_set())
+        .map(|c| c.get_name().to_string())
+        .collect();
+    assert!(commands.len() >= 10, "{commands:?}");
+    for (shell, marker) in [
+        ("bash", "complete -F _ashlar"),
+        ("zsh", "#compdef ashlar"),
+        ("fish", "complete -c ashlar"),
+    ] {
+        let o = ashlar(&["completions", shell]);
+        assert!(o.status.success(), "{shell}: {}", stderr(&o));
+        let script = String::from_utf8_lossy(&o.stdout).into_owned();
+        assert!(script.contains(marker), "{shell}: no {marker}");
+        for c in &commands {
+            assert!(script.contains(c.as_str()), "{shell}: no {c}");
+        }
+        if shell == "bash" {
+            let dir = scratch("completions");
+            let f = dir.join("ashlar.bash");
+            std::fs::write(&f, &script).unwrap();
+            let n = Command::new("bash").arg("-n").arg(&f).output().unwrap();
+            assert!(n.status.success(), "{}", stderr(&n));
+        }
+    }
+    assert_error(&ashlar(&["completions", "tcsh"]), 2, "tcsh");
+}

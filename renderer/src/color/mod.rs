@@ -1,6 +1,8 @@
 //! Colour models of chapter 6 (§6.1–6.8): CIE XYZ and chromaticity, linear Rec.709 and sRGB
 //! RGB, CMY/CMYK, HSV and HSL, transfer functions (power gamma, Rec.709, sRGB), the video
-//! encodings Y′uv and Y′CbCr, and the perceptual spaces L*u*v* and L*a*b* with ΔE*ab.
+//! encodings Y′uv and Y′CbCr, and the perceptual spaces L*u*v* and L*a*b* with ΔE*ab; and
+//! from the chapter's introduction, spectra: an SPD to XYZ by the CIE 1931 colour-matching
+//! functions, illuminants D65 and A ([`spectrum`]).
 //!
 //! Every conversion has its inverse and a documented domain, and no function panics or returns
 //! a NaN for any input. Two policies, stated on each function:
@@ -19,6 +21,7 @@
 //! same curves as [`transfer::srgb_encode`]/[`transfer::srgb_decode`].
 pub mod models;
 pub mod perceptual;
+pub mod spectrum;
 pub mod transfer;
 pub mod video;
 pub mod xyz;

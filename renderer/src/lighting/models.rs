@@ -1128,6 +1128,110 @@ mod tests {
         assert_eq!(shade_model(&p, N, v, l, T, B), Vec3::ZERO);
     }
 
+    /// Every arm of shade_model against a hand-computed value. The mirror geometry (l and v at
+    /// 30 degrees either side of n, t in their plane) makes r = v and h = n, so each lobe has a
+    /// closed form: Phong, Blinn-Phong, Ward (both), the anisotropic specular are 1, the
+    /// normalized lobes (p+1)/(2 pi) and (p+8)/(8 pi), Cook-Torrance F(cos 30)/(m^2 cos 30)
+    /// (D = 1/m^2, G = 1), Oren-Nayar cos 30 A (the B term needs cos(phi) > 0). Every weight
+    /// differs (k_a, k_d, k_s, C, C_s, I_a, I_l, f_att = 1/3), so a `*` turned `+` anywhere in
+    /// an arm, or a swapped weight, moves the result.
+    #[test]
+    fn every_arm_of_shade_model_matches_a_hand_value() {
+        let (l, v) = (dir(30.0, 0.0), dir(30.0, 180.0));
+        let c30 = c(30.0);
+        for m in Model::ALL {
+            let mut p = ModelParams::defaults(m);
+            p.k = Vec4::new(0.15, 0.6, 0.35, p.k.w);
+            p.surface = Vec4::new(0.7, 0.4, 0.2, 1.0);
+            p.specular = Vec4::new(0.9, 0.8, 0.5, 1.0);
+            p.ambient = Vec4::new(0.3, 0.2, 0.1, 1.0);
+            p.light = Vec4::new(1.0, 0.8, 0.6, 1.0);
+            // 1/(a_c + a_l d + a_q d^2) = 1/(1 + 0.5*2 + 0.25*4) = 1/3.
+            p.atten = Vec4::new(1.0, 0.5, 0.25, 2.0);
+            let (e, rough) = (f64::from(p.k.w), f64::from(p.shape.x));
+            let (wrap, bias, power) = (
+                f64::from(p.shape.y),
+                f64::from(p.shape.z),
+                f64::from(p.shape.w),
+            );
+            let pi = std::f64::consts::PI;
+            // (diffuse factor, specular factor per channel) of I = k_d C f_d + k_s C_s f_s.
+            let one = [1.0; 3];
+            let (fd, fs): (f64, [f64; 3]) = match m {
+                Model::Lambert => (c30, [0.0; 3]),
+                Model::LambertWrap => ((c30 + wrap) / (1.0 + wrap), [0.0; 3]),
+                Model::Phong | Model::BlinnPhong | Model::Ward | Model::WardAnisotropic => {
+                    (c30, one)
+                }
+                Model::PhongNormalized => (c30, [(e + 1.0) / (2.0 * pi); 3]),
+                Model::BlinnPhongNormalized => (c30, [(e + 8.0) / (8.0 * pi); 3]),
+                Model::Minnaert => (
+                    c30.powf(1.0 + rough) * (1.0 - c30).powf(1.0 - rough),
+                    [0.0; 3],
+                ),
+                Model::LommelSeeliger => (0.5, [0.0; 3]),
+                Model::Rim => (c30, [(1.0 + bias - c30).powf(power); 3]),
+                // sqrt(1 - (l,t)^2) = cos 30; (1 - (h,t)^2)^(p/2) = 1.
+                Model::Anisotropic => (c30, one),
+                Model::OrenNayar => {
+                    let s2 = rough * rough;
+                    (c30 * (1.0 - 0.5 * s2 / (s2 + 0.33)), [0.0; 3])
+                }
+                Model::CookTorrance => {
+                    let f0 = p.f0.truncate().as_dvec3();
+                    let f = f0 + (glam::DVec3::ONE - f0) * (1.0 - c30).powi(5);
+                    let ct = f / (rough * rough * c30);
+                    (c30, ct.to_array())
+                }
+                // Their own closed forms (tested by value above): the arm only passes them on.
+                Model::Strauss | Model::AshikhminShirley => (f64::NAN, [f64::NAN; 3]),
+            };
+            let got = shade_model(&p, N, v, l, T, B);
+            let direct: [f64; 3] = match m {
+                Model::Strauss => {
+                    let s = &p.strauss;
+                    strauss(
+                        N,
+                        v,
+                        l,
+                        p.surface.truncate(),
+                        p.specular.truncate(),
+                        s.x,
+                        s.y,
+                        s.z,
+                    )
+                    .as_dvec3()
+                    .to_array()
+                }
+                Model::AshikhminShirley => ashikhmin_shirley(
+                    N,
+                    v,
+                    l,
+                    T,
+                    B,
+                    p.surface.truncate(),
+                    p.f0.truncate(),
+                    p.aniso.z,
+                    p.aniso.w,
+                )
+                .as_dvec3()
+                .to_array(),
+                _ => std::array::from_fn(|i| {
+                    0.6 * f64::from(p.surface[i]) * fd + 0.35 * f64::from(p.specular[i]) * fs[i]
+                }),
+            };
+            for i in 0..3 {
+                let want = 0.15 * f64::from(p.ambient[i]) + f64::from(p.light[i]) / 3.0 * direct[i];
+                assert!(
+                    close(f64::from(got[i]), want, 2e-4),
+                    "{} channel {i}: {} vs {want}",
+                    m.name(),
+                    got[i]
+                );
+            }
+        }
+    }
+
     fn all_finite_nonneg(p: &ModelParams, n: Vec3, v: Vec3, l: Vec3, t: Vec3, b: Vec3) -> bool {
         let c = shade_model(p, n, v, l, t, b);
         c.is_finite() && c.min_element() >= -1e-6

@@ -244,6 +244,55 @@ mod tests {
     const J: Quat = Quat::from_xyzw(0.0, 1.0, 0.0, 0.0);
     const K: Quat = Quat::from_xyzw(0.0, 0.0, 1.0, 0.0);
 
+    /// (4.97) is of a unit quaternion: to_mat3 normalises, so any multiple of q (2q, -q, q/3)
+    /// is the same rotation, and a hand-computed matrix (90 degrees about z) comes out of 2q.
+    #[test]
+    fn to_mat3_of_a_non_unit_quaternion_is_its_rotation() {
+        let q = from_axis_angle(Vec3::new(1.0, -2.0, 0.5), 1.1).unwrap();
+        let m = to_mat3(q).unwrap();
+        for k in [2.0f32, -1.0, 1.0 / 3.0, 250.0] {
+            let mk = to_mat3(q * k).unwrap();
+            assert!(m.abs_diff_eq(mk, 1e-6), "{k}: {mk} vs {m}");
+        }
+        let h = std::f32::consts::FRAC_1_SQRT_2;
+        let z90 = to_mat3(new(2.0 * h, 0.0, 0.0, 2.0 * h)).unwrap();
+        let want = Mat3::from_cols(
+            Vec3::new(0.0, 1.0, 0.0),
+            Vec3::new(-1.0, 0.0, 0.0),
+            Vec3::new(0.0, 0.0, 1.0),
+        );
+        assert!(z90.abs_diff_eq(want, 1e-6), "{z90}");
+        assert_eq!(to_mat3(new(0.0, 0.0, 0.0, 0.0)), None);
+    }
+
+    /// from_mat3 returns the representative with w >= 0 on every branch of the
+    /// largest-diagonal method (trace > 0, then x, y or z largest), whichever sign went in.
+    #[test]
+    fn from_mat3_gives_w_non_negative_on_every_branch() {
+        let axes = [
+            Vec3::new(0.3, 0.2, 0.1),
+            Vec3::X,
+            Vec3::Y,
+            Vec3::Z,
+            Vec3::new(1.0, 0.1, -0.2),
+            Vec3::new(-0.1, 1.0, 0.3),
+            Vec3::new(0.2, -0.3, 1.0),
+        ];
+        for axis in axes {
+            // Angles past pi make w < 0 for the input quaternion; 3.0 rad puts the trace < 0.
+            for angle in [0.4f32, 3.0, 3.3, 5.5, -3.0, -0.4] {
+                let q = from_axis_angle(axis, angle).unwrap();
+                for input in [q, -q] {
+                    let m = to_mat3(input).unwrap();
+                    let got = from_mat3(&m, 1e-4).unwrap();
+                    assert!(got.w >= 0.0, "{axis} {angle}: {got}");
+                    let want = if q.w < 0.0 { -q } else { q };
+                    assert!(close(got, want, 1e-5), "{axis} {angle}: {got} vs {want}");
+                }
+            }
+        }
+    }
+
     #[test]
     fn units_products_and_norms() {
         assert_eq!(product(I, J), K);
