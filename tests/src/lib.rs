@@ -106,6 +106,23 @@ pub const GOLDEN_CHANNEL_TOLERANCE: u8 = 8;
 /// sub-pixel snapping on another driver).
 pub const GOLDEN_OUTLIER_FRACTION: f64 = 0.005;
 
+/// Goldens held to fewer outliers: the teapot's lid gap (`curves::teapot`, welded by its seam
+/// patches) reopened moves 96 pixels of `teapot` and `teapot-gpu` (0.15 %) and 69 of `ambient-cube` (0.11 %) at
+/// 256×256, under the 0.5 % every golden allows; 0.05 % catches it.
+pub const STRICT_GOLDENS: &[(&str, f64)] = &[
+    ("teapot", 0.0005),
+    ("teapot-gpu", 0.0005),
+    ("ambient-cube", 0.0005),
+];
+
+/// The outlier fraction `name`'s golden may have.
+pub fn outlier_limit(name: &str) -> f64 {
+    STRICT_GOLDENS
+        .iter()
+        .find(|(n, _)| *n == name)
+        .map_or(GOLDEN_OUTLIER_FRACTION, |(_, f)| *f)
+}
+
 /// Compares `actual` with `tests/golden/<name>.png`. `ASHLAR_BLESS=1` rewrites the golden.
 /// On a mismatch the actual and a difference image are written under `target/golden-failures/`.
 pub fn assert_golden(name: &str, actual: &image::RgbaImage) {
@@ -129,7 +146,7 @@ pub fn assert_golden(name: &str, actual: &image::RgbaImage) {
         actual.dimensions(),
         "{name}: golden size differs"
     );
-    if let Err(e) = compare(&golden, actual) {
+    if let Err(e) = compare_within(&golden, actual, outlier_limit(name)) {
         let dir = workspace().join("target/golden-failures");
         let _ = std::fs::create_dir_all(&dir);
         let a = dir.join(format!("{name}.actual.png"));
@@ -154,6 +171,15 @@ pub struct Mismatch {
 /// `actual` against `expected` with the golden tolerance: at most [`GOLDEN_OUTLIER_FRACTION`]
 /// of the pixels may differ by more than [`GOLDEN_CHANNEL_TOLERANCE`] in a channel.
 pub fn compare(expected: &image::RgbaImage, actual: &image::RgbaImage) -> Result<(), Mismatch> {
+    compare_within(expected, actual, GOLDEN_OUTLIER_FRACTION)
+}
+
+/// [`compare`] with another outlier fraction.
+pub fn compare_within(
+    expected: &image::RgbaImage,
+    actual: &image::RgbaImage,
+    limit: f64,
+) -> Result<(), Mismatch> {
     if expected.dimensions() != actual.dimensions() {
         return Err(Mismatch {
             message: format!(
@@ -180,12 +206,12 @@ pub fn compare(expected: &image::RgbaImage, actual: &image::RgbaImage) -> Result
         }
     }
     let fraction = outliers as f64 / (actual.width() * actual.height()) as f64;
-    if fraction > GOLDEN_OUTLIER_FRACTION {
+    if fraction > limit {
         return Err(Mismatch {
             message: format!(
                 "{outliers} pixels ({:.3}%) differ by more than {GOLDEN_CHANNEL_TOLERANCE}/255 (limit {:.3}%, worst {worst})",
                 fraction * 100.0,
-                GOLDEN_OUTLIER_FRACTION * 100.0,
+                limit * 100.0,
             ),
             diff,
         });

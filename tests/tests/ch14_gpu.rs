@@ -658,13 +658,13 @@ fn particles_match_the_cpu_integrator_step_for_step() {
 #[test]
 fn gpu_teapot_points_lie_on_the_cpu_teapot_patches() {
     use renderer::curves::surface::Surface;
-    use renderer::curves::teapot::teapot_patches;
+    use renderer::curves::teapot::teapot_patches_welded;
     use renderer::techniques::ch14::capture_teapot;
     let ctx = context(AllocatorKind::Gpu);
     if !has_tessellation(&ctx) || !ctx.features().vertex_pipeline_stores {
         return;
     }
-    let patches = teapot_patches().unwrap();
+    let patches = teapot_patches_welded().unwrap();
     for level in [4u32, 9] {
         let (count, points) = capture_teapot(&ctx, level).unwrap();
         assert_clean(&ctx);

@@ -13,6 +13,14 @@
 //! load: p_u × p_v then points outward and meshes use the default (unflipped) orientation.
 //! As in the original, the spout and handle penetrate the body, the lid rests on the rim
 //! without sharing its edge, and the spout tip is open.
+//!
+//! The lid gap: the data's lid ends at the circle r = 1.3, z = 2.4 and the rim begins at
+//! r = 1.4, z = 2.4, so an annulus 0.1 wide is open between them (a gap in the patch data, not
+//! a tessellation crack: the existing edges are tessellated exactly). Seen from above at a
+//! grazing angle it is a sub-pixel sliver, which large renders show as a dashed bright line
+//! along the lid's front rim. [`teapot_mesh`] and [`teapot_patches_welded`] close it with
+//! [`lid_seam_patches`], four flat ruled patches from the lid's edge to the rim's whose
+//! boundaries are those edges' own control points, so the welded surface is watertight there.
 use glam::DVec3;
 
 use crate::curves::surface::{tessellate_patches, BezierPatch, SurfaceError};
@@ -173,10 +181,74 @@ pub fn teapot_patches() -> Result<Vec<BezierPatch>, TeapotError> {
         .collect())
 }
 
-/// The teapot as one triangle mesh, each patch tessellated `level × level` (level ≥ 1):
-/// 32·(level+1)² vertices, outward normals, z up.
-pub fn teapot_mesh(level: usize) -> Result<Mesh, TeapotError> {
+/// The four patches that close the lid gap (module doc): for each quarter, the lid's lower
+/// edge (r = 1.3) and the rim's inner edge (r = 1.4) as the v = 0 and v = 1 rows, linear in v
+/// between them (control rows at v = 1/3 and 2/3), oriented so p_u × p_v points up (+z).
+pub fn lid_seam_patches() -> Result<Vec<BezierPatch>, TeapotError> {
+    use crate::curves::surface::{PatchEdge, Surface};
     let patches = teapot_patches()?;
+    let circle = |p: &BezierPatch, r: f64| -> Option<Vec<DVec3>> {
+        PatchEdge::ALL
+            .iter()
+            .map(|&e| p.edge_controls(e))
+            .find(|c| {
+                c.iter().all(|q| (q.z - 2.4).abs() < 1e-12)
+                    && [c[0], c[3]]
+                        .iter()
+                        .all(|q| (q.truncate().length() - r).abs() < 1e-12)
+            })
+    };
+    let lids: Vec<Vec<DVec3>> = patches.iter().filter_map(|p| circle(p, 1.3)).collect();
+    let rims: Vec<Vec<DVec3>> = patches.iter().filter_map(|p| circle(p, 1.4)).collect();
+    let missing = |what| TeapotError::UnexpectedEnd(what);
+    if lids.len() != 4 || rims.len() != 4 {
+        return Err(missing("four lid and four rim edges at z = 2.4"));
+    }
+    let angle = |q: DVec3| q.y.atan2(q.x);
+    let mut out = Vec::with_capacity(4);
+    for lid in &lids {
+        // The rim quarter over the same angles, in the same direction.
+        let same = |a: DVec3, b: DVec3| (angle(a) - angle(b)).abs() < 1e-9;
+        let rim = rims
+            .iter()
+            .find_map(|r| {
+                if same(r[0], lid[0]) && same(r[3], lid[3]) {
+                    Some(r.clone())
+                } else if same(r[3], lid[0]) && same(r[0], lid[3]) {
+                    Some(r.iter().rev().copied().collect())
+                } else {
+                    None
+                }
+            })
+            .ok_or(missing("a rim edge over a lid edge's angles"))?;
+        let rows: Vec<Vec<DVec3>> = (0..4)
+            .map(|i| {
+                (0..4)
+                    .map(|j| lid[i].lerp(rim[i], j as f64 / 3.0))
+                    .collect()
+            })
+            .collect();
+        let mut patch = BezierPatch::new(rows)?;
+        let j = patch.jet(0.5, 0.5);
+        if j.pu.cross(j.pv).z < 0.0 {
+            patch = BezierPatch::new(patch.control_points().iter().rev().cloned().collect())?;
+        }
+        out.push(patch);
+    }
+    Ok(out)
+}
+
+/// The 32 data patches then the 4 [`lid_seam_patches`]: the teapot without its lid gap.
+pub fn teapot_patches_welded() -> Result<Vec<BezierPatch>, TeapotError> {
+    let mut p = teapot_patches()?;
+    p.extend(lid_seam_patches()?);
+    Ok(p)
+}
+
+/// The teapot as one triangle mesh, each of [`teapot_patches_welded`]'s 36 patches
+/// tessellated `level × level` (level ≥ 1): 36·(level+1)² vertices, outward normals, z up.
+pub fn teapot_mesh(level: usize) -> Result<Mesh, TeapotError> {
+    let patches = teapot_patches_welded()?;
     Ok(tessellate_patches(&patches, level, level, "teapot", false)?)
 }
 
@@ -310,14 +382,85 @@ mod tests {
         // Every other boundary (128 − 8 − 16 = 104) is shared with exactly-equal control points.
     }
 
+    /// Boundary edges of a mesh after merging vertices at the same position (1e-5): edges one
+    /// triangle uses, as pairs of positions.
+    fn open_edges(m: &Mesh) -> Vec<(Vec3, Vec3)> {
+        use std::collections::HashMap;
+        let key = |p: Vec3| (p * 1e5).round().as_ivec3().to_array();
+        let mut count: HashMap<([i32; 3], [i32; 3]), (u32, Vec3, Vec3)> = HashMap::new();
+        for t in m.indices.chunks_exact(3) {
+            for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
+                let (pa, pb) = (
+                    Vec3::from(m.vertices[a as usize].pos),
+                    Vec3::from(m.vertices[b as usize].pos),
+                );
+                let (ka, kb) = (key(pa), key(pb));
+                if ka == kb {
+                    continue;
+                }
+                let k = if ka < kb { (ka, kb) } else { (kb, ka) };
+                count.entry(k).or_insert((0, pa, pb)).0 += 1;
+            }
+        }
+        count
+            .into_values()
+            .filter(|(n, _, _)| *n == 1)
+            .map(|(_, a, b)| (a, b))
+            .collect()
+    }
+
+    /// The lid gap is in the data (open edges on the circles r = 1.3 and 1.4 at z = 2.4, the
+    /// dashed line of large `ibl` renders) and the seam patches close it: their edges are the
+    /// lid's and the rim's own control points, they face up, and the welded mesh has no open
+    /// edge left between lid and rim.
+    #[test]
+    fn the_lid_gap_is_in_the_data_and_the_seam_closes_it() {
+        let near_lid = |(a, b): &(Vec3, Vec3)| {
+            [a, b].iter().all(|p| {
+                let r = p.truncate().length();
+                (p.z - 2.4).abs() < 1e-4 && (1.29..1.41).contains(&r)
+            })
+        };
+        let level = 8;
+        let data =
+            tessellate_patches(&teapot_patches().unwrap(), level, level, "t", false).unwrap();
+        let gap = open_edges(&data).iter().filter(|e| near_lid(e)).count();
+        // Both circles, each 4 quarters of `level` segments.
+        assert_eq!(gap, 2 * 4 * level, "open edges at the lid in the data");
+        let welded = teapot_mesh(level).unwrap();
+        let left: Vec<_> = open_edges(&welded).into_iter().filter(near_lid).collect();
+        assert!(left.is_empty(), "{left:?}");
+
+        let seams = lid_seam_patches().unwrap();
+        assert_eq!(seams.len(), 4);
+        let data = teapot_patches().unwrap();
+        let edges: Vec<Vec<DVec3>> = data
+            .iter()
+            .flat_map(|p| PatchEdge::ALL.map(|e| p.edge_controls(e)))
+            .collect();
+        for s in &seams {
+            for e in [PatchEdge::V0, PatchEdge::V1] {
+                let c = s.edge_controls(e);
+                assert!(edges.iter().any(|d| same_curve(&c, d)), "{e:?} {c:?}");
+            }
+            let j = s.jet(0.5, 0.5);
+            let n = j.pu.cross(j.pv).normalize();
+            assert!((n - DVec3::Z).length() < 1e-9, "{n}");
+            // Flat, at z = 2.4, between the radii.
+            let p = j.p;
+            assert!((p.z - 2.4).abs() < 1e-12 && (1.3..1.4).contains(&p.truncate().length()));
+        }
+    }
+
     #[test]
     fn mesh_is_valid_outward_and_has_no_nan_normals() {
         let level = 6;
         let m = teapot_mesh(level).unwrap();
         m.validate().unwrap();
-        assert_eq!(m.vertices.len(), 32 * (level + 1) * (level + 1));
+        // 32 data patches and 4 lid seam patches.
+        assert_eq!(m.vertices.len(), 36 * (level + 1) * (level + 1));
         // 8 patches with a collapsed edge each lose one triangle per segment along it.
-        assert_eq!(m.triangle_count(), 32 * 2 * level * level - 8 * level);
+        assert_eq!(m.triangle_count(), 36 * 2 * level * level - 8 * level);
         for v in &m.vertices {
             let n = Vec3::from(v.normal);
             assert!(n.is_finite() && (n.length() - 1.0).abs() < 1e-5);

@@ -1,4 +1,5 @@
-//! - `teapot` (11.3.3): the Utah teapot's 32 bicubic Bezier patches tessellated on the CPU
+//! - `teapot` (11.3.3): the Utah teapot's 32 bicubic Bezier patches, and the 4 that weld the
+//!   data's lid gap (`curves::teapot::lid_seam_patches`), tessellated on the CPU
 //!   (`level` samples per patch side), lit on both sides (back faces flip the normal in the
 //!   fragment shader, culling off: the patches are not a closed solid).
 use super::SHINY;
@@ -58,7 +59,7 @@ fn create_teapot(setup: &Setup) -> Result<Box<dyn Technique>> {
 pub(crate) const INFO: TechniqueInfo = TechniqueInfo {
     name: "teapot",
     section: "11.3.3",
-    description: "the Utah teapot from its 32 bicubic Bezier patches, tessellated on the CPU and lit on both sides; time turns it",
+    description: "the Utah teapot from its 32 bicubic Bezier patches (and 4 welding the lid gap), tessellated on the CPU and lit on both sides; time turns it",
     params: &[ParamSpec {
         name: "level",
         kind: ParamKind::Int { min: 1, max: 64 },

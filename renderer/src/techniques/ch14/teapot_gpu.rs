@@ -1,5 +1,6 @@
-//! `teapot-gpu` (14.6): the Utah teapot's 32 bicubic patches tessellated by the GPU. The
-//! vertex buffer holds only the 512 control points (16 a patch, `PATCH_LIST` with 16 control
+//! `teapot-gpu` (14.6): the Utah teapot's 32 bicubic patches, and the 4 that weld its lid gap
+//! (`curves::teapot::lid_seam_patches`), tessellated by the GPU. The vertex buffer holds only
+//! the 576 control points (16 a patch, `PATCH_LIST` with 16 control
 //! points); the control shader sets the levels (one level everywhere, or per edge from its
 //! projected length: `--set adaptive=true`, `target-px`), the evaluation shader evaluates
 //! position and normal on the patch. Camera, light, material and motion are `teapot`'s (11.3.3,
@@ -21,9 +22,9 @@ fn spin(time: f32) -> Mat4 {
 /// `teapot`'s (k_a, k_d, k_s, p) (chapter 11's SHINY; chapters do not import each other).
 const SHINY: [f32; 4] = [0.12, 0.8, 0.45, 48.0];
 
-/// The 32 patches' control points, P_ij of patch k at 16k + i + 4j (the TES's order).
+/// The 36 welded patches' control points, P_ij of patch k at 16k + i + 4j (the TES's order).
 pub fn teapot_control_points() -> Result<Vec<[f32; 3]>> {
-    let patches = crate::curves::teapot::teapot_patches()
+    let patches = crate::curves::teapot::teapot_patches_welded()
         .map_err(|e| Error::Model(format!("teapot-gpu: {e}")))?;
     let mut out = Vec::with_capacity(patches.len() * 16);
     for p in &patches {
@@ -124,7 +125,7 @@ fn create(setup: &Setup) -> Result<Box<dyn Technique>> {
 pub(crate) const INFO: TechniqueInfo = TechniqueInfo {
     name: "teapot-gpu",
     section: "14.6",
-    description: "the Utah teapot's 32 Bezier patches tessellated by TCS/TES (uniform level, or per edge by screen size), lit as `teapot`",
+    description: "the Utah teapot's 32 Bezier patches (and 4 welding its lid gap) tessellated by TCS/TES (uniform level, or per edge by screen size), lit as `teapot`",
     params: &[
         ParamSpec {
             name: "level",
