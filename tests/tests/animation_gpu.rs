@@ -1,8 +1,11 @@
-//! Chapter 12 on the GPU: the vertex shader's linear-blend skinning equals the CPU skinning
+//! Chapter 12 on the GPU: the vertex shader's morph-target blend equals the CPU blend (12.3), its
+//! linear-blend skinning equals the CPU skinning
 //! (12.4), and the path-following camera (12.5) sees exactly what a CPU ray cast of the same
 //! scene from the same camera frame hits. Validation on.
 use glam::{Vec3, Vec4};
-use renderer::techniques::ch12::{gpu_skinned_positions, path_scene, CameraRig, PathAim};
+use renderer::techniques::ch12::{
+    gpu_morphed_positions, gpu_skinned_positions, path_scene, CameraRig, PathAim,
+};
 use renderer::vk::{AllocatorKind, Pixels};
 use tests::{assert_clean, context, depth_loop};
 
@@ -28,6 +31,44 @@ fn gpu_skinned_positions_equal_cpu_skinning() {
                 .map(|(g, b)| g.distance(*b))
                 .fold(0.0f32, f32::max);
             assert!(moved > 0.1, "t = {time}: the tube moved only {moved}");
+        }
+    }
+}
+
+/// 12.3: the vertex shader's blend of the four key shapes (separate vertex streams, weights
+/// pushed) equals the CPU blend within 1e-5, for linear and Catmull-Rom key interpolation, at
+/// times between keys where two (linear) or four (cubic) shapes have weight.
+#[test]
+fn gpu_morphed_positions_equal_the_cpu_blend() {
+    let ctx = context(AllocatorKind::Gpu);
+    let (sphere, _, _) = gpu_morphed_positions(&ctx, false, 0.0).unwrap();
+    for cubic in [false, true] {
+        for time in [0.0f32, 0.4, 1.5, 2.75, 3.9, 6.3] {
+            let (gpu, cpu, w) = gpu_morphed_positions(&ctx, cubic, time).unwrap();
+            assert_clean(&ctx);
+            assert_eq!(gpu.len(), cpu.len());
+            let worst = gpu
+                .iter()
+                .zip(&cpu)
+                .map(|(g, c)| (*g - *c).abs().max_element())
+                .fold(0.0f32, f32::max);
+            assert!(
+                worst <= 1e-5,
+                "cubic {cubic}, t = {time} (weights {w:?}): GPU and CPU differ by {worst}"
+            );
+            let active = w.iter().filter(|x| x.abs() > 1e-6).count();
+            if time.fract() != 0.0 {
+                assert!(active >= if cubic { 3 } else { 2 }, "{w:?}");
+            }
+            if w[0] < 0.5 {
+                // Mostly other shapes than the sphere: the blend really moved the vertices.
+                let moved = gpu
+                    .iter()
+                    .zip(&sphere)
+                    .map(|(g, b)| g.distance(*b))
+                    .fold(0.0f32, f32::max);
+                assert!(moved > 0.05, "t = {time}: moved only {moved}");
+            }
         }
     }
 }

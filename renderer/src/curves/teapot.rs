@@ -387,7 +387,8 @@ mod tests {
     fn open_edges(m: &Mesh) -> Vec<(Vec3, Vec3)> {
         use std::collections::HashMap;
         let key = |p: Vec3| (p * 1e5).round().as_ivec3().to_array();
-        let mut count: HashMap<([i32; 3], [i32; 3]), (u32, Vec3, Vec3)> = HashMap::new();
+        type Key = ([i32; 3], [i32; 3]);
+        let mut count: HashMap<Key, (u32, Vec3, Vec3)> = HashMap::new();
         for t in m.indices.chunks_exact(3) {
             for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
                 let (pa, pb) = (

@@ -177,6 +177,9 @@ pub struct SceneOptions {
     /// The texture is an image an earlier pass of the same frame rendered: the surface pass
     /// declares its fragment-shader read, so the tracker derives the seam (render-to-texture).
     pub texture_rendered: bool,
+    /// Non-interleaved vertices: attribute i of the layout from binding i, at byte offset
+    /// `streams[i]` of the geometry's vertex bytes (empty: one interleaved binding).
+    pub streams: Vec<u64>,
 }
 
 impl Default for SceneOptions {
@@ -195,6 +198,7 @@ impl Default for SceneOptions {
             clear: [0.0, 0.0, 0.0, 1.0],
             sampler: SamplerDesc::default().anisotropy(8),
             texture_rendered: false,
+            streams: Vec::new(),
         }
     }
 }
@@ -225,6 +229,7 @@ pub struct MeshScene {
     instances: u32,
     separate_draws: bool,
     texture_rendered: bool,
+    streams: Vec<u64>,
     _material: Buffer,
     _texture: Option<(Texture, Sampler)>,
 }
@@ -295,6 +300,21 @@ impl MeshScene {
         }
         for &(id, value) in &opts.specialization {
             desc = desc.specialize(id, value);
+        }
+        if !opts.streams.is_empty() {
+            if opts.streams.len() != desc.vertex.attributes.len()
+                || opts
+                    .streams
+                    .iter()
+                    .any(|&o| o > geometry.vertices.len() as u64)
+            {
+                return Err(Error::Parameter(format!(
+                    "{name}: {} vertex streams for {} attributes (or past the vertex bytes)",
+                    opts.streams.len(),
+                    desc.vertex.attributes.len()
+                )));
+            }
+            desc = desc.planar();
         }
         let pipeline = Pipeline::graphics(ctx, &desc, render_pass.raw, 0)?;
         if u32::try_from(geometry.indices.len()).is_err() {
@@ -418,6 +438,7 @@ impl MeshScene {
             instances: opts.instances.max(1),
             separate_draws: opts.separate_draws,
             texture_rendered: opts.texture_rendered,
+            streams: opts.streams,
             _material: material_buf,
             _texture: texture,
         })
@@ -457,6 +478,16 @@ impl MeshScene {
     }
 
     pub fn record(&mut self, frame: &mut Frame) -> Result<()> {
+        self.record_pushing(frame, |t| bytemuck::bytes_of(t).to_vec())
+    }
+
+    /// [`MeshScene::record`] with the technique's own push constants, made from the frame's
+    /// transforms (a block of other per-frame values, e.g. morph weights beside a packed mv).
+    pub fn record_pushing(
+        &mut self,
+        frame: &mut Frame,
+        push: impl FnOnce(&Transform) -> Vec<u8>,
+    ) -> Result<()> {
         let d = frame.ctx.device();
         let fb = self.framebuffers.get(frame.slot).ok_or_else(|| {
             Error::Parameter(format!(
@@ -484,10 +515,15 @@ impl MeshScene {
         };
         let transform = self.transform(frame);
         self.pipeline.bind(frame.cmd, &[set]);
-        self.pipeline.push(frame.cmd, &transform)?;
+        self.pipeline.push_at(frame.cmd, 0, &push(&transform))?;
         // SAFETY: buffers alive as long as self; inside the render pass.
         unsafe {
-            d.cmd_bind_vertex_buffers(frame.cmd, 0, &[self.vertices.raw()], &[0]);
+            if self.streams.is_empty() {
+                d.cmd_bind_vertex_buffers(frame.cmd, 0, &[self.vertices.raw()], &[0]);
+            } else {
+                let raw = vec![self.vertices.raw(); self.streams.len()];
+                d.cmd_bind_vertex_buffers(frame.cmd, 0, &raw, &self.streams);
+            }
             d.cmd_bind_index_buffer(frame.cmd, self.indices.raw(), 0, vk::IndexType::UINT32);
             if self.separate_draws {
                 for i in 0..self.instances {
