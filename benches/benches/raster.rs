@@ -1,6 +1,7 @@
 //! Raster algorithms (ch. 5 and the CPU side of ch. 8): Bresenham lines/s (8- and 4-connected),
 //! triangles/s of the CPU reference rasterizer (z-buffer, perspective-correct attributes),
-//! span flood fill pixels/s on a maze, and z-pyramid build and box-test throughput.
+//! span flood fill pixels/s on a maze, z-pyramid build and box-test throughput, and the 8.2
+//! ray caster's rays/s through each spatial index (the book's knot, 7200 triangles, 128x128).
 use benches::Rng;
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use glam::Vec4;
@@ -164,12 +165,28 @@ fn zpyramid(c: &mut Criterion) {
     g.finish();
 }
 
+fn raycast(c: &mut Criterion) {
+    use renderer::raster::raycast::{raycast, Index, Scene};
+    use renderer::techniques::kit;
+    let (mesh, camera) = (kit::book_knot(), kit::knot_camera());
+    let n = 128u32;
+    let mut g = c.benchmark_group("raster/raycast");
+    g.throughput(Throughput::Elements(u64::from(n * n)));
+    for index in Index::ALL {
+        let scene = Scene::new(&mesh, kit::model_at(0.3), index).expect("scene");
+        g.bench_function(format!("{} (knot, 128x128 rays)", index.name()), |b| {
+            b.iter(|| black_box(raycast(&scene, &camera, n, n).expect("ray cast").covered()))
+        });
+    }
+    g.finish();
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default()
         .sample_size(10)
         .measurement_time(Duration::from_secs(2))
         .warm_up_time(Duration::from_millis(500));
-    targets = lines, triangles, flood, zpyramid
+    targets = lines, triangles, flood, zpyramid, raycast
 }
 criterion_main!(benches);

@@ -33,6 +33,7 @@ pub mod clip;
 pub mod depth;
 pub mod fill;
 pub mod line;
+pub mod raycast;
 pub mod reference;
 pub mod tessellator;
 pub mod triangle;
