@@ -336,6 +336,58 @@ mod tests {
     use vk::AccessFlags as A;
     use vk::PipelineStageFlags as S;
 
+    /// The combined masks, bit for bit (found by mutation testing: turning one `|` of them into
+    /// `&` left every other test green). A storage write in a shader is read-modify-write;
+    /// transform feedback's counter is read at TRANSFORM_FEEDBACK (begin) and DRAW_INDIRECT (a
+    /// byte-count draw); `General` is every memory access; WRITE_ACCESS has every write bit and
+    /// no read bit.
+    #[test]
+    fn combined_masks_hold_every_bit() {
+        let i = Access::VertexShaderWrite.info();
+        assert_eq!(
+            i.access,
+            A::from_raw(A::SHADER_WRITE.as_raw() + A::SHADER_READ.as_raw())
+        );
+        let i = Access::TransformFeedbackCounterRead.info();
+        assert_eq!(
+            i.stage.as_raw(),
+            S::TRANSFORM_FEEDBACK_EXT.as_raw() + S::DRAW_INDIRECT.as_raw()
+        );
+        assert_eq!(
+            i.access.as_raw(),
+            A::TRANSFORM_FEEDBACK_COUNTER_READ_EXT.as_raw() + A::INDIRECT_COMMAND_READ.as_raw()
+        );
+        let i = Access::General.info();
+        assert_eq!(
+            i.access.as_raw(),
+            A::MEMORY_READ.as_raw() + A::MEMORY_WRITE.as_raw()
+        );
+        let writes = [
+            A::COLOR_ATTACHMENT_WRITE,
+            A::DEPTH_STENCIL_ATTACHMENT_WRITE,
+            A::SHADER_WRITE,
+            A::TRANSFER_WRITE,
+            A::HOST_WRITE,
+            A::MEMORY_WRITE,
+            A::TRANSFORM_FEEDBACK_WRITE_EXT,
+            A::TRANSFORM_FEEDBACK_COUNTER_WRITE_EXT,
+        ];
+        assert_eq!(
+            WRITE_ACCESS.as_raw(),
+            writes.iter().map(|w| w.as_raw()).sum::<u32>()
+        );
+        // Every access whose mask writes has exactly its write bits in WRITE_ACCESS.
+        for a in Access::ALL {
+            let m = a.info().access;
+            let w: u32 = writes
+                .iter()
+                .filter(|w| m.contains(**w))
+                .map(|w| w.as_raw())
+                .sum();
+            assert_eq!((m & WRITE_ACCESS).as_raw(), w, "{a:?}");
+        }
+    }
+
     #[test]
     fn layouts_follow_use() {
         assert_eq!(
