@@ -16,10 +16,7 @@ use crate::error::{Error, Result};
 use crate::scene::Camera;
 use crate::technique::{Frame, Msaa, ParamKind, ParamSpec, Setup, Technique, TechniqueInfo};
 use crate::techniques::kit::{lit_material, Geometry, MeshScene, SceneOptions};
-use crate::vk::{
-    Access, Buffer, BufferDesc, Context, GraphicsPipelineDesc, Image, MemoryLocation, Pipeline,
-    RenderPass, RenderPassDesc, VertexLayout,
-};
+use crate::vk::{Buffer, Context, Image, VertexLayout};
 use ash::vk;
 use glam::{Mat4, Vec3};
 
@@ -190,22 +187,6 @@ pub fn gpu_morphed_positions(
     let (cpu, _) = targets.blend(&weights).map_err(|e| model_err("morph", e))?;
     let count = u32::try_from(targets.vertices())
         .map_err(|_| Error::Parameter("morph: too many vertices".into()))?;
-    let render_pass = RenderPass::new(ctx, RenderPassDesc::single(name, Vec::new()))?;
-    let extent = vk::Extent2D {
-        width: 1,
-        height: 1,
-    };
-    let fb = render_pass.framebuffer(&[], extent, &format!("{name}.fb"))?;
-    let pipeline = Pipeline::graphics(
-        ctx,
-        &GraphicsPipelineDesc::new(name, &["ch12/morph-capture.vert"])
-            .vertex(layout())
-            .planar()
-            .topology(vk::PrimitiveTopology::POINT_LIST)
-            .rasterizer_discard(),
-        render_pass.raw,
-        0,
-    )?;
     let (bytes, offsets) = streams(&targets);
     let vertices = Buffer::with_data(
         ctx,
@@ -213,44 +194,24 @@ pub fn gpu_morphed_positions(
         vk::BufferUsageFlags::VERTEX_BUFFER,
         &format!("{name}.streams"),
     )?;
-    let out = Buffer::new(
-        ctx,
-        BufferDesc::new(count as u64 * 16, vk::BufferUsageFlags::STORAGE_BUFFER)
-            .location(MemoryLocation::GpuToCpu),
-        &format!("{name}.blended"),
-    )?;
-    let sets = pipeline
-        .layout
-        .allocate_sets(0, 1, &format!("{name}.set0"))?;
-    let ds = sets.first()?;
-    pipeline.layout.write_buffer(ds, 0, 0, &out)?;
-    // Every stream the pipeline declares (the capture reads only the positions, 0-3).
-    let raw = vec![vertices.raw(); offsets.len()];
     let push = MorphPush::new(Mat4::IDENTITY, Mat4::IDENTITY, &weights);
-    ctx.one_shot(name, |cmd| {
-        render_pass.begin(cmd, &fb);
-        pipeline.bind(cmd, &sets.sets);
-        pipeline.push(cmd, &push)?;
-        // SAFETY: inside the render pass; all buffers outlive the submission (one_shot waits).
-        unsafe {
-            ctx.device().cmd_bind_vertex_buffers(cmd, 0, &raw, &offsets);
-            ctx.device().cmd_draw(cmd, count, 1, 0, 0);
-        }
-        render_pass.end(cmd);
-        // The shader's writes must be visible to the host's read of the mapped buffer.
-        crate::vk::sync::global_barrier(ctx, cmd, Access::VertexShaderWrite, Access::HostRead);
-        Ok(())
-    })?;
-    let mapped = out
-        .mapped()
-        .ok_or_else(|| Error::Pipeline(format!("{name}: output buffer is not host-visible")))?;
-    let gpu = mapped
-        .chunks_exact(16)
-        .map(|c| {
-            let v: [f32; 4] = bytemuck::pod_read_unaligned(c);
-            Vec3::new(v[0], v[1], v[2])
-        })
-        .collect();
+    let gpu = super::capture_vertices(
+        ctx,
+        name,
+        "ch12/morph-capture.vert",
+        count,
+        0,
+        |d| d.vertex(layout()).planar(),
+        |_, _| Ok(()),
+        |cmd, pipeline| {
+            pipeline.push(cmd, &push)?;
+            // Every stream the pipeline declares (the capture reads only the positions, 0-3).
+            let raw = vec![vertices.raw(); offsets.len()];
+            // SAFETY: inside the capture's render pass; the buffer outlives the submission.
+            unsafe { ctx.device().cmd_bind_vertex_buffers(cmd, 0, &raw, &offsets) };
+            Ok(())
+        },
+    )?;
     Ok((gpu, cpu, weights))
 }
 

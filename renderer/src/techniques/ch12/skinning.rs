@@ -13,10 +13,7 @@ use crate::error::{Error, Result};
 use crate::scene::Camera;
 use crate::technique::{Frame, Msaa, ParamKind, ParamSpec, Setup, Technique, TechniqueInfo};
 use crate::techniques::kit::{lit_material, Geometry, MeshScene, SceneOptions};
-use crate::vk::{
-    Access, Buffer, BufferDesc, Context, GraphicsPipelineDesc, Image, MemoryLocation, Pipeline,
-    RenderPass, RenderPassDesc, VertexLayout,
-};
+use crate::vk::{Buffer, Context, Image, VertexLayout};
 use ash::vk;
 use glam::{Mat4, Vec3};
 
@@ -156,22 +153,6 @@ pub fn gpu_skinned_positions(
         .collect();
     let count = u32::try_from(tube.vertices.len())
         .map_err(|_| Error::Parameter("skinning: too many vertices".into()))?;
-    // No attachments: the pass exists only to host the draw.
-    let render_pass = RenderPass::new(ctx, RenderPassDesc::single(name, Vec::new()))?;
-    let extent = vk::Extent2D {
-        width: 1,
-        height: 1,
-    };
-    let fb = render_pass.framebuffer(&[], extent, &format!("{name}.fb"))?;
-    let pipeline = Pipeline::graphics(
-        ctx,
-        &GraphicsPipelineDesc::new(name, &["ch12/skin-capture.vert"])
-            .vertex(skin_layout())
-            .topology(vk::PrimitiveTopology::POINT_LIST)
-            .rasterizer_discard(),
-        render_pass.raw,
-        0,
-    )?;
     let vertices = Buffer::with_data(
         ctx,
         tube.vertex_bytes(),
@@ -184,42 +165,23 @@ pub fn gpu_skinned_positions(
         vk::BufferUsageFlags::UNIFORM_BUFFER,
         &format!("{name}.joints"),
     )?;
-    let out = Buffer::new(
+    let gpu = super::capture_vertices(
         ctx,
-        BufferDesc::new(count as u64 * 16, vk::BufferUsageFlags::STORAGE_BUFFER)
-            .location(MemoryLocation::GpuToCpu),
-        &format!("{name}.skinned"),
+        name,
+        "ch12/skin-capture.vert",
+        count,
+        3,
+        |d| d.vertex(skin_layout()),
+        |pipeline, ds| pipeline.layout.write_buffer(ds, 0, 2, &uniform),
+        |cmd, _| {
+            // SAFETY: inside the capture's render pass; the buffer outlives the submission.
+            unsafe {
+                ctx.device()
+                    .cmd_bind_vertex_buffers(cmd, 0, &[vertices.raw()], &[0])
+            };
+            Ok(())
+        },
     )?;
-    let sets = pipeline
-        .layout
-        .allocate_sets(0, 1, &format!("{name}.set0"))?;
-    let ds = sets.first()?;
-    pipeline.layout.write_buffer(ds, 0, 2, &uniform)?;
-    pipeline.layout.write_buffer(ds, 0, 3, &out)?;
-    ctx.one_shot(name, |cmd| {
-        render_pass.begin(cmd, &fb);
-        pipeline.bind(cmd, &sets.sets);
-        // SAFETY: inside the render pass; all buffers outlive the submission (one_shot waits).
-        unsafe {
-            ctx.device()
-                .cmd_bind_vertex_buffers(cmd, 0, &[vertices.raw()], &[0]);
-            ctx.device().cmd_draw(cmd, count, 1, 0, 0);
-        }
-        render_pass.end(cmd);
-        // The shader's writes must be visible to the host's read of the mapped buffer.
-        crate::vk::sync::global_barrier(ctx, cmd, Access::VertexShaderWrite, Access::HostRead);
-        Ok(())
-    })?;
-    let bytes = out
-        .mapped()
-        .ok_or_else(|| Error::Pipeline(format!("{name}: output buffer is not host-visible")))?;
-    let gpu = bytes
-        .chunks_exact(16)
-        .map(|c| {
-            let v: [f32; 4] = bytemuck::pod_read_unaligned(c);
-            Vec3::new(v[0], v[1], v[2])
-        })
-        .collect();
     Ok((gpu, cpu))
 }
 
