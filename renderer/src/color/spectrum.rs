@@ -252,6 +252,7 @@ mod tests {
     fn d65_integrates_to_the_colour_modules_white_point() {
         let w = spd_to_xyz(&illuminant_d65()).unwrap();
         let want = D65_WHITE.as_dvec3();
+        eprintln!("D65 SPD -> XYZ {w} (colour module {want})");
         assert!((w - want).abs().max_element() < 2e-4, "{w} vs {want}");
         let xy = chromaticity(w).unwrap();
         // The D65 chromaticity of (6.5)/(6.6): (0.3127, 0.3290).
@@ -269,6 +270,7 @@ mod tests {
         for power in [1.0, 37.5] {
             let line = Spd::new(579.0, 1.0, vec![0.0, power, 0.0]).unwrap();
             let xy = chromaticity(integrate(&line)).unwrap();
+            eprintln!("580 nm line: xy {xy}");
             assert!(
                 close(xy.x, 0.51249, 5e-5) && close(xy.y, 0.48659, 5e-5),
                 "{xy}"
@@ -318,6 +320,7 @@ mod tests {
         }
         assert!(close(f.at(560.0), 100.0, 1e-9));
         let xy = chromaticity(integrate(&f)).unwrap();
+        eprintln!("illuminant A by formula: xy {xy}");
         assert!(
             close(xy.x, 0.44757, 1e-4) && close(xy.y, 0.40745, 1e-4),
             "{xy}"
