@@ -185,8 +185,12 @@ pub fn teapot_patches() -> Result<Vec<BezierPatch>, TeapotError> {
 /// edge (r = 1.3) and the rim's inner edge (r = 1.4) as the v = 0 and v = 1 rows, linear in v
 /// between them (control rows at v = 1/3 and 2/3), oriented so p_u × p_v points up (+z).
 pub fn lid_seam_patches() -> Result<Vec<BezierPatch>, TeapotError> {
+    seams_of(&teapot_patches()?)
+}
+
+/// [`lid_seam_patches`] of already-parsed data patches.
+fn seams_of(patches: &[BezierPatch]) -> Result<Vec<BezierPatch>, TeapotError> {
     use crate::curves::surface::{PatchEdge, Surface};
-    let patches = teapot_patches()?;
     let circle = |p: &BezierPatch, r: f64| -> Option<Vec<DVec3>> {
         PatchEdge::ALL
             .iter()
@@ -241,7 +245,8 @@ pub fn lid_seam_patches() -> Result<Vec<BezierPatch>, TeapotError> {
 /// The 32 data patches then the 4 [`lid_seam_patches`]: the teapot without its lid gap.
 pub fn teapot_patches_welded() -> Result<Vec<BezierPatch>, TeapotError> {
     let mut p = teapot_patches()?;
-    p.extend(lid_seam_patches()?);
+    let seams = seams_of(&p)?;
+    p.extend(seams);
     Ok(p)
 }
 

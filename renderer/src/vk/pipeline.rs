@@ -806,35 +806,6 @@ impl Pipeline {
     }
 
     /// Pushes constants covering the reflected push-constant range.
-    /// Pushes `bytes` at `offset` of the shaders' push-constant block (a member after the ones
-    /// [`Pipeline::push`] wrote, e.g. morph weights after the transforms).
-    pub fn push_at(&self, cmd: vk::CommandBuffer, offset: u32, bytes: &[u8]) -> Result<()> {
-        let range = self
-            .layout
-            .interface
-            .push_constants
-            .ok_or_else(|| Error::Pipeline("the shaders declare no push constants".into()))?;
-        let end = u64::from(offset) + bytes.len() as u64;
-        if offset < range.offset || end > u64::from(range.offset + range.size) || offset % 4 != 0 {
-            return Err(Error::Pipeline(format!(
-                "push constants {offset}..{end} are outside the shaders' {}..{}",
-                range.offset,
-                range.offset + range.size
-            )));
-        }
-        // SAFETY: range validated against the layout; offset and size multiples of 4.
-        unsafe {
-            self.ctx.device().cmd_push_constants(
-                cmd,
-                self.layout.raw,
-                range.stage_flags,
-                offset,
-                bytes,
-            )
-        };
-        Ok(())
-    }
-
     pub fn push<T: bytemuck::Pod>(&self, cmd: vk::CommandBuffer, value: &T) -> Result<()> {
         let range = self
             .layout

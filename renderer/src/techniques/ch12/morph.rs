@@ -159,9 +159,8 @@ fn weight_block(w: &[f32]) -> [f32; SHAPES] {
 impl Technique for Morph {
     fn record(&mut self, frame: &mut Frame) -> Result<()> {
         let w = self.keys.weights(frame.time);
-        self.scene.record_pushing(frame, |t| {
-            bytemuck::bytes_of(&MorphPush::new(t.mvp, t.mv, &w)).to_vec()
-        })
+        self.scene
+            .record_pushing(frame, |t| MorphPush::new(t.mvp, t.mv, &w))
     }
     fn depth(&self) -> Option<&Image> {
         self.scene.depth()

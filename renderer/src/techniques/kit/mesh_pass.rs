@@ -478,15 +478,15 @@ impl MeshScene {
     }
 
     pub fn record(&mut self, frame: &mut Frame) -> Result<()> {
-        self.record_pushing(frame, |t| bytemuck::bytes_of(t).to_vec())
+        self.record_pushing(frame, |t| *t)
     }
 
     /// [`MeshScene::record`] with the technique's own push constants, made from the frame's
     /// transforms (a block of other per-frame values, e.g. morph weights beside a packed mv).
-    pub fn record_pushing(
+    pub fn record_pushing<P: bytemuck::Pod>(
         &mut self,
         frame: &mut Frame,
-        push: impl FnOnce(&Transform) -> Vec<u8>,
+        push: impl FnOnce(&Transform) -> P,
     ) -> Result<()> {
         let d = frame.ctx.device();
         let fb = self.framebuffers.get(frame.slot).ok_or_else(|| {
@@ -515,7 +515,7 @@ impl MeshScene {
         };
         let transform = self.transform(frame);
         self.pipeline.bind(frame.cmd, &[set]);
-        self.pipeline.push_at(frame.cmd, 0, &push(&transform))?;
+        self.pipeline.push(frame.cmd, &push(&transform))?;
         // SAFETY: buffers alive as long as self; inside the render pass.
         unsafe {
             if self.streams.is_empty() {
